@@ -1,0 +1,10 @@
+#pragma once
+// The vkservo subcommands; each registers its options on the app and runs when chosen.
+#include <CLI/CLI.hpp>
+
+namespace vkservo::apps {
+
+void add_devices_command(CLI::App& app);
+void add_smoke_command(CLI::App& app);
+
+}  // namespace vkservo::apps

@@ -1,0 +1,21 @@
+// vkservo: learned visual servoing on any Vulkan device.
+#include <iostream>
+
+#include "commands.hpp"
+#include "vkservo/runtime/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vkservo: the Siamese pose network of visual servoing, on any Vulkan device"};
+  app.require_subcommand(1);
+  vkservo::apps::add_devices_command(app);
+  vkservo::apps::add_smoke_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  } catch (const vkservo::Error& error) {
+    std::cerr << "vkservo: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

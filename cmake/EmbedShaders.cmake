@@ -1,0 +1,34 @@
+# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ...)
+#
+# Compiles each GLSL compute shader to SPIR-V at build time (a compile error fails the
+# build) and writes a registry that maps ShaderId to the embedded words.
+function(vkservo_embed_shaders)
+  cmake_parse_arguments(ARG "" "TARGET" "SOURCES;DEPENDS" ${ARGN})
+  set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  file(MAKE_DIRECTORY ${gen_dir}/vkservo/shaders)
+  set(headers)
+  set(enum_entries "")
+  set(table_entries "")
+  set(includes "")
+  foreach(src ${ARG_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    set(header ${gen_dir}/vkservo/shaders/${name}.spv.h)
+    add_custom_command(
+      OUTPUT ${header}
+      COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -Os
+              -I${CMAKE_CURRENT_SOURCE_DIR}/include
+              --vn vkservo_spirv_${name} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${ARG_DEPENDS}
+      COMMENT "Compiling shader ${src} to SPIR-V"
+      VERBATIM)
+    list(APPEND headers ${header})
+    string(APPEND includes "#include \"vkservo/shaders/${name}.spv.h\"\n")
+    string(APPEND enum_entries "  ${name},\n")
+    string(APPEND table_entries "    {\"${name}\", {vkservo_spirv_${name}, std::size(vkservo_spirv_${name})}},\n")
+  endforeach()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/shader_id.hpp.in ${gen_dir}/vkservo/shaders/shader_id.hpp @ONLY)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/shader_registry.cpp.in ${gen_dir}/shader_registry.cpp @ONLY)
+  add_library(${ARG_TARGET} STATIC ${gen_dir}/shader_registry.cpp ${headers})
+  target_include_directories(${ARG_TARGET} PUBLIC
+    $<BUILD_INTERFACE:${gen_dir}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endfunction()

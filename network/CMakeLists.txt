@@ -1,0 +1,28 @@
+add_library(vkservo_network
+  src/layer.cpp
+  src/weight_arena.cpp
+  src/conv2d_layer.cpp
+  src/maxpool2d_layer.cpp
+  src/lrn_layer.cpp
+  src/dense_layer.cpp
+  src/layer_chain.cpp
+  src/op_case.cpp)
+add_library(vkservo::network ALIAS vkservo_network)
+set_target_properties(vkservo_network PROPERTIES EXPORT_NAME network)
+target_include_directories(vkservo_network PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vkservo_network PUBLIC vkservo_runtime)
+
+# The CPU reference of every op (plain loops, double accumulation): the oracle for the
+# tests, the benchmarks' output check and `vkservo smoke`. It shares only the parameter
+# structs with the Vulkan layers, never their shape logic.
+add_library(vkservo_reference reference/cpu_ops.cpp reference/op_check.cpp)
+add_library(vkservo::reference ALIAS vkservo_reference)
+set_target_properties(vkservo_reference PROPERTIES EXPORT_NAME reference)
+target_include_directories(vkservo_reference PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/reference> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vkservo/reference>)
+target_link_libraries(vkservo_reference PUBLIC vkservo_network)
+
+install(TARGETS vkservo_network vkservo_reference EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES reference/cpu_ops.hpp reference/op_check.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkservo/reference)

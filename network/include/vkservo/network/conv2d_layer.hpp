@@ -1,0 +1,48 @@
+#pragma once
+#include <vector>
+
+#include "vkservo/network/layer.hpp"
+#include "vkservo/network/op_params.hpp"
+#include "vkservo/network/weight_arena.hpp"
+
+namespace vkservo::runtime {
+class ComputePipeline;
+}
+
+namespace vkservo::network {
+
+// Output size of a convolution or pooling window along one axis, as ONNX defines it
+// (floor); ceil mode as PyTorch: the last window must start inside the input or the
+// leading padding. Returns 0 when the window does not fit.
+uint32_t window_output_size(uint32_t input, uint32_t kernel, uint32_t stride, uint32_t pad_begin, uint32_t pad_end,
+                            uint32_t dilation, bool ceil_mode);
+
+// 2-D convolution (grouped, strided, padded, dilated) with bias and optional fused ReLU.
+// weights: [out_channels][in_channels / groups][kernel_h][kernel_w]; bias: [out_channels]
+// or empty for none.
+class Conv2dLayer : public Layer {
+ public:
+  Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
+              std::vector<float> weight, std::vector<float> bias);
+  std::string kind() const override { return "Conv2d"; }
+  const Conv2dParams& params() const { return params_; }
+
+  Shape4 reshape(const Shape4& input) override;
+  uint32_t descriptor_buffers() const override { return 4; }
+  void bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) override;
+  void record(runtime::Sequence& sequence) const override;
+  double flops() const override;
+  uint64_t weight_bytes() const override { return weight_count_ * sizeof(float) + params_.out_channels * sizeof(float); }
+
+ private:
+  WeightArena& weights_;
+  Conv2dParams params_;
+  uint64_t weight_count_;
+  WeightArena::Handle weight_, bias_;
+  Shape4 input_{}, output_{};
+  const runtime::ComputePipeline* pipeline_ = nullptr;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  runtime::BufferSlice input_slice_, output_slice_;
+};
+
+}  // namespace vkservo::network

@@ -1,0 +1,55 @@
+#pragma once
+// All weights of a network in device memory, uploaded once through staging. Tensors are
+// collected on the host first, then packed into as few blocks as the device's
+// maxMemoryAllocationSize allows, each tensor aligned for binding.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vkservo/runtime/buffer.hpp"
+
+namespace vkservo::runtime {
+class Context;
+}
+
+namespace vkservo::network {
+
+class WeightArena {
+ public:
+  struct Handle {
+    size_t index = SIZE_MAX;
+  };
+
+  explicit WeightArena(runtime::Context& context);
+  ~WeightArena();
+
+  // Keeps `values` on the host until upload().
+  Handle add(std::string label, std::vector<float> values);
+  // Allocates the blocks, copies every tensor and frees the host copies.
+  void upload();
+  bool uploaded() const { return uploaded_; }
+
+  // Where a tensor lies after upload(); InputError before.
+  runtime::BufferSlice slice(Handle handle) const;
+  uint64_t bytes() const { return bytes_; }  // sum of tensor sizes
+  size_t tensor_count() const { return tensors_.size(); }
+  size_t block_count() const { return blocks_.size(); }
+  uint64_t allocated_bytes() const;  // what the blocks take, alignment included
+
+ private:
+  struct Tensor {
+    std::string label;
+    std::vector<float> host;
+    uint64_t bytes = 0;
+    size_t block = 0;
+    uint64_t offset = 0;
+  };
+  runtime::Context& context_;
+  std::vector<Tensor> tensors_;
+  std::vector<std::unique_ptr<runtime::Buffer>> blocks_;
+  uint64_t bytes_ = 0;
+  bool uploaded_ = false;
+};
+
+}  // namespace vkservo::network

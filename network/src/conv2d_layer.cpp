@@ -1,0 +1,107 @@
+#include "vkservo/network/conv2d_layer.hpp"
+
+#include <algorithm>
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+#include "vkservo/runtime/sequence.hpp"
+
+namespace vkservo::network {
+namespace {
+
+constexpr uint32_t kPixelsPerWorkgroup = 64;
+
+struct ConvPush {  // matches conv2d.comp
+  uint32_t batch, in_channels, in_height, in_width;
+  uint32_t out_channels, out_height, out_width;
+  uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
+  uint32_t groups;
+};
+
+}  // namespace
+
+uint32_t window_output_size(uint32_t input, uint32_t kernel, uint32_t stride, uint32_t pad_begin, uint32_t pad_end,
+                            uint32_t dilation, bool ceil_mode) {
+  const int64_t span = int64_t{dilation} * (kernel - 1) + 1;
+  const int64_t room = int64_t{input} + pad_begin + pad_end - span;
+  if (room < 0 || stride == 0) return 0;
+  int64_t out = (ceil_mode ? (room + stride - 1) / stride : room / stride) + 1;
+  if (ceil_mode && (out - 1) * stride >= int64_t{input} + pad_begin) --out;
+  return static_cast<uint32_t>(out);
+}
+
+Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
+                         std::vector<float> weight, std::vector<float> bias)
+    : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()) {
+  const Conv2dParams& p = params_;
+  if (p.out_channels == 0 || p.groups == 0) fail("out_channels and groups must be positive");
+  if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0 || p.dilation_h == 0 ||
+      p.dilation_w == 0)
+    fail("kernel, stride and dilation must be positive");
+  if (p.out_channels % p.groups != 0)
+    fail(std::to_string(p.out_channels) + " output channels do not divide into " + std::to_string(p.groups) + " groups");
+  const uint64_t per_input_channel = uint64_t{p.out_channels} * p.kernel_h * p.kernel_w;
+  if (weight.empty() || weight.size() % per_input_channel != 0)
+    fail(std::to_string(weight.size()) + " weights do not form [" + std::to_string(p.out_channels) + "][C/groups][" +
+         std::to_string(p.kernel_h) + "][" + std::to_string(p.kernel_w) + "]");
+  if (bias.empty()) bias.assign(p.out_channels, 0.0f);
+  if (bias.size() != p.out_channels)
+    fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
+  weight_ = weights_.add(name_ + ".weight", std::move(weight));
+  bias_ = weights_.add(name_ + ".bias", std::move(bias));
+}
+
+Shape4 Conv2dLayer::reshape(const Shape4& input) {
+  const Conv2dParams& p = params_;
+  const uint64_t in_per_group = weight_count_ / (uint64_t{p.out_channels} * p.kernel_h * p.kernel_w);
+  if (input.c != in_per_group * p.groups)
+    fail("input " + input.str() + " has " + std::to_string(input.c) + " channels; the weights take " +
+         std::to_string(in_per_group * p.groups) + " (" + std::to_string(in_per_group) + " per group x " +
+         std::to_string(p.groups) + " groups)");
+  const uint32_t oh = window_output_size(input.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, p.dilation_h, false);
+  const uint32_t ow = window_output_size(input.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, p.dilation_w, false);
+  if (oh == 0 || ow == 0)
+    fail("kernel " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the padded input " +
+         input.str());
+  input_ = input;
+  output_ = {input.n, p.out_channels, oh, ow};
+
+  const uint32_t out_per_group = p.out_channels / p.groups;
+  runtime::PipelineDesc desc{shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kPixelsPerWorkgroup, 1, 1},
+                             {std::min(4u, out_per_group), p.relu ? 1u : 0u}};
+  pipeline_ = &context_.pipeline(desc);
+  return output_;
+}
+
+void Conv2dLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
+  if (!pipeline_) fail("bind() before reshape()");
+  check_bound(input, input_, "input");
+  check_bound(output, output_, "output");
+  input_slice_ = input.slice.sub(0, input_.bytes());
+  output_slice_ = output.slice.sub(0, output_.bytes());
+  const runtime::BufferSlice bindings[] = {input_slice_, weights_.slice(weight_), weights_.slice(bias_), output_slice_};
+  set_ = arena.allocate(*pipeline_, bindings);
+}
+
+void Conv2dLayer::record(runtime::Sequence& sequence) const {
+  const Conv2dParams& p = params_;
+  const ConvPush push{input_.n,    input_.c,   input_.h,   input_.w,   output_.c,  output_.h,
+                      output_.w,   p.kernel_h, p.kernel_w, p.stride_h, p.stride_w, p.pad_top,
+                      p.pad_left,  p.dilation_h, p.dilation_w, p.groups};
+  const uint32_t out_per_group = p.out_channels / p.groups;
+  const uint32_t per_invocation = pipeline_->desc().constants[0];
+  const std::array<uint32_t, 3> groups{runtime::ceil_div(uint64_t{output_.h} * output_.w, kPixelsPerWorkgroup),
+                                       p.groups * runtime::ceil_div(out_per_group, per_invocation), output_.n};
+  sequence.dispatch(*pipeline_, set_, push, groups, {input_slice_, weights_.slice(weight_), weights_.slice(bias_)},
+                    {output_slice_}, name_);
+}
+
+double Conv2dLayer::flops() const {
+  const uint64_t in_per_group = weight_count_ / (uint64_t{params_.out_channels} * params_.kernel_h * params_.kernel_w);
+  return 2.0 * static_cast<double>(output_.elements()) * static_cast<double>(in_per_group) * params_.kernel_h *
+         params_.kernel_w;
+}
+
+}  // namespace vkservo::network

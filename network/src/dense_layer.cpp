@@ -1,0 +1,99 @@
+#include "vkservo/network/dense_layer.hpp"
+
+#include <algorithm>
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+#include "vkservo/runtime/sequence.hpp"
+
+namespace vkservo::network {
+namespace {
+
+constexpr uint32_t kLocalSize = 64;  // a power of two: the shader reduces by halving
+
+struct DensePush {  // matches dense.comp
+  uint32_t in_features, out_features, row_begin, row_count;
+};
+
+}  // namespace
+
+DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
+                       std::vector<float> weight, std::vector<float> bias)
+    : Layer(context, std::move(name)), weights_(weights), params_(params) {
+  const uint32_t out = params_.out_features;
+  if (out == 0) fail("out_features must be positive");
+  if (weight.empty() || weight.size() % out != 0)
+    fail(std::to_string(weight.size()) + " weights do not form [" + std::to_string(out) + "][in_features]");
+  if (weight.size() / out > UINT32_MAX) fail("more than 2^32 input features");
+  in_features_ = static_cast<uint32_t>(weight.size() / out);
+  if (bias.empty()) bias.assign(out, 0.0f);
+  if (bias.size() != out) fail(std::to_string(bias.size()) + " bias values for " + std::to_string(out) + " outputs");
+
+  // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
+  const runtime::DeviceInfo& info = context_.info();
+  const uint64_t row_bytes = uint64_t{in_features_} * sizeof(float);
+  const uint64_t binding_limit = std::min(info.max_storage_buffer_range, info.max_memory_allocation_size);
+  const uint64_t max_rows = binding_limit / row_bytes;
+  if (max_rows == 0)
+    fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) +
+         " bytes) exceeds maxStorageBufferRange " + std::to_string(info.max_storage_buffer_range));
+  const uint64_t chunk_count = (out + max_rows - 1) / max_rows;
+  const uint32_t rows_per_chunk = static_cast<uint32_t>((out + chunk_count - 1) / chunk_count);
+  for (uint32_t begin = 0; begin < out; begin += rows_per_chunk) {
+    const uint32_t rows = std::min(rows_per_chunk, out - begin);
+    std::vector<float> part;
+    if (chunk_count == 1) {
+      part = std::move(weight);
+    } else {
+      const auto first = weight.begin() + static_cast<std::ptrdiff_t>(uint64_t{begin} * in_features_);
+      part.assign(first, first + static_cast<std::ptrdiff_t>(uint64_t{rows} * in_features_));
+    }
+    const std::string label = name_ + ".weight" + (chunk_count == 1 ? "" : "[" + std::to_string(chunks_.size()) + "]");
+    chunks_.push_back({begin, rows, weights_.add(label, std::move(part))});
+  }
+  bias_ = weights_.add(name_ + ".bias", std::move(bias));
+}
+
+Shape4 DenseLayer::reshape(const Shape4& input) {
+  if (input.features() != in_features_)
+    fail("input " + input.str() + " flattens to " + std::to_string(input.features()) + " features; the weights take " +
+         std::to_string(in_features_));
+  if (input.n == 0 || input.n > kMaxBatch)
+    fail("batch " + std::to_string(input.n) + " is outside 1.." + std::to_string(kMaxBatch));
+  input_ = input;
+  output_ = {input.n, params_.out_features, 1, 1};
+  pipeline_ = &context_.pipeline(
+      {shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1}, {input.n, params_.relu ? 1u : 0u}});
+  return output_;
+}
+
+void DenseLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
+  if (!pipeline_) fail("bind() before reshape()");
+  check_bound(input, input_, "input");
+  check_bound(output, output_, "output");
+  input_slice_ = input.slice.sub(0, input_.bytes());
+  output_slice_ = output.slice.sub(0, output_.bytes());
+  for (Chunk& chunk : chunks_) {
+    const runtime::BufferSlice bindings[] = {input_slice_, weights_.slice(chunk.weight), weights_.slice(bias_),
+                                             output_slice_};
+    chunk.set = arena.allocate(*pipeline_, bindings);
+  }
+}
+
+void DenseLayer::record(runtime::Sequence& sequence) const {
+  const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];
+  for (size_t i = 0; i < chunks_.size(); ++i) {
+    const Chunk& chunk = chunks_[i];
+    const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
+    // Chunks write disjoint rows of the output, but rows of batch items interleave, so
+    // the output is declared whole and the chunks are ordered by barriers.
+    sequence.dispatch(*pipeline_, chunk.set, push, {std::min(chunk.row_count, max_groups), 1, 1},
+                      {input_slice_, weights_.slice(chunk.weight), weights_.slice(bias_)}, {output_slice_},
+                      chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]");
+  }
+}
+
+double DenseLayer::flops() const { return 2.0 * input_.n * static_cast<double>(in_features_) * params_.out_features; }
+
+}  // namespace vkservo::network

@@ -1,0 +1,63 @@
+#include "vkservo/network/layer_chain.hpp"
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/transfer.hpp"
+
+namespace vkservo::network {
+
+LayerChain::LayerChain(runtime::Context& context, Shape4 input, bool timestamps)
+    : context_(context), input_shape_(input), timestamps_(timestamps), weights_(context) {
+  if (input.elements() == 0) throw InputError("input shape " + input.str() + " is empty");
+}
+
+void LayerChain::throw_built() { throw InputError("layers cannot be added after build()"); }
+
+void LayerChain::build() {
+  if (sequence_) return;
+  if (layers_.empty()) throw InputError("a layer chain needs at least one layer");
+  shapes_ = {input_shape_};
+  uint32_t sets = 0, buffers = 0;
+  for (auto& layer : layers_) {
+    shapes_.push_back(layer->reshape(shapes_.back()));
+    sets += layer->descriptor_sets();
+    buffers += layer->descriptor_buffers();
+  }
+  weights_.upload();
+  for (size_t i = 0; i < shapes_.size(); ++i)
+    activations_.emplace_back(context_, shapes_[i].bytes(), runtime::MemoryUse::device,
+                              i == 0 ? "input" : layers_[i - 1]->name() + " output");
+  descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
+  auto sequence = std::make_unique<runtime::Sequence>(context_, timestamps_);
+  for (size_t i = 0; i < layers_.size(); ++i) {
+    layers_[i]->bind(*descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i]},
+                     {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]});
+    layers_[i]->record(*sequence);
+  }
+  sequence->finish();
+  sequence_ = std::move(sequence);
+}
+
+std::vector<float> LayerChain::run(std::span<const float> input) {
+  build();
+  if (input.size() != input_shape_.elements())
+    throw InputError(std::to_string(input.size()) + " input values given for the shape " + input_shape_.str() + " (" +
+                     std::to_string(input_shape_.elements()) + " values)");
+  runtime::upload(context_, runtime::BufferSlice::whole(activations_.front()), input);
+  sequence_->run();
+  std::vector<float> output(shapes_.back().elements());
+  runtime::download(context_, runtime::BufferSlice::whole(activations_.back()), std::span<float>(output));
+  return output;
+}
+
+Shape4 LayerChain::output_shape() const {
+  if (!sequence_) throw InputError("output_shape() before build()");
+  return shapes_.back();
+}
+
+const runtime::Sequence& LayerChain::sequence() const {
+  if (!sequence_) throw InputError("sequence() before build()");
+  return *sequence_;
+}
+
+}  // namespace vkservo::network

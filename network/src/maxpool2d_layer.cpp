@@ -1,0 +1,67 @@
+#include "vkservo/network/maxpool2d_layer.hpp"
+
+#include "vkservo/network/conv2d_layer.hpp"  // window_output_size
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+#include "vkservo/runtime/sequence.hpp"
+
+namespace vkservo::network {
+namespace {
+
+constexpr uint32_t kLocalSize = 64;
+
+struct PoolPush {  // matches maxpool2d.comp
+  uint32_t planes, in_height, in_width, out_height, out_width;
+  uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left;
+};
+
+}  // namespace
+
+MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params)
+    : Layer(context, std::move(name)), params_(params) {
+  const MaxPool2dParams& p = params_;
+  if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0)
+    fail("kernel and stride must be positive");
+  // PyTorch's rule; it also guarantees that every window overlaps the input.
+  if (2 * std::max(p.pad_top, p.pad_bottom) > p.kernel_h || 2 * std::max(p.pad_left, p.pad_right) > p.kernel_w)
+    fail("padding must be at most half the kernel (" + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) +
+         ")");
+}
+
+Shape4 MaxPool2dLayer::reshape(const Shape4& input) {
+  const MaxPool2dParams& p = params_;
+  const uint32_t oh = window_output_size(input.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, 1, p.ceil_mode);
+  const uint32_t ow = window_output_size(input.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, 1, p.ceil_mode);
+  if (oh == 0 || ow == 0)
+    fail("window " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the input " +
+         input.str());
+  input_ = input;
+  output_ = {input.n, input.c, oh, ow};
+  pipeline_ = &context_.pipeline({shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {}});
+  return output_;
+}
+
+void MaxPool2dLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
+  if (!pipeline_) fail("bind() before reshape()");
+  check_bound(input, input_, "input");
+  check_bound(output, output_, "output");
+  input_slice_ = input.slice.sub(0, input_.bytes());
+  output_slice_ = output.slice.sub(0, output_.bytes());
+  const runtime::BufferSlice bindings[] = {input_slice_, output_slice_};
+  set_ = arena.allocate(*pipeline_, bindings);
+}
+
+void MaxPool2dLayer::record(runtime::Sequence& sequence) const {
+  const MaxPool2dParams& p = params_;
+  const PoolPush push{input_.n * input_.c, input_.h,   input_.w,   output_.h,  output_.w, p.kernel_h,
+                      p.kernel_w,          p.stride_h, p.stride_w, p.pad_top, p.pad_left};
+  sequence.dispatch(*pipeline_, set_, push, runtime::linear_grid(output_.elements(), kLocalSize, context_.info()),
+                    {input_slice_}, {output_slice_}, name_);
+}
+
+double MaxPool2dLayer::flops() const {
+  return static_cast<double>(output_.elements()) * params_.kernel_h * params_.kernel_w;
+}
+
+}  // namespace vkservo::network

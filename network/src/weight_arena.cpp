@@ -1,0 +1,74 @@
+#include "vkservo/network/weight_arena.hpp"
+
+#include <algorithm>
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/transfer.hpp"
+
+namespace vkservo::network {
+namespace {
+constexpr uint64_t kMaxBlockBytes = 1ull << 30;  // larger blocks gain nothing and fail on small devices
+uint64_t align_up(uint64_t value, uint64_t alignment) { return (value + alignment - 1) / alignment * alignment; }
+}  // namespace
+
+WeightArena::WeightArena(runtime::Context& context) : context_(context) {}
+WeightArena::~WeightArena() = default;
+
+WeightArena::Handle WeightArena::add(std::string label, std::vector<float> values) {
+  if (uploaded_) throw InputError("weight " + label + " added after the weights were uploaded");
+  if (values.empty()) throw InputError("weight " + label + " is empty");
+  const uint64_t bytes = values.size() * sizeof(float);
+  bytes_ += bytes;
+  tensors_.push_back({std::move(label), std::move(values), bytes, 0, 0});
+  return {tensors_.size() - 1};
+}
+
+void WeightArena::upload() {
+  if (uploaded_) return;
+  const runtime::DeviceInfo& info = context_.info();
+  const uint64_t alignment = std::max<uint64_t>(256, info.min_storage_buffer_offset_alignment);
+  const uint64_t block_limit = std::min<uint64_t>(kMaxBlockBytes, info.max_memory_allocation_size);
+  // Pack in order: layers' weights stay together, and a block closes when the next tensor does not fit.
+  std::vector<uint64_t> block_sizes;
+  uint64_t used = block_limit;  // forces a first block
+  for (Tensor& tensor : tensors_) {
+    if (tensor.bytes > block_limit)
+      throw InputError("weight " + tensor.label + " (" + std::to_string(tensor.bytes) +
+                       " bytes) is larger than one device allocation may be (" + std::to_string(block_limit) +
+                       " bytes); the layer must split it");
+    uint64_t offset = align_up(used, alignment);
+    if (offset + tensor.bytes > block_limit) {
+      block_sizes.push_back(0);
+      offset = 0;
+    }
+    tensor.block = block_sizes.size() - 1;
+    tensor.offset = offset;
+    used = offset + tensor.bytes;
+    block_sizes.back() = used;
+  }
+  for (size_t b = 0; b < block_sizes.size(); ++b)
+    blocks_.push_back(std::make_unique<runtime::Buffer>(context_, block_sizes[b], runtime::MemoryUse::device,
+                                                        "weights block " + std::to_string(b)));
+  for (Tensor& tensor : tensors_) {
+    runtime::upload(context_, {blocks_[tensor.block].get(), tensor.offset, tensor.bytes},
+                    std::span<const float>(tensor.host));
+    std::vector<float>().swap(tensor.host);
+  }
+  uploaded_ = true;
+}
+
+runtime::BufferSlice WeightArena::slice(Handle handle) const {
+  if (handle.index >= tensors_.size()) throw InputError("unknown weight handle");
+  const Tensor& tensor = tensors_[handle.index];
+  if (!uploaded_) throw InputError("weight " + tensor.label + " is used before the weights were uploaded");
+  return {blocks_[tensor.block].get(), tensor.offset, tensor.bytes};
+}
+
+uint64_t WeightArena::allocated_bytes() const {
+  uint64_t total = 0;
+  for (const auto& block : blocks_) total += block->size();
+  return total;
+}
+
+}  // namespace vkservo::network

@@ -1,0 +1,102 @@
+#pragma once
+// A Vulkan instance, the chosen device, its compute queue and everything shared by the
+// objects made from it (pipeline cache, command pool, pipelines). No global state: the
+// caller creates a Context and keeps it alive longer than anything made from it.
+#include <vulkan/vulkan_core.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkservo/runtime/device_info.hpp"
+
+namespace vkservo::runtime {
+
+class ComputePipeline;
+struct PipelineDesc;
+class PipelineCache;
+
+struct ContextOptions {
+  // Turn on VK_LAYER_KHRONOS_validation (with synchronisation validation) and a debug
+  // messenger. Defaults to VKSERVO_VALIDATION=1 in the environment.
+  bool validation = false;
+  // Called for every validation warning or error; without it they go to stderr.
+  std::function<void(const std::string&)> on_validation_message;
+  // Index or name substring; defaults to VKSERVO_DEVICE.
+  std::optional<std::string> device;
+  // Where the pipeline cache is kept; empty = do not persist. Defaults to
+  // VKSERVO_CACHE_DIR, else $XDG_CACHE_HOME/vkservo, else ~/.cache/vkservo.
+  std::filesystem::path pipeline_cache_dir;
+  // Use a lower maxStorageBufferRange than the device's (tests of weight splitting).
+  std::optional<uint64_t> max_storage_buffer_range;
+  // How long a submission may run before it is reported as hung.
+  std::chrono::milliseconds fence_timeout{std::chrono::seconds(120)};
+
+  // The defaults above, read from the environment.
+  static ContextOptions from_environment();
+};
+
+class Context {
+ public:
+  explicit Context(ContextOptions options = ContextOptions::from_environment());
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physical_device() const { return info_.handle; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  uint32_t queue_family() const { return info_.compute_queue_family; }
+  VkCommandPool command_pool() const { return command_pool_; }
+  const ContextOptions& options() const { return options_; }
+
+  // The chosen device; max_storage_buffer_range already lowered if the options say so.
+  const DeviceInfo& info() const { return info_; }
+  const std::vector<DeviceInfo>& all_devices() const { return devices_; }
+
+  // Pipelines are made once per description and live as long as the context.
+  const ComputePipeline& pipeline(const PipelineDesc& desc);
+  PipelineCache& pipeline_cache() { return *pipeline_cache_; }
+
+  // Like vkservo::check, and a VK_ERROR_DEVICE_LOST marks the context lost.
+  void check(VkResult result, const char* call);
+  // Throws DeviceError if the device was lost: later calls fail instead of hanging.
+  void ensure_usable() const;
+  bool lost() const { return lost_; }
+
+  // Submits one command buffer and waits for it (bounded by fence_timeout).
+  void submit_and_wait(VkCommandBuffer commands, VkFence fence);
+
+  // Validation messages seen so far (always 0 without validation).
+  size_t validation_message_count() const { return validation_messages_; }
+  void report_validation_message(const std::string& message);
+
+ private:
+  void create_instance();
+  void create_device();
+  void release();  // destroys what was made; safe on a half-built context
+
+  ContextOptions options_;
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  std::vector<DeviceInfo> devices_;
+  DeviceInfo info_;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  std::unique_ptr<PipelineCache> pipeline_cache_;
+  std::map<std::string, std::unique_ptr<ComputePipeline>> pipelines_;
+  std::atomic<size_t> validation_messages_{0};
+  std::mutex validation_mutex_;
+  bool lost_ = false;
+};
+
+}  // namespace vkservo::runtime

@@ -1,0 +1,51 @@
+#pragma once
+// A compute pipeline built from embedded SPIR-V: `bindings` storage buffers in set 0,
+// one push-constant block, and specialisation constants (ids 0-2: the local size,
+// ids 3.. : the shader's own, in order).
+#include <vulkan/vulkan_core.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vkservo/shaders/shader_id.hpp"
+
+namespace vkservo::runtime {
+
+class Context;
+
+struct PipelineDesc {
+  shaders::ShaderId shader;
+  uint32_t bindings = 0;
+  uint32_t push_constant_bytes = 0;
+  std::array<uint32_t, 3> local_size{64, 1, 1};
+  std::vector<uint32_t> constants;  // specialisation constants 3, 4, ... (bools as 0/1)
+
+  std::string key() const;  // identifies the pipeline in the context's table
+};
+
+class ComputePipeline {
+ public:
+  // Checks the local size and push-constant size against the device's limits first
+  // (ShaderError naming the shader and the limit).
+  ComputePipeline(Context& context, const PipelineDesc& desc);
+  ~ComputePipeline();
+  ComputePipeline(const ComputePipeline&) = delete;
+  ComputePipeline& operator=(const ComputePipeline&) = delete;
+
+  const PipelineDesc& desc() const { return desc_; }
+  VkPipeline handle() const { return pipeline_; }
+  VkPipelineLayout layout() const { return layout_; }
+  VkDescriptorSetLayout set_layout() const { return set_layout_; }
+  std::string_view name() const { return shaders::name(desc_.shader); }
+
+ private:
+  VkDevice device_;
+  PipelineDesc desc_;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+}  // namespace vkservo::runtime

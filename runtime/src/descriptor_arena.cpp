@@ -1,0 +1,72 @@
+#include "vkservo/runtime/descriptor_arena.hpp"
+
+#include <string>
+#include <vector>
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+
+namespace vkservo::runtime {
+
+DescriptorArena::DescriptorArena(Context& context, uint32_t max_sets, uint32_t max_buffers)
+    : context_(context), sets_left_(max_sets), buffers_left_(max_buffers) {
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::max(max_buffers, 1u)};
+  VkDescriptorPoolCreateInfo create{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  create.maxSets = std::max(max_sets, 1u);
+  create.poolSizeCount = 1;
+  create.pPoolSizes = &size;
+  context_.check(vkCreateDescriptorPool(context_.device(), &create, nullptr, &pool_), "vkCreateDescriptorPool");
+}
+
+DescriptorArena::~DescriptorArena() { vkDestroyDescriptorPool(context_.device(), pool_, nullptr); }
+
+VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::span<const BufferSlice> bindings) {
+  const std::string shader(pipeline.name());
+  if (bindings.size() != pipeline.desc().bindings)
+    throw ShaderError("shader " + shader + " takes " + std::to_string(pipeline.desc().bindings) + " buffers, " +
+                      std::to_string(bindings.size()) + " given");
+  if (sets_left_ == 0 || buffers_left_ < bindings.size())
+    throw InputError("descriptor arena exhausted: it was sized for fewer sets or buffers than the program binds");
+
+  const DeviceInfo& info = context_.info();
+  std::vector<VkDescriptorBufferInfo> infos(bindings.size());
+  for (size_t i = 0; i < bindings.size(); ++i) {
+    const BufferSlice& slice = bindings[i];
+    const std::string where = "shader " + shader + " binding " + std::to_string(i) + " (" +
+                              (slice.buffer ? slice.describe() : std::string("no buffer")) + ")";
+    if (!slice.buffer || slice.size == 0) throw InputError(where + ": empty binding");
+    if (slice.offset + slice.size > slice.buffer->size()) throw InputError(where + ": lies outside its buffer");
+    if (slice.size > info.max_storage_buffer_range)
+      throw InputError(where + ": " + std::to_string(slice.size) + " bytes exceed maxStorageBufferRange " +
+                       std::to_string(info.max_storage_buffer_range));
+    if (slice.offset % info.min_storage_buffer_offset_alignment != 0)
+      throw InputError(where + ": offset is not a multiple of minStorageBufferOffsetAlignment " +
+                       std::to_string(info.min_storage_buffer_offset_alignment));
+    infos[i] = {slice.buffer->handle(), slice.offset, slice.size};
+  }
+
+  VkDescriptorSetLayout layout = pipeline.set_layout();
+  VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  allocate.descriptorPool = pool_;
+  allocate.descriptorSetCount = 1;
+  allocate.pSetLayouts = &layout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  context_.check(vkAllocateDescriptorSets(context_.device(), &allocate, &set), "vkAllocateDescriptorSets");
+  --sets_left_;
+  buffers_left_ -= static_cast<uint32_t>(bindings.size());
+
+  std::vector<VkWriteDescriptorSet> writes(bindings.size());
+  for (size_t i = 0; i < bindings.size(); ++i) {
+    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i].dstSet = set;
+    writes[i].dstBinding = static_cast<uint32_t>(i);
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].pBufferInfo = &infos[i];
+  }
+  vkUpdateDescriptorSets(context_.device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  return set;
+}
+
+}  // namespace vkservo::runtime

@@ -1,0 +1,99 @@
+#include "vkservo/runtime/pipeline.hpp"
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/pipeline_cache.hpp"
+
+namespace vkservo::runtime {
+namespace {
+
+void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
+  const std::string shader(shaders::name(desc.shader));
+  uint64_t invocations = 1;
+  for (int i = 0; i < 3; ++i) {
+    if (desc.local_size[i] == 0 || desc.local_size[i] > info.max_compute_workgroup_size[i])
+      throw ShaderError("shader " + shader + ": local size " + std::to_string(desc.local_size[i]) + " in dimension " +
+                        std::to_string(i) + " is outside 1.." + std::to_string(info.max_compute_workgroup_size[i]) +
+                        " (maxComputeWorkGroupSize)");
+    invocations *= desc.local_size[i];
+  }
+  if (invocations > info.max_compute_workgroup_invocations)
+    throw ShaderError("shader " + shader + ": " + std::to_string(invocations) + " invocations per workgroup exceed " +
+                      std::to_string(info.max_compute_workgroup_invocations) + " (maxComputeWorkGroupInvocations)");
+  if (desc.push_constant_bytes > info.max_push_constants_size)
+    throw ShaderError("shader " + shader + ": " + std::to_string(desc.push_constant_bytes) +
+                      " bytes of push constants exceed " + std::to_string(info.max_push_constants_size));
+}
+
+}  // namespace
+
+std::string PipelineDesc::key() const {
+  std::string key(shaders::name(shader));
+  for (uint32_t v : local_size) key += "," + std::to_string(v);
+  key += "|" + std::to_string(bindings) + "|" + std::to_string(push_constant_bytes) + "|";
+  for (uint32_t v : constants) key += std::to_string(v) + ",";
+  return key;
+}
+
+ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc) : device_(context.device()), desc_(desc) {
+  check_limits(context.info(), desc);
+  const std::string shader(shaders::name(desc.shader));
+
+  std::vector<VkDescriptorSetLayoutBinding> bindings(desc.bindings);
+  for (uint32_t i = 0; i < desc.bindings; ++i)
+    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  set_info.bindingCount = desc.bindings;
+  set_info.pBindings = bindings.data();
+  context.check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout_),
+                ("vkCreateDescriptorSetLayout (" + shader + ")").c_str());
+
+  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
+  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layout_info.setLayoutCount = 1;
+  layout_info.pSetLayouts = &set_layout_;
+  layout_info.pushConstantRangeCount = desc.push_constant_bytes > 0 ? 1 : 0;
+  layout_info.pPushConstantRanges = &push;
+  context.check(vkCreatePipelineLayout(device_, &layout_info, nullptr, &layout_),
+                ("vkCreatePipelineLayout (" + shader + ")").c_str());
+
+  const std::span<const uint32_t> words = shaders::spirv(desc.shader);
+  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  module_info.codeSize = words.size_bytes();
+  module_info.pCode = words.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  context.check(vkCreateShaderModule(device_, &module_info, nullptr, &module),
+                ("vkCreateShaderModule (" + shader + ")").c_str());
+
+  std::vector<uint32_t> values(desc.local_size.begin(), desc.local_size.end());
+  values.insert(values.end(), desc.constants.begin(), desc.constants.end());
+  std::vector<VkSpecializationMapEntry> entries(values.size());
+  for (uint32_t i = 0; i < values.size(); ++i)
+    entries[i] = {i, static_cast<uint32_t>(i * sizeof(uint32_t)), sizeof(uint32_t)};
+  VkSpecializationInfo specialization{static_cast<uint32_t>(entries.size()), entries.data(),
+                                      values.size() * sizeof(uint32_t), values.data()};
+
+  VkComputePipelineCreateInfo pipeline_info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  pipeline_info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  pipeline_info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  pipeline_info.stage.module = module;
+  pipeline_info.stage.pName = "main";
+  pipeline_info.stage.pSpecializationInfo = &specialization;
+  pipeline_info.layout = layout_;
+  const VkResult result = vkCreateComputePipelines(device_, context.pipeline_cache().handle(), 1, &pipeline_info,
+                                                   nullptr, &pipeline_);
+  vkDestroyShaderModule(device_, module, nullptr);
+  if (result != VK_SUCCESS) {
+    vkDestroyPipelineLayout(device_, layout_, nullptr);
+    vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
+    throw ShaderError("vkCreateComputePipelines (" + shader + ") failed: " + result_name(result));
+  }
+}
+
+ComputePipeline::~ComputePipeline() {
+  vkDestroyPipeline(device_, pipeline_, nullptr);
+  vkDestroyPipelineLayout(device_, layout_, nullptr);
+  vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
+}
+
+}  // namespace vkservo::runtime

@@ -1,0 +1,78 @@
+#include "vkservo/runtime/pipeline_cache.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::runtime {
+namespace {
+
+std::filesystem::path cache_file(const std::filesystem::path& directory, const DeviceInfo& info) {
+  std::ostringstream name;
+  name << "pipelines-";
+  for (uint8_t byte : info.pipeline_cache_uuid) name << std::hex << (byte >> 4) << (byte & 15);
+  name << std::hex << "-" << info.vendor_id << "-" << info.device_id << "-" << info.driver_version << ".bin";
+  return directory / name.str();
+}
+
+// The driver checks the header too, but a file from another driver must not even reach it.
+bool header_matches(const std::vector<char>& data, const DeviceInfo& info) {
+  VkPipelineCacheHeaderVersionOne header{};
+  if (data.size() < sizeof(header)) return false;
+  std::memcpy(&header, data.data(), sizeof(header));
+  return header.headerVersion == VK_PIPELINE_CACHE_HEADER_VERSION_ONE && header.headerSize >= sizeof(header) &&
+         header.vendorID == info.vendor_id && header.deviceID == info.device_id &&
+         std::memcmp(header.pipelineCacheUUID, info.pipeline_cache_uuid.data(), VK_UUID_SIZE) == 0;
+}
+
+}  // namespace
+
+PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, std::filesystem::path directory)
+    : device_(device) {
+  std::vector<char> data;
+  if (!directory.empty()) {
+    file_ = cache_file(directory, info);
+    std::ifstream in(file_, std::ios::binary);
+    if (in) data.assign(std::istreambuf_iterator<char>(in), {});
+    if (!header_matches(data, info)) data.clear();
+  }
+  VkPipelineCacheCreateInfo create{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+  create.initialDataSize = data.size();
+  create.pInitialData = data.empty() ? nullptr : data.data();
+  VkResult result = vkCreatePipelineCache(device_, &create, nullptr, &cache_);
+  if (result != VK_SUCCESS && !data.empty()) {
+    // A damaged file costs a recompile, never a failure.
+    create.initialDataSize = 0;
+    create.pInitialData = nullptr;
+    data.clear();
+    result = vkCreatePipelineCache(device_, &create, nullptr, &cache_);
+  }
+  check(result, "vkCreatePipelineCache");
+  loaded_bytes_ = data.size();
+}
+
+PipelineCache::~PipelineCache() { vkDestroyPipelineCache(device_, cache_, nullptr); }
+
+void PipelineCache::save() const {
+  if (file_.empty()) return;
+  size_t size = 0;
+  check(vkGetPipelineCacheData(device_, cache_, &size, nullptr), "vkGetPipelineCacheData");
+  std::vector<char> data(size);
+  check(vkGetPipelineCacheData(device_, cache_, &size, data.data()), "vkGetPipelineCacheData");
+  std::error_code error;
+  std::filesystem::create_directories(file_.parent_path(), error);
+  const std::filesystem::path temporary = file_.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(data.data(), static_cast<std::streamsize>(size));
+    if (!out) throw InputError("cannot write the pipeline cache " + temporary.string());
+  }
+  std::filesystem::rename(temporary, file_, error);
+  if (error) throw InputError("cannot write the pipeline cache " + file_.string() + ": " + error.message());
+}
+
+}  // namespace vkservo::runtime

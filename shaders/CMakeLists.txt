@@ -1,0 +1,10 @@
+include(EmbedShaders)
+file(GLOB shader_includes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.glsl)
+vkservo_embed_shaders(TARGET vkservo_shaders
+  SOURCES conv2d.comp maxpool2d.comp lrn.comp dense.comp roofline_fma.comp roofline_copy.comp
+  DEPENDS ${shader_includes})
+add_library(vkservo::shaders ALIAS vkservo_shaders)
+set_target_properties(vkservo_shaders PROPERTIES EXPORT_NAME shaders)
+install(TARGETS vkservo_shaders EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/vkservo/shaders/shader_id.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkservo/shaders)

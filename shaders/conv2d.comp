@@ -1,0 +1,76 @@
+#version 450
+// 2-D convolution, NCHW fp32, weights [C_out][C_in / groups][KH][KW], with bias and an
+// optional fused ReLU. Covers strided, padded (asymmetric), dilated and grouped
+// convolutions, and 1x1 channel reductions.
+//
+// Grid: x = blocks of output pixels (one pixel per invocation), y = blocks of
+// OC_PER_INVOCATION output channels (never straddling a group), z = batch. All
+// invocations of a workgroup share their output channels, so weight reads are uniform
+// across the workgroup and each input value loaded is reused OC_PER_INVOCATION times.
+
+// Specialisation constants (ids 0-2 are the local size).
+layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;
+layout(constant_id = 3) const uint OC_PER_INVOCATION = 4;  // output channels per invocation
+layout(constant_id = 4) const bool RELU = false;           // fused max(0, y)
+
+layout(push_constant) uniform Params {
+  uint batch, in_channels, in_height, in_width;
+  uint out_channels, out_height, out_width;
+  uint kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
+  uint groups;
+} p;
+
+layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
+layout(set = 0, binding = 1) readonly restrict buffer Weight { float w[]; };
+layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
+layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+
+void main() {
+  const uint pixel = gl_GlobalInvocationID.x;
+  const uint n = gl_GlobalInvocationID.z;
+  const uint out_pixels = p.out_height * p.out_width;
+  const uint in_per_group = p.in_channels / p.groups;
+  const uint out_per_group = p.out_channels / p.groups;
+  const uint blocks_per_group = (out_per_group + OC_PER_INVOCATION - 1) / OC_PER_INVOCATION;
+  const uint group = gl_GlobalInvocationID.y / blocks_per_group;
+  const uint first_in_group = (gl_GlobalInvocationID.y % blocks_per_group) * OC_PER_INVOCATION;
+  if (pixel >= out_pixels || n >= p.batch || group >= p.groups) return;
+  const uint oc0 = group * out_per_group + first_in_group;
+  const uint count = min(OC_PER_INVOCATION, out_per_group - first_in_group);
+
+  const int oh = int(pixel / p.out_width);
+  const int ow = int(pixel % p.out_width);
+  const int ih0 = oh * int(p.stride_h) - int(p.pad_top);
+  const int iw0 = ow * int(p.stride_w) - int(p.pad_left);
+  const uint kernel_size = p.kernel_h * p.kernel_w;
+
+  float acc[OC_PER_INVOCATION];
+  for (uint j = 0; j < OC_PER_INVOCATION; ++j) acc[j] = 0.0;
+
+  for (uint ic = 0; ic < in_per_group; ++ic) {
+    const uint in_base = (n * p.in_channels + group * in_per_group + ic) * p.in_height * p.in_width;
+    const uint w_base = (oc0 * in_per_group + ic) * kernel_size;
+    for (uint kh = 0; kh < p.kernel_h; ++kh) {
+      const int ih = ih0 + int(kh * p.dilation_h);
+      if (ih < 0 || ih >= int(p.in_height)) continue;
+      for (uint kw = 0; kw < p.kernel_w; ++kw) {
+        const int iw = iw0 + int(kw * p.dilation_w);
+        if (iw < 0 || iw >= int(p.in_width)) continue;
+        const float v = x[in_base + uint(ih) * p.in_width + uint(iw)];
+        const uint k = kh * p.kernel_w + kw;
+        for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
+          // Channels past `count` re-read the last valid row; their sums are dropped.
+          const uint jj = min(j, count - 1);
+          acc[j] += v * w[w_base + jj * in_per_group * kernel_size + k];
+        }
+      }
+    }
+  }
+
+  for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
+    if (j >= count) break;
+    float v = acc[j] + b[oc0 + j];
+    if (RELU) v = max(v, 0.0);
+    y[(n * p.out_channels + oc0 + j) * out_pixels + pixel] = v;
+  }
+}
