@@ -6,7 +6,8 @@ add_library(vkservo_network
   src/lrn_layer.cpp
   src/dense_layer.cpp
   src/layer_chain.cpp
-  src/op_case.cpp)
+  src/op_case.cpp
+  src/window_size.cpp)
 add_library(vkservo::network ALIAS vkservo_network)
 set_target_properties(vkservo_network PROPERTIES EXPORT_NAME network)
 target_include_directories(vkservo_network PUBLIC

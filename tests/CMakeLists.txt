@@ -1,1 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(vkservo_test_support STATIC vulkan_fixture.cpp)
+target_link_libraries(vkservo_test_support PUBLIC vkservo_network vkservo_reference GTest::gtest)
+
+# One program per part of the house; CTest runs each test case as its own process.
+function(vkservo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vkservo_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp runtime_sequence_test.cpp)
+vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp)

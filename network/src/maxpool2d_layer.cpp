@@ -1,6 +1,6 @@
 #include "vkservo/network/maxpool2d_layer.hpp"
 
-#include "vkservo/network/conv2d_layer.hpp"  // window_output_size
+#include "vkservo/network/window_size.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"

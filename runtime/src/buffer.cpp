@@ -79,7 +79,8 @@ Buffer::Buffer(Context& context, uint64_t bytes, MemoryUse use, std::string labe
   VkResult result = vkAllocateMemory(device_, &allocate, nullptr, &memory_);
   if (result == VK_SUCCESS) result = vkBindBufferMemory(device_, buffer_, memory_, 0);
   const VkMemoryPropertyFlags flags = memory.memoryTypes[*type].propertyFlags;
-  if (result == VK_SUCCESS && (flags & host) == host) {
+  const bool may_map = use != MemoryUse::device || context.options().map_device_memory;
+  if (result == VK_SUCCESS && may_map && (flags & host) == host) {
     void* pointer = nullptr;
     result = vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &pointer);
     mapped_ = static_cast<std::byte*>(pointer);

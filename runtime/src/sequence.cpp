@@ -27,6 +27,14 @@ VkPipelineStageFlags stages_of(const std::vector<Access>& accesses) {
   return stages;
 }
 
+// The write accesses that the given stages can perform (validation rejects any other).
+VkAccessFlags writes_of(VkPipelineStageFlags stages) {
+  VkAccessFlags access = 0;
+  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT) access |= VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT) access |= VK_ACCESS_TRANSFER_WRITE_BIT;
+  return access;
+}
+
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags from_stages, VkAccessFlags from_access,
                     VkPipelineStageFlags to_stages, VkAccessFlags to_access) {
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -133,8 +141,12 @@ void Sequence::record(VkCommandBuffer commands) {
     const bool after_read = overlaps_any(pending_reads, step.writes);
     if (after_write || after_read) {
       // Towards every later stage and access, so a barrier also covers what it cleared.
+      // Pending writes are cleared too, so they are made visible even when only a read
+      // asked for the barrier.
+      const bool flush = !pending_writes.empty();
       memory_barrier(commands, stages_of(pending_reads) | stages_of(pending_writes),
-                     after_write ? kWrites : VkAccessFlags{0}, kWork, after_write ? kAll : VkAccessFlags{0});
+                     flush ? writes_of(stages_of(pending_writes)) : VkAccessFlags{0}, kWork,
+                     flush ? kAll : VkAccessFlags{0});
       ++barriers_;
       pending_reads.clear();
       pending_writes.clear();

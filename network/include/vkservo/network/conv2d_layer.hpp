@@ -4,18 +4,13 @@
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/weight_arena.hpp"
+#include "vkservo/network/window_size.hpp"
 
 namespace vkservo::runtime {
 class ComputePipeline;
 }
 
 namespace vkservo::network {
-
-// Output size of a convolution or pooling window along one axis, as ONNX defines it
-// (floor); ceil mode as PyTorch: the last window must start inside the input or the
-// leading padding. Returns 0 when the window does not fit.
-uint32_t window_output_size(uint32_t input, uint32_t kernel, uint32_t stride, uint32_t pad_begin, uint32_t pad_end,
-                            uint32_t dilation, bool ceil_mode);
 
 // 2-D convolution (grouped, strided, padded, dilated) with bias and optional fused ReLU.
 // weights: [out_channels][in_channels / groups][kernel_h][kernel_w]; bias: [out_channels]

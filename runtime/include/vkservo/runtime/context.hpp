@@ -36,6 +36,9 @@ struct ContextOptions {
   std::filesystem::path pipeline_cache_dir;
   // Use a lower maxStorageBufferRange than the device's (tests of weight splitting).
   std::optional<uint64_t> max_storage_buffer_range;
+  // Map device-local memory that is also host-visible (unified memory, lavapipe) so
+  // uploads and downloads skip the staging copy. Off: always stage (as discrete GPUs do).
+  bool map_device_memory = true;
   // How long a submission may run before it is reported as hung.
   std::chrono::milliseconds fence_timeout{std::chrono::seconds(120)};
 

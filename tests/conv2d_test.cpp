@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include "op_test_util.hpp"
+#include "vkservo/network/conv2d_layer.hpp"
+#include "vkservo/network/layer_chain.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::Conv2dParams;
+using network::OpCase;
+using network::Shape4;
+
+Conv2dParams conv(uint32_t out, uint32_t kh, uint32_t kw, uint32_t stride, std::array<uint32_t, 4> pads,
+                  uint32_t groups = 1, bool relu = false, uint32_t dilation = 1) {
+  Conv2dParams p;
+  p.out_channels = out;
+  p.kernel_h = kh;
+  p.kernel_w = kw;
+  p.stride_h = p.stride_w = stride;
+  p.pad_top = pads[0];
+  p.pad_left = pads[1];
+  p.pad_bottom = pads[2];
+  p.pad_right = pads[3];
+  p.groups = groups;
+  p.relu = relu;
+  p.dilation_h = p.dilation_w = dilation;
+  return p;
+}
+
+std::vector<OpCase> paper_convs(uint32_t batch) {
+  std::vector<OpCase> cases;
+  for (OpCase op : network::paper_op_cases(batch))
+    if (std::holds_alternative<Conv2dParams>(op.params)) {
+      op.name += "_batch" + std::to_string(batch);
+      cases.push_back(op);
+    }
+  return cases;
+}
+
+class PaperConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
+TEST_P(PaperConv, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
+INSTANTIATE_TEST_SUITE_P(Batch1, PaperConv, ::testing::ValuesIn(paper_convs(1)), case_name);
+INSTANTIATE_TEST_SUITE_P(Batch2, PaperConv, ::testing::ValuesIn(paper_convs(2)), case_name);
+
+// Odd sizes, pixel counts and channel counts that are not multiples of the workgroup
+// (64 pixels) or of the 4 channels an invocation computes, asymmetric padding, every
+// stride and group count the paper uses and some it does not.
+class OddConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
+TEST_P(OddConv, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, OddConv,
+    ::testing::Values(OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 3, 1, {1, 1, 1, 1})},
+                      OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(6, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
+                      OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(12, 5, 5, 3, {2, 2, 2, 2}, 3, true)},
+                      OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(7, 11, 11, 4, {0, 0, 0, 0})},
+                      OpCase{"k1_s2_reduction", {2, 10, 9, 11}, conv(3, 1, 1, 2, {0, 0, 0, 0}, 1, true)},
+                      OpCase{"k2x4_rectangular", {1, 5, 8, 15}, conv(9, 2, 4, 1, {0, 1, 1, 2})},
+                      OpCase{"dilation2", {1, 4, 16, 16}, conv(8, 3, 3, 1, {2, 2, 2, 2}, 2, false, 2)},
+                      OpCase{"depthwise", {2, 6, 7, 9}, conv(6, 3, 3, 1, {1, 1, 1, 1}, 6)},
+                      OpCase{"one_pixel_output", {1, 8, 5, 5}, conv(130, 5, 5, 1, {0, 0, 0, 0})},
+                      OpCase{"batch3_groups2", {3, 8, 11, 10}, conv(10, 3, 3, 1, {1, 1, 1, 1}, 2, true)}),
+    case_name);
+
+class ConvErrors : public VulkanTest {};
+
+TEST_F(ConvErrors, InputChannelsThatDoNotMatchTheWeightsAreRefused) {
+  network::LayerChain chain(context(), {1, 5, 8, 8});
+  chain.add<network::Conv2dLayer>("conv_bad", conv(4, 3, 3, 1, {1, 1, 1, 1}), std::vector<float>(4 * 3 * 9, 0.1f),
+                                  std::vector<float>{});
+  try {
+    chain.build();
+    FAIL() << "a 5-channel input was accepted by 3-channel weights";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("conv_bad"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("1x5x8x8"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(ConvErrors, KernelLargerThanThePaddedInputIsRefused) {
+  network::LayerChain chain(context(), {1, 1, 4, 4});
+  chain.add<network::Conv2dLayer>("too_big", conv(1, 7, 7, 1, {1, 1, 1, 1}), std::vector<float>(49, 0.1f),
+                                  std::vector<float>{});
+  EXPECT_THROW(chain.build(), InputError);
+}
+
+TEST_F(ConvErrors, ChannelsThatDoNotDivideIntoGroupsAreRefused) {
+  network::WeightArena weights(context());
+  EXPECT_THROW(network::Conv2dLayer(context(), weights, "groups", conv(5, 1, 1, 1, {0, 0, 0, 0}, 2),
+                                    std::vector<float>(10, 0.1f), {}),
+               InputError);
+  EXPECT_THROW(network::Conv2dLayer(context(), weights, "weights", conv(4, 3, 3, 1, {0, 0, 0, 0}),
+                                    std::vector<float>(4 * 9 + 1, 0.1f), {}),
+               InputError);
+  EXPECT_THROW(network::Conv2dLayer(context(), weights, "bias", conv(4, 1, 1, 1, {0, 0, 0, 0}),
+                                    std::vector<float>(4, 0.1f), std::vector<float>(3, 0.f)),
+               InputError);
+  EXPECT_THROW(network::Conv2dLayer(context(), weights, "stride", conv(4, 1, 1, 0, {0, 0, 0, 0}),
+                                    std::vector<float>(4, 0.1f), {}),
+               InputError);
+}
+
+TEST_F(ConvErrors, OutputBufferTooSmallIsRefused) {
+  network::WeightArena weights(context());
+  network::Conv2dLayer layer(context(), weights, "small_out", conv(4, 3, 3, 1, {1, 1, 1, 1}),
+                             std::vector<float>(4 * 2 * 9, 0.1f), {});
+  const Shape4 out = layer.reshape({1, 2, 6, 6});
+  weights.upload();
+  runtime::Buffer input(context(), Shape4{1, 2, 6, 6}.bytes(), runtime::MemoryUse::device, "in");
+  runtime::Buffer output(context(), out.bytes() - 4, runtime::MemoryUse::device, "out");
+  runtime::DescriptorArena arena(context(), 1, 4);
+  try {
+    layer.bind(arena, {runtime::BufferSlice::whole(input), {1, 2, 6, 6}}, {runtime::BufferSlice::whole(output), out});
+    FAIL() << "an output buffer 4 bytes short was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("small_out"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace vkservo::testing

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include "op_test_util.hpp"
+#include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/layer_chain.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::DenseParams;
+using network::OpCase;
+using network::Shape4;
+
+std::vector<OpCase> cases() {
+  std::vector<OpCase> result;
+  for (uint32_t batch : {1u, 2u})
+    for (OpCase op : network::paper_op_cases(2, batch))
+      if (std::holds_alternative<DenseParams>(op.params)) {
+        op.name += "_batch" + std::to_string(batch);
+        result.push_back(op);
+      }
+  result.push_back({"odd_1001_to_37", {1, 1001, 1, 1}, DenseParams{37, false}});
+  result.push_back({"flattened_4d_input", {2, 5, 3, 7}, DenseParams{65, true}});
+  result.push_back({"batch3", {3, 130, 1, 1}, DenseParams{3, true}});
+  result.push_back({"batch4_one_feature", {4, 1, 1, 1}, DenseParams{5, false}});
+  return result;
+}
+
+class Dense : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
+TEST_P(Dense, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
+INSTANTIATE_TEST_SUITE_P(Shapes, Dense, ::testing::ValuesIn(cases()), case_name);
+
+// A device whose maxStorageBufferRange is smaller than the weights: the layer splits
+// them by rows into chunks, one binding and one dispatch each.
+class DenseSplit : public ::testing::Test {
+ protected:
+  void check_split(uint64_t range, const OpCase& op, size_t expected_chunks) {
+    runtime::ContextOptions options = validated_options(&messages_);
+    options.max_storage_buffer_range = range;
+    std::unique_ptr<runtime::Context> context;
+    try {
+      context = std::make_unique<runtime::Context>(options);
+    } catch (const DeviceError& error) {
+      GTEST_SKIP() << "no Vulkan device: " << error.what();
+    }
+    EXPECT_EQ(context->info().max_storage_buffer_range, range);
+    const reference::OpData data = reference::random_op_data(op, 0x5eed + static_cast<uint32_t>(range));
+    const reference::OpCheck check = reference::check_op(*context, op, data);
+    EXPECT_EQ(check.dispatches, expected_chunks);
+    EXPECT_LE(check.comparison.max_error, kFp32Tolerance) << check.comparison.str();
+    for (const std::string& message : messages_) ADD_FAILURE() << message;
+  }
+  std::vector<std::string> messages_;
+};
+
+TEST_F(DenseSplit, Fc6OverALowered16MiBLimitRunsInSevenChunks) {
+  // 4096 x 6912 floats = 108 MiB; 16 MiB holds 606 rows of 27 648 bytes, so
+  // ceil(4096 / 606) = 7 chunks, the rows spread evenly (586 at most).
+  check_split(16ull << 20, {"fc6_split", {2, 6912, 1, 1}, DenseParams{4096, true}}, 7);
+}
+
+TEST_F(DenseSplit, UnevenRowsOverATinyLimit) {
+  // 101 rows of 300 floats (1200 bytes); 10 000 bytes hold 8 rows: 13 chunks.
+  check_split(10000, {"uneven_split", {1, 300, 1, 1}, DenseParams{101, false}}, 13);
+}
+
+TEST_F(DenseSplit, ARowLargerThanTheLimitIsRefused) {
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.max_storage_buffer_range = 1024;
+  std::unique_ptr<runtime::Context> context;
+  try {
+    context = std::make_unique<runtime::Context>(options);
+  } catch (const DeviceError& error) {
+    GTEST_SKIP() << "no Vulkan device: " << error.what();
+  }
+  network::WeightArena weights(*context);
+  try {
+    network::DenseLayer layer(*context, weights, "wide", DenseParams{2, false}, std::vector<float>(2 * 300, 1.0f), {});
+    FAIL() << "a 1200-byte row was accepted under a 1024-byte limit";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("maxStorageBufferRange"), std::string::npos) << error.what();
+  }
+}
+
+class DenseErrors : public VulkanTest {};
+
+TEST_F(DenseErrors, WrongFeatureCountIsRefused) {
+  network::LayerChain chain(context(), {1, 100, 1, 1});
+  chain.add<network::DenseLayer>("fc_bad", DenseParams{4, false}, std::vector<float>(4 * 99, 0.1f),
+                                 std::vector<float>{});
+  try {
+    chain.build();
+    FAIL() << "100 features were accepted by weights for 99";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("fc_bad"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("99"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(DenseErrors, BatchOverFourIsRefused) {
+  network::LayerChain chain(context(), {5, 8, 1, 1});
+  chain.add<network::DenseLayer>("fc_batch", DenseParams{2, false}, std::vector<float>(16, 0.1f),
+                                 std::vector<float>{});
+  EXPECT_THROW(chain.build(), InputError);
+}
+
+TEST_F(DenseErrors, WeightsThatDoNotFormRowsAreRefused) {
+  network::WeightArena weights(context());
+  EXPECT_THROW(network::DenseLayer(context(), weights, "fc", DenseParams{3, false}, std::vector<float>(10, 0.f), {}),
+               InputError);
+  EXPECT_THROW(network::DenseLayer(context(), weights, "fc", DenseParams{0, false}, std::vector<float>(10, 0.f), {}),
+               InputError);
+}
+
+TEST_F(DenseErrors, WrongInputSizeAtRunIsRefused) {
+  network::LayerChain chain(context(), {1, 8, 1, 1});
+  chain.add<network::DenseLayer>("fc", DenseParams{2, false}, std::vector<float>(16, 0.1f), std::vector<float>{});
+  std::vector<float> input(7, 1.0f);
+  EXPECT_THROW(chain.run(input), InputError);
+}
+
+}  // namespace
+}  // namespace vkservo::testing

@@ -1,0 +1,32 @@
+#pragma once
+// Runs an op on the device against the CPU reference, on fresh random data.
+#include <gtest/gtest.h>
+
+#include "op_check.hpp"
+#include "vkservo/network/op_case.hpp"
+
+namespace vkservo::network {
+// How gtest prints a case (instead of its bytes).
+inline void PrintTo(const OpCase& op, std::ostream* out) { *out << op.name << " " << op_kind(op.params) << " " << op.input.str(); }
+}  // namespace vkservo::network
+
+namespace vkservo::testing {
+
+// fp32 accumulation of K terms in random order has an error near eps * sqrt(K) times the
+// sum of the terms' magnitudes (eps = 6e-8): under 3e-6 even for fc6's K = 6912. 1e-5
+// leaves room for a device's different summation order and is still far below any
+// indexing or padding mistake, which shows up as errors of order 1.
+inline constexpr double kFp32Tolerance = 1e-5;
+
+inline reference::OpCheck expect_matches_reference(runtime::Context& context, const network::OpCase& op, uint32_t seed,
+                                                   double tolerance = kFp32Tolerance) {
+  const reference::OpData data = reference::random_op_data(op, seed);
+  reference::OpCheck check = reference::check_op(context, op, data);
+  EXPECT_LE(check.comparison.max_error, tolerance)
+      << op.name << " (" << network::op_kind(op.params) << ", input " << op.input.str() << "): " << check.comparison.str();
+  return check;
+}
+
+inline std::string case_name(const ::testing::TestParamInfo<network::OpCase>& info) { return info.param.name; }
+
+}  // namespace vkservo::testing
