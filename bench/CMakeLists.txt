@@ -1,1 +1,3 @@
-
+find_package(benchmark REQUIRED)
+add_executable(vkservo_bench_kernels kernels_bench.cpp roofline.cpp)
+target_link_libraries(vkservo_bench_kernels PRIVATE vkservo_network vkservo_reference benchmark::benchmark)

@@ -10,7 +10,8 @@
 namespace vkservo::network {
 namespace {
 
-constexpr uint32_t kLocalSize = 64;  // a power of two: the shader reduces by halving
+constexpr uint32_t kLocalSize = 256;  // a power of two: the shader reduces by halving
+constexpr uint32_t kRowsPerGroup = 4;  // rows reduced together: fewer barriers, x reused
 
 struct DensePush {  // matches dense.comp
   uint32_t in_features, out_features, row_begin, row_count;
@@ -64,7 +65,8 @@ Shape4 DenseLayer::reshape(const Shape4& input) {
   input_ = input;
   output_ = {input.n, params_.out_features, 1, 1};
   pipeline_ = &context_.pipeline(
-      {shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1}, {input.n, params_.relu ? 1u : 0u}});
+      {shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
+       {input.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
   return output_;
 }
 
@@ -88,7 +90,8 @@ void DenseLayer::record(runtime::Sequence& sequence) const {
     const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
     // Chunks write disjoint rows of the output, but rows of batch items interleave, so
     // the output is declared whole and the chunks are ordered by barriers.
-    sequence.dispatch(*pipeline_, chunk.set, push, {std::min(chunk.row_count, max_groups), 1, 1},
+    const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
+    sequence.dispatch(*pipeline_, chunk.set, push, {groups, 1, 1},
                       {input_slice_, weights_.slice(chunk.weight), weights_.slice(bias_)}, {output_slice_},
                       chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]");
   }

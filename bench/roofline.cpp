@@ -1,0 +1,49 @@
+#include "roofline.hpp"
+
+#include <vector>
+
+#include "vkservo/runtime/buffer.hpp"
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+#include "vkservo/runtime/sequence.hpp"
+#include "vkservo/runtime/transfer.hpp"
+
+namespace vkservo::bench {
+namespace {
+constexpr uint32_t kLocal = 1024;
+constexpr uint32_t kIterations = 2048;
+constexpr uint32_t kInvocations = 1 << 16;
+constexpr uint64_t kCopyBytes = 64ull << 20;
+}  // namespace
+
+RooflineSample measure_peak_flops(runtime::Context& context) {
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, 1, 0, {kLocal, 1, 1}, {kIterations}});
+  runtime::Buffer out(context, uint64_t{kInvocations} * 16, runtime::MemoryUse::device, "fma out");
+  runtime::DescriptorArena arena(context, 1, 1);
+  const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(out)};
+  runtime::Sequence sequence(context, true);
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), std::span<const std::byte>{},
+                    {kInvocations / kLocal, 1, 1}, {}, {bindings[0]}, "peak fma");
+  sequence.run();
+  sequence.run();
+  return {sequence.total_milliseconds(), double{kInvocations} * kIterations * 8 * 4 * 2, 0};
+}
+
+RooflineSample measure_copy_bandwidth(runtime::Context& context) {
+  const auto& pipeline =
+      context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {kLocal, 1, 1}, {}});
+  runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "copy in");
+  runtime::Buffer out(context, kCopyBytes, runtime::MemoryUse::device, "copy out");
+  runtime::DescriptorArena arena(context, 1, 2);
+  const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
+  runtime::Sequence sequence(context, true);
+  const uint32_t count = static_cast<uint32_t>(kCopyBytes / 16);
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), count,
+                    runtime::linear_grid(count, kLocal, context.info()), {bindings[0]}, {bindings[1]}, "copy");
+  sequence.run();  // first touch of fresh memory is not bandwidth
+  sequence.run();
+  return {sequence.total_milliseconds(), 0, 2.0 * kCopyBytes};
+}
+
+}  // namespace vkservo::bench
