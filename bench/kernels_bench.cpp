@@ -47,8 +47,8 @@ void time_op(benchmark::State& state, const network::OpCase& op) {
   }, op.params);
   chain.build();
   chain.run(data.input);  // warm-up
-  double flops = chain.layers().front()->flops();
-  double bytes = static_cast<double>(chain.layers().front()->weight_bytes() + op.input.bytes() +
+  const double flops = chain.layers().front()->flops(op.input);
+  const double bytes = static_cast<double>(chain.layers().front()->weight_bytes() + op.input.bytes() +
                                      chain.output_shape().bytes());
   for (auto _ : state) {
     chain.run(data.input);

@@ -4,6 +4,7 @@
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/sequence.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {
@@ -102,21 +103,26 @@ TEST_F(ConvErrors, ChannelsThatDoNotDivideIntoGroupsAreRefused) {
                InputError);
 }
 
-TEST_F(ConvErrors, OutputBufferTooSmallIsRefused) {
+TEST_F(ConvErrors, OutputBufferTooSmallOrOfTheWrongShapeIsRefused) {
   network::WeightArena weights(context());
   network::Conv2dLayer layer(context(), weights, "small_out", conv(4, 3, 3, 1, {1, 1, 1, 1}),
                              std::vector<float>(4 * 2 * 9, 0.1f), {});
-  const Shape4 out = layer.reshape({1, 2, 6, 6});
+  const Shape4 in{1, 2, 6, 6};
+  const Shape4 out = layer.output_shape(in);
   weights.upload();
-  runtime::Buffer input(context(), Shape4{1, 2, 6, 6}.bytes(), runtime::MemoryUse::device, "in");
+  runtime::Buffer input(context(), in.bytes(), runtime::MemoryUse::device, "in");
   runtime::Buffer output(context(), out.bytes() - 4, runtime::MemoryUse::device, "out");
-  runtime::DescriptorArena arena(context(), 1, 4);
+  runtime::DescriptorArena arena(context(), 2, 8);
+  runtime::Sequence sequence(context());
   try {
-    layer.bind(arena, {runtime::BufferSlice::whole(input), {1, 2, 6, 6}}, {runtime::BufferSlice::whole(output), out});
+    layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out});
     FAIL() << "an output buffer 4 bytes short was accepted";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("small_out"), std::string::npos) << error.what();
   }
+  EXPECT_THROW(layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in},
+                            {runtime::BufferSlice::whole(input), Shape4{1, 4, 3, 3}}),
+               InputError);
 }
 
 }  // namespace

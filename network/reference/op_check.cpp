@@ -70,7 +70,7 @@ OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpD
   for (int i = 0; i < std::max(runs, 1); ++i) check.output = chain.run(data.input);
   check.comparison = compare(reference_output(op, data), check.output);
   check.device_milliseconds = chain.sequence().total_milliseconds();
-  check.flops = chain.layers().front()->flops();
+  check.flops = chain.layers().front()->flops(op.input);
   check.weight_bytes = chain.layers().front()->weight_bytes();
   check.dispatches = chain.sequence().command_count();
   return check;

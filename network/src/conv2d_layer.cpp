@@ -43,7 +43,7 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
 
-Shape4 Conv2dLayer::reshape(const Shape4& input) {
+Shape4 Conv2dLayer::output_shape(const Shape4& input) const {
   const Conv2dParams& p = params_;
   const uint64_t in_per_group = weight_count_ / (uint64_t{p.out_channels} * p.kernel_h * p.kernel_w);
   if (input.c != in_per_group * p.groups)
@@ -55,43 +55,32 @@ Shape4 Conv2dLayer::reshape(const Shape4& input) {
   if (oh == 0 || ow == 0)
     fail("kernel " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the padded input " +
          input.str());
-  input_ = input;
-  output_ = {input.n, p.out_channels, oh, ow};
-
-  const uint32_t out_per_group = p.out_channels / p.groups;
-  runtime::PipelineDesc desc{shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kPixelsPerWorkgroup, 1, 1},
-                             {std::min(4u, out_per_group), p.relu ? 1u : 0u}};
-  pipeline_ = &context_.pipeline(desc);
-  return output_;
+  return {input.n, p.out_channels, oh, ow};
 }
 
-void Conv2dLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
-  if (!pipeline_) fail("bind() before reshape()");
-  check_bound(input, input_, "input");
-  check_bound(output, output_, "output");
-  input_slice_ = input.slice.sub(0, input_.bytes());
-  output_slice_ = output.slice.sub(0, output_.bytes());
-  const runtime::BufferSlice bindings[] = {input_slice_, weights_.slice(weight_), weights_.slice(bias_), output_slice_};
-  set_ = arena.allocate(*pipeline_, bindings);
-}
-
-void Conv2dLayer::record(runtime::Sequence& sequence) const {
+void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+                         const TensorView& output) const {
+  const auto [in, out] = check_tensors(input, output);
   const Conv2dParams& p = params_;
-  const ConvPush push{input_.n,    input_.c,   input_.h,   input_.w,   output_.c,  output_.h,
-                      output_.w,   p.kernel_h, p.kernel_w, p.stride_h, p.stride_w, p.pad_top,
-                      p.pad_left,  p.dilation_h, p.dilation_w, p.groups};
   const uint32_t out_per_group = p.out_channels / p.groups;
-  const uint32_t per_invocation = pipeline_->desc().constants[0];
-  const std::array<uint32_t, 3> groups{runtime::ceil_div(uint64_t{output_.h} * output_.w, kPixelsPerWorkgroup),
-                                       p.groups * runtime::ceil_div(out_per_group, per_invocation), output_.n};
-  sequence.dispatch(*pipeline_, set_, push, groups, {input_slice_, weights_.slice(weight_), weights_.slice(bias_)},
-                    {output_slice_}, name_);
+  const uint32_t per_invocation = std::min(4u, out_per_group);
+  const runtime::ComputePipeline& pipeline = context_.pipeline(
+      {shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kPixelsPerWorkgroup, 1, 1}, {per_invocation, p.relu ? 1u : 0u}});
+  const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
+  const runtime::BufferSlice bindings[] = {in, weight, bias, out};
+  const Shape4& i = input.shape;
+  const Shape4& o = output.shape;
+  const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,
+                      p.kernel_w, p.stride_h, p.stride_w, p.pad_top, p.pad_left, p.dilation_h, p.dilation_w, p.groups};
+  const std::array<uint32_t, 3> groups{runtime::ceil_div(uint64_t{o.h} * o.w, kPixelsPerWorkgroup),
+                                       p.groups * runtime::ceil_div(out_per_group, per_invocation), o.n};
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
 }
 
-double Conv2dLayer::flops() const {
+double Conv2dLayer::flops(const Shape4& input) const {
   const uint64_t in_per_group = weight_count_ / (uint64_t{params_.out_channels} * params_.kernel_h * params_.kernel_w);
-  return 2.0 * static_cast<double>(output_.elements()) * static_cast<double>(in_per_group) * params_.kernel_h *
-         params_.kernel_w;
+  return 2.0 * static_cast<double>(output_shape(input).elements()) * static_cast<double>(in_per_group) *
+         params_.kernel_h * params_.kernel_w;
 }
 
 }  // namespace vkservo::network

@@ -56,47 +56,38 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
 
-Shape4 DenseLayer::reshape(const Shape4& input) {
+Shape4 DenseLayer::output_shape(const Shape4& input) const {
   if (input.features() != in_features_)
     fail("input " + input.str() + " flattens to " + std::to_string(input.features()) + " features; the weights take " +
          std::to_string(in_features_));
   if (input.n == 0 || input.n > kMaxBatch)
     fail("batch " + std::to_string(input.n) + " is outside 1.." + std::to_string(kMaxBatch));
-  input_ = input;
-  output_ = {input.n, params_.out_features, 1, 1};
-  pipeline_ = &context_.pipeline(
-      {shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
-       {input.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
-  return output_;
+  return {input.n, params_.out_features, 1, 1};
 }
 
-void DenseLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
-  if (!pipeline_) fail("bind() before reshape()");
-  check_bound(input, input_, "input");
-  check_bound(output, output_, "output");
-  input_slice_ = input.slice.sub(0, input_.bytes());
-  output_slice_ = output.slice.sub(0, output_.bytes());
-  for (Chunk& chunk : chunks_) {
-    const runtime::BufferSlice bindings[] = {input_slice_, weights_.slice(chunk.weight), weights_.slice(bias_),
-                                             output_slice_};
-    chunk.set = arena.allocate(*pipeline_, bindings);
-  }
-}
-
-void DenseLayer::record(runtime::Sequence& sequence) const {
+void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+                        const TensorView& output) const {
+  const auto [in, out] = check_tensors(input, output);
+  const runtime::ComputePipeline& pipeline =
+      context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
+                         {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
+  const runtime::BufferSlice bias = weights_.slice(bias_);
   const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];
   for (size_t i = 0; i < chunks_.size(); ++i) {
     const Chunk& chunk = chunks_[i];
+    const runtime::BufferSlice weight = weights_.slice(chunk.weight);
+    const runtime::BufferSlice bindings[] = {in, weight, bias, out};
     const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
+    const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
     // Chunks write disjoint rows of the output, but rows of batch items interleave, so
     // the output is declared whole and the chunks are ordered by barriers.
-    const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
-    sequence.dispatch(*pipeline_, chunk.set, push, {groups, 1, 1},
-                      {input_slice_, weights_.slice(chunk.weight), weights_.slice(bias_)}, {output_slice_},
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, {groups, 1, 1}, {in, weight, bias}, {out},
                       chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]");
   }
 }
 
-double DenseLayer::flops() const { return 2.0 * input_.n * static_cast<double>(in_features_) * params_.out_features; }
+double DenseLayer::flops(const Shape4& input) const {
+  return 2.0 * input.n * static_cast<double>(in_features_) * params_.out_features;
+}
 
 }  // namespace vkservo::network

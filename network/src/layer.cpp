@@ -6,15 +6,21 @@ namespace vkservo::network {
 
 void Layer::fail(const std::string& what) const { throw InputError("layer " + name_ + " (" + kind() + "): " + what); }
 
-void Layer::check_bound(const TensorView& tensor, const Shape4& expected, const char* role) const {
-  if (!tensor.slice.buffer) fail(std::string(role) + " has no buffer");
-  if (!(tensor.shape == expected))
-    fail(std::string(role) + " is " + tensor.shape.str() + " but the layer was reshaped for " + expected.str());
-  if (tensor.slice.size < expected.bytes())
-    fail(std::string(role) + " buffer " + tensor.slice.describe() + " holds " + std::to_string(tensor.slice.size) +
-         " bytes, " + expected.str() + " needs " + std::to_string(expected.bytes()));
-  if (tensor.slice.offset + tensor.slice.size > tensor.slice.buffer->size())
-    fail(std::string(role) + " slice " + tensor.slice.describe() + " lies outside its buffer");
+std::pair<runtime::BufferSlice, runtime::BufferSlice> Layer::check_tensors(const TensorView& input,
+                                                                           const TensorView& output) const {
+  const Shape4 expected = output_shape(input.shape);
+  if (!(output.shape == expected))
+    fail("output is " + output.shape.str() + " but input " + input.shape.str() + " gives " + expected.str());
+  auto check = [&](const TensorView& tensor, const char* role) {
+    if (!tensor.slice.buffer) fail(std::string(role) + " has no buffer");
+    if (tensor.slice.size < tensor.shape.bytes())
+      fail(std::string(role) + " buffer " + tensor.slice.describe() + " holds " + std::to_string(tensor.slice.size) +
+           " bytes, " + tensor.shape.str() + " needs " + std::to_string(tensor.shape.bytes()));
+    if (tensor.slice.offset + tensor.slice.size > tensor.slice.buffer->size())
+      fail(std::string(role) + " slice " + tensor.slice.describe() + " lies outside its buffer");
+    return tensor.slice.sub(0, tensor.shape.bytes());
+  };
+  return {check(input, "input"), check(output, "output")};
 }
 
 }  // namespace vkservo::network

@@ -19,7 +19,7 @@ void LayerChain::build() {
   shapes_ = {input_shape_};
   uint32_t sets = 0, buffers = 0;
   for (auto& layer : layers_) {
-    shapes_.push_back(layer->reshape(shapes_.back()));
+    shapes_.push_back(layer->output_shape(shapes_.back()));
     sets += layer->descriptor_sets();
     buffers += layer->descriptor_buffers();
   }
@@ -30,9 +30,8 @@ void LayerChain::build() {
   descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
   auto sequence = std::make_unique<runtime::Sequence>(context_, timestamps_);
   for (size_t i = 0; i < layers_.size(); ++i) {
-    layers_[i]->bind(*descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i]},
-                     {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]});
-    layers_[i]->record(*sequence);
+    layers_[i]->record(*sequence, *descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i]},
+                       {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]});
   }
   sequence->finish();
   sequence_ = std::move(sequence);

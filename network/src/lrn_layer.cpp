@@ -27,31 +27,25 @@ LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams&
     fail("alpha must be >= 0 and bias > 0 and all finite");
 }
 
-Shape4 LrnLayer::reshape(const Shape4& input) {
+Shape4 LrnLayer::output_shape(const Shape4& input) const {
   if (input.elements() == 0) fail("empty input " + input.str());
   if (input.elements() > UINT32_MAX) fail("input " + input.str() + " has more than 2^32 elements");
-  shape_ = input;
-  pipeline_ = &context_.pipeline({shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {}});
-  return shape_;
+  return input;
 }
 
-void LrnLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
-  if (!pipeline_) fail("bind() before reshape()");
-  check_bound(input, shape_, "input");
-  check_bound(output, shape_, "output");
-  input_slice_ = input.slice.sub(0, shape_.bytes());
-  output_slice_ = output.slice.sub(0, shape_.bytes());
-  const runtime::BufferSlice bindings[] = {input_slice_, output_slice_};
-  set_ = arena.allocate(*pipeline_, bindings);
-}
-
-void LrnLayer::record(runtime::Sequence& sequence) const {
-  const LrnPush push{static_cast<uint32_t>(shape_.elements()), shape_.c, shape_.h * shape_.w, params_.size,
+void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+                      const TensorView& output) const {
+  const auto [in, out] = check_tensors(input, output);
+  const runtime::ComputePipeline& pipeline =
+      context_.pipeline({shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {}});
+  const runtime::BufferSlice bindings[] = {in, out};
+  const Shape4& shape = input.shape;
+  const LrnPush push{static_cast<uint32_t>(shape.elements()), shape.c, shape.h * shape.w, params_.size,
                      params_.alpha, params_.beta, params_.bias};
-  sequence.dispatch(*pipeline_, set_, push, runtime::linear_grid(shape_.elements(), kLocalSize, context_.info()),
-                    {input_slice_}, {output_slice_}, name_);
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
+                    runtime::linear_grid(shape.elements(), kLocalSize, context_.info()), {in}, {out}, name_);
 }
 
-double LrnLayer::flops() const { return static_cast<double>(shape_.elements()) * (2.0 * params_.size + 4); }
+double LrnLayer::flops(const Shape4& input) const { return static_cast<double>(input.elements()) * (2.0 * params_.size + 4); }
 
 }  // namespace vkservo::network

@@ -29,39 +29,33 @@ MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, cons
          ")");
 }
 
-Shape4 MaxPool2dLayer::reshape(const Shape4& input) {
+Shape4 MaxPool2dLayer::output_shape(const Shape4& input) const {
   const MaxPool2dParams& p = params_;
   const uint32_t oh = window_output_size(input.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, 1, p.ceil_mode);
   const uint32_t ow = window_output_size(input.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, 1, p.ceil_mode);
   if (oh == 0 || ow == 0)
     fail("window " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the input " +
          input.str());
-  input_ = input;
-  output_ = {input.n, input.c, oh, ow};
-  pipeline_ = &context_.pipeline({shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {}});
-  return output_;
+  return {input.n, input.c, oh, ow};
 }
 
-void MaxPool2dLayer::bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) {
-  if (!pipeline_) fail("bind() before reshape()");
-  check_bound(input, input_, "input");
-  check_bound(output, output_, "output");
-  input_slice_ = input.slice.sub(0, input_.bytes());
-  output_slice_ = output.slice.sub(0, output_.bytes());
-  const runtime::BufferSlice bindings[] = {input_slice_, output_slice_};
-  set_ = arena.allocate(*pipeline_, bindings);
-}
-
-void MaxPool2dLayer::record(runtime::Sequence& sequence) const {
+void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+                            const TensorView& output) const {
+  const auto [in, out] = check_tensors(input, output);
   const MaxPool2dParams& p = params_;
-  const PoolPush push{input_.n * input_.c, input_.h,   input_.w,   output_.h,  output_.w, p.kernel_h,
-                      p.kernel_w,          p.stride_h, p.stride_w, p.pad_top, p.pad_left};
-  sequence.dispatch(*pipeline_, set_, push, runtime::linear_grid(output_.elements(), kLocalSize, context_.info()),
-                    {input_slice_}, {output_slice_}, name_);
+  const runtime::ComputePipeline& pipeline =
+      context_.pipeline({shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {}});
+  const runtime::BufferSlice bindings[] = {in, out};
+  const Shape4& i = input.shape;
+  const Shape4& o = output.shape;
+  const PoolPush push{i.n * i.c, i.h, i.w, o.h, o.w, p.kernel_h, p.kernel_w, p.stride_h, p.stride_w, p.pad_top,
+                      p.pad_left};
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
+                    runtime::linear_grid(o.elements(), kLocalSize, context_.info()), {in}, {out}, name_);
 }
 
-double MaxPool2dLayer::flops() const {
-  return static_cast<double>(output_.elements()) * params_.kernel_h * params_.kernel_w;
+double MaxPool2dLayer::flops(const Shape4& input) const {
+  return static_cast<double>(output_shape(input).elements()) * params_.kernel_h * params_.kernel_w;
 }
 
 }  // namespace vkservo::network

@@ -6,10 +6,6 @@
 #include "vkservo/network/weight_arena.hpp"
 #include "vkservo/network/window_size.hpp"
 
-namespace vkservo::runtime {
-class ComputePipeline;
-}
-
 namespace vkservo::network {
 
 // 2-D convolution (grouped, strided, padded, dilated) with bias and optional fused ReLU.
@@ -22,11 +18,11 @@ class Conv2dLayer : public Layer {
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
 
-  Shape4 reshape(const Shape4& input) override;
+  Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_buffers() const override { return 4; }
-  void bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) override;
-  void record(runtime::Sequence& sequence) const override;
-  double flops() const override;
+  void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+              const TensorView& output) const override;
+  double flops(const Shape4& input) const override;
   uint64_t weight_bytes() const override { return weight_count_ * sizeof(float) + params_.out_channels * sizeof(float); }
 
  private:
@@ -34,10 +30,6 @@ class Conv2dLayer : public Layer {
   Conv2dParams params_;
   uint64_t weight_count_;
   WeightArena::Handle weight_, bias_;
-  Shape4 input_{}, output_{};
-  const runtime::ComputePipeline* pipeline_ = nullptr;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
-  runtime::BufferSlice input_slice_, output_slice_;
 };
 
 }  // namespace vkservo::network

@@ -5,10 +5,6 @@
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/weight_arena.hpp"
 
-namespace vkservo::runtime {
-class ComputePipeline;
-}
-
 namespace vkservo::network {
 
 // Dense layer on the flattened input ([n, c, h, w] seen as [n, c*h*w], no copy), batch
@@ -26,28 +22,24 @@ class DenseLayer : public Layer {
   uint32_t in_features() const { return in_features_; }
   size_t chunk_count() const { return chunks_.size(); }
 
-  Shape4 reshape(const Shape4& input) override;
+  Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_sets() const override { return static_cast<uint32_t>(chunks_.size()); }
   uint32_t descriptor_buffers() const override { return 4 * descriptor_sets(); }
-  void bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) override;
-  void record(runtime::Sequence& sequence) const override;
-  double flops() const override;
+  void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+              const TensorView& output) const override;
+  double flops(const Shape4& input) const override;
   uint64_t weight_bytes() const override { return (uint64_t{in_features_} + 1) * params_.out_features * sizeof(float); }
 
  private:
   struct Chunk {
     uint32_t row_begin, row_count;
     WeightArena::Handle weight;
-    VkDescriptorSet set = VK_NULL_HANDLE;
   };
   WeightArena& weights_;
   DenseParams params_;
   uint32_t in_features_;
   std::vector<Chunk> chunks_;
   WeightArena::Handle bias_;
-  Shape4 input_{}, output_{};
-  const runtime::ComputePipeline* pipeline_ = nullptr;
-  runtime::BufferSlice input_slice_, output_slice_;
 };
 
 }  // namespace vkservo::network

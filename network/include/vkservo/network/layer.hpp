@@ -1,10 +1,12 @@
 #pragma once
 // A layer's lifecycle (after XNNPACK's create/reshape/setup/run):
 //   create  - the constructor checks parameters and adds its weights to the arena;
-//   reshape - from the input shape: the output shape, the pipeline (spec constants);
-//   bind    - descriptor sets for the given input and output tensors;
-//   record  - its dispatches into a Sequence (barriers are the Sequence's job).
-// Errors name the layer, the shape and what was expected.
+//   reshape - output_shape(): the output for an input shape, or an error naming the
+//             layer, the shape and what was expected;
+//   record  - binds the given tensors (descriptor sets from the program's arena) and
+//             records its dispatches into a Sequence; barriers are the Sequence's job.
+// A layer keeps no per-shape state, so one layer (one copy of its weights) can be
+// recorded into several sequences: the Siamese arms at batch 2 and at batch 1.
 #include <cstdint>
 #include <string>
 
@@ -28,22 +30,24 @@ class Layer {
   const std::string& name() const { return name_; }
   virtual std::string kind() const = 0;
 
-  virtual Shape4 reshape(const Shape4& input) = 0;
-  // What bind() will take from the descriptor arena.
+  virtual Shape4 output_shape(const Shape4& input) const = 0;
+  // What one record() takes from the descriptor arena.
   virtual uint32_t descriptor_sets() const { return 1; }
   virtual uint32_t descriptor_buffers() const = 0;
-  virtual void bind(runtime::DescriptorArena& arena, const TensorView& input, const TensorView& output) = 0;
-  virtual void record(runtime::Sequence& sequence) const = 0;
+  virtual void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
+                      const TensorView& output) const = 0;
 
-  // Useful arithmetic for the last reshape (2 per multiply-add), for benchmarks.
-  virtual double flops() const = 0;
+  // Useful arithmetic for an input shape (2 per multiply-add), for benchmarks.
+  virtual double flops(const Shape4& input) const = 0;
   virtual uint64_t weight_bytes() const { return 0; }
 
  protected:
   // Throws InputError "layer <name> (<kind>): <what>".
   [[noreturn]] void fail(const std::string& what) const;
-  // Checks that a bound tensor is the shape reshape() saw and that its slice holds it.
-  void check_bound(const TensorView& tensor, const Shape4& expected, const char* role) const;
+  // Checks the tensors against output_shape() and their slices against their sizes;
+  // returns the slices trimmed to the tensors.
+  std::pair<runtime::BufferSlice, runtime::BufferSlice> check_tensors(const TensorView& input,
+                                                                      const TensorView& output) const;
 
   runtime::Context& context_;
   std::string name_;

@@ -1,8 +1,8 @@
 #pragma once
 // Layers applied one after another to one input, each output in its own device buffer:
 // the simplest program, used by the op tests, the benchmarks and `vkservo smoke`.
-// Build it (create), then build() reshapes, uploads the weights, allocates the
-// activations, binds and records once; run() replays the recording.
+// Add the layers (create), then build() computes the shapes, uploads the weights,
+// allocates the activations and records once; run() replays the recording.
 #include <memory>
 #include <span>
 #include <utility>
