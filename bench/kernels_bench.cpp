@@ -13,11 +13,7 @@
 
 #include "op_check.hpp"
 #include "roofline.hpp"
-#include "vkservo/network/conv2d_layer.hpp"
-#include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/network/lrn_layer.hpp"
-#include "vkservo/network/maxpool2d_layer.hpp"
 #include "vkservo/runtime/context.hpp"
 
 namespace vkservo::bench {
@@ -38,13 +34,7 @@ void time_op(benchmark::State& state, const network::OpCase& op) {
     return;
   }
   network::LayerChain chain(context, op.input, /*timestamps=*/true);
-  std::visit([&](const auto& p) {
-    using P = std::decay_t<decltype(p)>;
-    if constexpr (std::is_same_v<P, network::Conv2dParams>) chain.add<network::Conv2dLayer>(op.name, p, data.weight, data.bias);
-    if constexpr (std::is_same_v<P, network::DenseParams>) chain.add<network::DenseLayer>(op.name, p, data.weight, data.bias);
-    if constexpr (std::is_same_v<P, network::MaxPool2dParams>) chain.add<network::MaxPool2dLayer>(op.name, p);
-    if constexpr (std::is_same_v<P, network::LrnParams>) chain.add<network::LrnLayer>(op.name, p);
-  }, op.params);
+  chain.add(network::LayerDesc{op.name, op.params, data.weight, data.bias});
   chain.build();
   chain.run(data.input);  // warm-up
   const double flops = chain.layers().front()->flops(op.input);

@@ -7,7 +7,11 @@ add_library(vkservo_network
   src/dense_layer.cpp
   src/layer_chain.cpp
   src/op_case.cpp
-  src/window_size.cpp)
+  src/window_size.cpp
+  src/network_desc.cpp
+  src/layer_factory.cpp
+  src/activation_plan.cpp
+  src/siamese_program.cpp)
 add_library(vkservo::network ALIAS vkservo_network)
 set_target_properties(vkservo_network PROPERTIES EXPORT_NAME network)
 target_include_directories(vkservo_network PUBLIC
@@ -17,7 +21,7 @@ target_link_libraries(vkservo_network PUBLIC vkservo_runtime)
 # The CPU reference of every op (plain loops, double accumulation): the oracle for the
 # tests, the benchmarks' output check and `vkservo smoke`. It shares only the parameter
 # structs with the Vulkan layers, never their shape logic.
-add_library(vkservo_reference reference/cpu_ops.cpp reference/op_check.cpp)
+add_library(vkservo_reference reference/cpu_ops.cpp reference/op_check.cpp reference/cpu_network.cpp)
 add_library(vkservo::reference ALIAS vkservo_reference)
 set_target_properties(vkservo_reference PROPERTIES EXPORT_NAME reference)
 target_include_directories(vkservo_reference PUBLIC
@@ -26,4 +30,4 @@ target_link_libraries(vkservo_reference PUBLIC vkservo_network)
 
 install(TARGETS vkservo_network vkservo_reference EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES reference/cpu_ops.hpp reference/op_check.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkservo/reference)
+install(FILES reference/cpu_ops.hpp reference/op_check.hpp reference/cpu_network.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vkservo/reference)

@@ -13,3 +13,4 @@ endfunction()
 
 vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp runtime_sequence_test.cpp)
 vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp)
+vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp)

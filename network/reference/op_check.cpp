@@ -2,11 +2,7 @@
 
 #include <cmath>
 
-#include "vkservo/network/conv2d_layer.hpp"
-#include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/network/lrn_layer.hpp"
-#include "vkservo/network/maxpool2d_layer.hpp"
 
 namespace vkservo::reference {
 namespace {
@@ -58,13 +54,7 @@ Result reference_output(const network::OpCase& op, const OpData& d) {
 
 OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpData& data, int runs) {
   network::LayerChain chain(context, op.input, /*timestamps=*/true);
-  std::visit(Overloaded{
-                 [&](const network::Conv2dParams& p) { chain.add<network::Conv2dLayer>(op.name, p, data.weight, data.bias); },
-                 [&](const network::MaxPool2dParams& p) { chain.add<network::MaxPool2dLayer>(op.name, p); },
-                 [&](const network::LrnParams& p) { chain.add<network::LrnLayer>(op.name, p); },
-                 [&](const network::DenseParams& p) { chain.add<network::DenseLayer>(op.name, p, data.weight, data.bias); },
-             },
-             op.params);
+  chain.add(network::LayerDesc{op.name, op.params, data.weight, data.bias});
   chain.build();
   OpCheck check;
   for (int i = 0; i < std::max(runs, 1); ++i) check.output = chain.run(data.input);

@@ -1,5 +1,7 @@
 #include "vkservo/network/layer_chain.hpp"
 
+#include "vkservo/network/layer_factory.hpp"
+
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/error.hpp"
 #include "vkservo/runtime/transfer.hpp"
@@ -9,6 +11,12 @@ namespace vkservo::network {
 LayerChain::LayerChain(runtime::Context& context, Shape4 input, bool timestamps)
     : context_(context), input_shape_(input), timestamps_(timestamps), weights_(context) {
   if (input.elements() == 0) throw InputError("input shape " + input.str() + " is empty");
+}
+
+Layer& LayerChain::add(LayerDesc desc) {
+  if (sequence_) throw_built();
+  layers_.push_back(make_layer(context_, weights_, std::move(desc)));
+  return *layers_.back();
 }
 
 void LayerChain::throw_built() { throw InputError("layers cannot be added after build()"); }

@@ -1,5 +1,7 @@
 #include "vkservo/network/op_case.hpp"
 
+#include "vkservo/network/window_size.hpp"
+
 namespace vkservo::network {
 
 std::vector<OpCase> paper_op_cases(uint32_t arm_batch, uint32_t head_batch) {
@@ -51,6 +53,24 @@ std::string op_kind(const OpParams& params) {
     std::string operator()(const LrnParams&) const { return "LRN"; }
     std::string operator()(const DenseParams&) const { return "Dense"; }
   } visitor;
+  return std::visit(visitor, params);
+}
+
+Shape4 output_shape(const OpParams& params, const Shape4& in) {
+  struct {
+    const Shape4& in;
+    Shape4 operator()(const Conv2dParams& p) const {
+      return {in.n, p.out_channels,
+              window_output_size(in.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, p.dilation_h, false),
+              window_output_size(in.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, p.dilation_w, false)};
+    }
+    Shape4 operator()(const MaxPool2dParams& p) const {
+      return {in.n, in.c, window_output_size(in.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, 1, p.ceil_mode),
+              window_output_size(in.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, 1, p.ceil_mode)};
+    }
+    Shape4 operator()(const LrnParams&) const { return in; }
+    Shape4 operator()(const DenseParams& p) const { return {in.n, p.out_features, 1, 1}; }
+  } visitor{in};
   return std::visit(visitor, params);
 }
 

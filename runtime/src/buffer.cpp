@@ -34,7 +34,7 @@ const char* use_name(MemoryUse use) {
 }  // namespace
 
 Buffer::Buffer(Context& context, uint64_t bytes, MemoryUse use, std::string label)
-    : device_(context.device()), size_(bytes), label_(std::move(label)) {
+    : context_(&context), device_(context.device()), size_(bytes), label_(std::move(label)) {
   context.ensure_usable();
   const std::string what = (label_.empty() ? std::string("buffer") : label_) + " (" + std::to_string(bytes) + " bytes, " +
                            use_name(use) + ")";
@@ -77,6 +77,10 @@ Buffer::Buffer(Context& context, uint64_t bytes, MemoryUse use, std::string labe
   allocate.allocationSize = requirements.size;
   allocate.memoryTypeIndex = *type;
   VkResult result = vkAllocateMemory(device_, &allocate, nullptr, &memory_);
+  if (result == VK_SUCCESS) {
+    allocated_ = requirements.size;
+    context.track_allocation(static_cast<int64_t>(allocated_));
+  }
   if (result == VK_SUCCESS) result = vkBindBufferMemory(device_, buffer_, memory_, 0);
   const VkMemoryPropertyFlags flags = memory.memoryTypes[*type].propertyFlags;
   const bool may_map = use != MemoryUse::device || context.options().map_device_memory;
@@ -98,6 +102,8 @@ Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }
 Buffer& Buffer::operator=(Buffer&& other) noexcept {
   if (this != &other) {
     release();
+    context_ = std::exchange(other.context_, nullptr);
+    allocated_ = std::exchange(other.allocated_, 0);
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
     memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
@@ -111,6 +117,8 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
 void Buffer::release() noexcept {
   if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
   if (memory_) vkFreeMemory(device_, memory_, nullptr);  // unmaps implicitly
+  if (allocated_ && context_) context_->track_allocation(-static_cast<int64_t>(allocated_));
+  allocated_ = 0;
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;

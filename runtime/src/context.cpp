@@ -212,6 +212,13 @@ void Context::submit_and_wait(VkCommandBuffer commands, VkFence fence) {
   check(result, "vkWaitForFences");
 }
 
+void Context::track_allocation(int64_t delta) {
+  const uint64_t now = allocated_ += static_cast<uint64_t>(delta);
+  uint64_t peak = peak_allocated_;
+  while (now > peak && !peak_allocated_.compare_exchange_weak(peak, now)) {
+  }
+}
+
 void Context::report_validation_message(const std::string& message) {
   ++validation_messages_;
   std::lock_guard lock(validation_mutex_);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vkservo/network/layer.hpp"
+#include "vkservo/network/network_desc.hpp"
 #include "vkservo/network/weight_arena.hpp"
 #include "vkservo/runtime/buffer.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
@@ -33,6 +34,9 @@ class LayerChain {
     layers_.push_back(std::move(layer));
     return result;
   }
+
+  // A layer from its description (weights move into the chain's arena).
+  Layer& add(LayerDesc desc);
 
   void build();
   // Uploads `input` (input_shape().elements() values), runs and returns the output.

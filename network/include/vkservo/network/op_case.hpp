@@ -26,5 +26,8 @@ struct OpCase {
 std::vector<OpCase> paper_op_cases(uint32_t arm_batch = 2, uint32_t head_batch = 1);
 
 std::string op_kind(const OpParams& params);
+// The output shape of an op for an input shape (0 sizes when a window does not fit);
+// the layers add the checks against their weights.
+Shape4 output_shape(const OpParams& params, const Shape4& input);
 
 }  // namespace vkservo::network

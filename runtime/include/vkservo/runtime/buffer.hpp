@@ -36,10 +36,12 @@ class Buffer {
  private:
   void release() noexcept;
 
+  Context* context_ = nullptr;
   VkDevice device_ = VK_NULL_HANDLE;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   uint64_t size_ = 0;
+  uint64_t allocated_ = 0;  // bytes of device memory counted in the context
   std::byte* mapped_ = nullptr;
   std::string label_;
 };

@@ -78,6 +78,12 @@ class Context {
   // Submits one command buffer and waits for it (bounded by fence_timeout).
   void submit_and_wait(VkCommandBuffer commands, VkFence fence);
 
+  // Memory held by this context's buffers now, and the most held at once (what a
+  // program costs on the device: weights, activations, staging).
+  uint64_t allocated_bytes() const { return allocated_; }
+  uint64_t peak_allocated_bytes() const { return peak_allocated_; }
+  void track_allocation(int64_t delta);
+
   // Validation messages seen so far (always 0 without validation).
   size_t validation_message_count() const { return validation_messages_; }
   void report_validation_message(const std::string& message);
@@ -100,6 +106,7 @@ class Context {
   std::atomic<size_t> validation_messages_{0};
   std::mutex validation_mutex_;
   bool lost_ = false;
+  std::atomic<uint64_t> allocated_{0}, peak_allocated_{0};
 };
 
 }  // namespace vkservo::runtime

@@ -1,0 +1,86 @@
+#pragma once
+// The whole Siamese network on the device, recorded once.
+//
+// Three recordings share the layers (one copy of the weights) and one activation
+// buffer planned from tensor lifetimes:
+//   pair     - both images as one batch of 2 through the arm (each weight read once per
+//              pair), the two feature vectors side by side in one buffer (the concat is
+//              free), then the head: 7 floats.
+//   encode   - the reference image alone through the arm, into the reference slot.
+//   estimate - the current image alone through the arm, into the other slot, then the
+//              head: one arm plus the head per servo iteration.
+// Inputs go through persistently mapped staging, copied to the device inside each
+// recording; the 7 outputs come back the same way.
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vkservo/network/layer.hpp"
+#include "vkservo/network/network_desc.hpp"
+#include "vkservo/network/weight_arena.hpp"
+#include "vkservo/runtime/buffer.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/sequence.hpp"
+
+namespace vkservo::network {
+
+using PoseVector = std::array<float, 7>;  // tx, ty, tz (metres), then the quaternion as the network gave it
+
+struct ProgramReport {
+  struct Row {
+    std::string name, kind;
+    Shape4 output;  // in the pair recording (arm layers at batch 2)
+    uint64_t weight_bytes = 0;
+    size_t weight_chunks = 1;  // bindings a large dense weight was split into
+  };
+  std::vector<Row> arm, head;
+  uint64_t weight_bytes = 0, activation_bytes = 0, feature_bytes = 0, staging_bytes = 0;
+  uint64_t device_bytes = 0;  // everything this program holds on the device
+  std::string str() const;
+};
+
+class SiameseProgram {
+ public:
+  SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps = false);
+  ~SiameseProgram();
+
+  // Images are preprocessed tensors of image_shape() (C x H x W floats each).
+  PoseVector run_pair(std::span<const float> image_a, std::span<const float> image_b);
+  void encode_reference(std::span<const float> image_a);
+  bool has_reference() const { return has_reference_; }
+  // Against the encoded reference; InputError before encode_reference().
+  PoseVector estimate(std::span<const float> image_b);
+
+  Shape4 image_shape() const { return image_shape_; }
+  const NetworkDesc& desc() const { return desc_; }  // without its weights
+  ProgramReport report() const;
+  // Per-layer device times of the last run of each recording (with timestamps on).
+  const runtime::Sequence& pair_sequence() const { return *pair_; }
+  const runtime::Sequence& estimate_sequence() const { return *estimate_; }
+
+ private:
+  void plan();
+  void record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot, uint32_t feature_slot);
+  void record_head(runtime::Sequence& sequence);
+  void check_image(std::span<const float> image, const char* role) const;
+  PoseVector read_output() const;
+  // Slot 0 of the features holds the image the head reads first.
+  uint32_t slot_of_a() const { return desc_.features_b_first ? 1 : 0; }
+
+  runtime::Context& context_;
+  NetworkDesc desc_;
+  Shape4 image_shape_;
+  WeightArena weights_;
+  std::vector<std::unique_ptr<Layer>> arm_, head_;
+  std::vector<Shape4> arm_shapes_, head_shapes_;  // inputs of each layer, then the output (pair recording)
+  std::vector<uint64_t> arm_offsets_, head_offsets_;  // of those tensors in the activation buffer
+  uint64_t feature_bytes_ = 0;  // one image's features
+  std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
+  std::unique_ptr<runtime::DescriptorArena> descriptors_;
+  std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_;
+  bool has_reference_ = false;
+};
+
+}  // namespace vkservo::network

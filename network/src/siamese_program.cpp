@@ -1,0 +1,199 @@
+#include "vkservo/network/siamese_program.hpp"
+
+#include <cstring>
+#include <sstream>
+
+#include "vkservo/network/activation_plan.hpp"
+#include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/layer_factory.hpp"
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::network {
+namespace {
+
+Shape4 with_batch(Shape4 shape, uint32_t batch) {
+  shape.n = batch;
+  return shape;
+}
+
+}  // namespace
+
+SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps)
+    : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context) {
+  if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
+  if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
+  arm_shapes_ = {with_batch(image_shape_, 2)};
+  for (LayerDesc& layer : desc_.arm) {
+    arm_.push_back(make_layer(context_, weights_, std::move(layer)));
+    arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
+  }
+  feature_bytes_ = arm_shapes_.back().features() * sizeof(float);
+  head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
+  for (LayerDesc& layer : desc_.head) {
+    head_.push_back(make_layer(context_, weights_, std::move(layer)));
+    head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
+  }
+  if (head_shapes_.back().features() != 7)
+    throw ModelError("network '" + desc_.architecture + "': the head ends in " + head_shapes_.back().str() +
+                     "; a pose needs 7 values (translation and quaternion)");
+  weights_.upload();
+  plan();
+
+  uint32_t sets = 0, buffers = 0;
+  for (const auto& layer : arm_) sets += 3 * layer->descriptor_sets(), buffers += 3 * layer->descriptor_buffers();
+  for (const auto& layer : head_) sets += 2 * layer->descriptor_sets(), buffers += 2 * layer->descriptor_buffers();
+  descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
+
+  pair_ = std::make_unique<runtime::Sequence>(context_, timestamps);
+  record_arm(*pair_, 2, 0, 0);
+  record_head(*pair_);
+  encode_ = std::make_unique<runtime::Sequence>(context_, timestamps);
+  record_arm(*encode_, 1, 0, slot_of_a());
+  estimate_ = std::make_unique<runtime::Sequence>(context_, timestamps);
+  record_arm(*estimate_, 1, 0, 1 - slot_of_a());
+  record_head(*estimate_);
+  for (auto* sequence : {pair_.get(), encode_.get(), estimate_.get()}) sequence->finish();
+}
+
+SiameseProgram::~SiameseProgram() = default;
+
+void SiameseProgram::plan() {
+  // Steps: 0 copies the images in, 1..K run the arm, K+1..K+M the head, K+M+1 copies out.
+  // Arm tensor i (its input, then the intermediates) lives over [i, i+1]; tensor K is
+  // where a single arm run lands when its feature slot cannot be bound directly.
+  const uint32_t k = static_cast<uint32_t>(arm_.size());
+  std::vector<TensorLifetime> tensors;
+  for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_shapes_[i].bytes(), i, i + 1});
+  tensors.push_back({feature_bytes_, k, k + 1});
+  for (uint32_t j = 1; j < head_shapes_.size(); ++j) tensors.push_back({head_shapes_[j].bytes(), k + j, k + j + 1});
+  const uint64_t alignment = std::max<uint64_t>(256, context_.info().min_storage_buffer_offset_alignment);
+  const ActivationPlan plan = plan_activations(tensors, alignment);
+  arm_offsets_.assign(plan.offsets.begin(), plan.offsets.begin() + k + 1);
+  head_offsets_ = {0};  // the head's input is the features buffer
+  head_offsets_.insert(head_offsets_.end(), plan.offsets.begin() + k + 1, plan.offsets.end());
+
+  using runtime::MemoryUse;
+  activations_ = std::make_unique<runtime::Buffer>(context_, plan.total_bytes, MemoryUse::device, "activations");
+  features_ = std::make_unique<runtime::Buffer>(context_, 2 * feature_bytes_, MemoryUse::device, "features");
+  staging_in_ = std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(), MemoryUse::upload, "images in");
+  staging_out_ = std::make_unique<runtime::Buffer>(context_, head_shapes_.back().bytes(), MemoryUse::readback, "pose out");
+}
+
+void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot,
+                                uint32_t feature_slot) {
+  const uint64_t image_bytes = image_shape_.bytes();
+  const runtime::BufferSlice arena = runtime::BufferSlice::whole(*activations_);
+  sequence.copy(runtime::BufferSlice::whole(*staging_in_).sub(staging_slot * image_bytes, batch * image_bytes),
+                arena.sub(arm_offsets_[0], batch * image_bytes), "images in");
+  const uint64_t slot_offset = feature_slot * feature_bytes_;
+  const bool direct = batch == 2 || slot_offset % context_.info().min_storage_buffer_offset_alignment == 0;
+  const runtime::BufferSlice features = runtime::BufferSlice::whole(*features_);
+  for (size_t i = 0; i < arm_.size(); ++i) {
+    const Shape4 in = with_batch(arm_shapes_[i], batch), out = with_batch(arm_shapes_[i + 1], batch);
+    runtime::BufferSlice destination = arena.sub(arm_offsets_[i + 1], out.bytes());
+    if (i + 1 == arm_.size() && direct) destination = features.sub(slot_offset, out.bytes());
+    arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes()), in}, {destination, out});
+  }
+  if (!direct)  // the slot's offset is not a legal binding offset on this device: copy instead
+    sequence.copy(arena.sub(arm_offsets_.back(), feature_bytes_), features.sub(slot_offset, feature_bytes_),
+                  "features to slot");
+}
+
+void SiameseProgram::record_head(runtime::Sequence& sequence) {
+  const runtime::BufferSlice arena = runtime::BufferSlice::whole(*activations_);
+  for (size_t j = 0; j < head_.size(); ++j) {
+    const Shape4 in = head_shapes_[j], out = head_shapes_[j + 1];
+    const runtime::BufferSlice source =
+        j == 0 ? runtime::BufferSlice::whole(*features_) : arena.sub(head_offsets_[j], in.bytes());
+    head_[j]->record(sequence, *descriptors_, {source, in}, {arena.sub(head_offsets_[j + 1], out.bytes()), out});
+  }
+  sequence.copy(arena.sub(head_offsets_.back(), head_shapes_.back().bytes()),
+                runtime::BufferSlice::whole(*staging_out_), "pose out");
+}
+
+void SiameseProgram::check_image(std::span<const float> image, const char* role) const {
+  if (image.size() != image_shape_.elements())
+    throw InputError(std::string(role) + " has " + std::to_string(image.size()) + " values; the network '" +
+                     desc_.architecture + "' takes " + image_shape_.str() + " = " +
+                     std::to_string(image_shape_.elements()));
+}
+
+PoseVector SiameseProgram::read_output() const {
+  PoseVector pose{};
+  std::memcpy(pose.data(), staging_out_->mapped(), sizeof(pose));
+  return pose;
+}
+
+PoseVector SiameseProgram::run_pair(std::span<const float> image_a, std::span<const float> image_b) {
+  check_image(image_a, "image A");
+  check_image(image_b, "image B");
+  const uint64_t bytes = image_shape_.bytes();
+  std::memcpy(staging_in_->mapped() + slot_of_a() * bytes, image_a.data(), bytes);
+  std::memcpy(staging_in_->mapped() + (1 - slot_of_a()) * bytes, image_b.data(), bytes);
+  pair_->run();
+  return read_output();
+}
+
+void SiameseProgram::encode_reference(std::span<const float> image_a) {
+  check_image(image_a, "reference image");
+  std::memcpy(staging_in_->mapped(), image_a.data(), image_shape_.bytes());
+  encode_->run();
+  has_reference_ = true;
+}
+
+PoseVector SiameseProgram::estimate(std::span<const float> image_b) {
+  if (!has_reference_) throw InputError("estimate() needs a reference: call encode_reference() first");
+  check_image(image_b, "current image");
+  std::memcpy(staging_in_->mapped(), image_b.data(), image_shape_.bytes());
+  estimate_->run();
+  return read_output();
+}
+
+ProgramReport SiameseProgram::report() const {
+  ProgramReport report;
+  auto rows = [](const std::vector<std::unique_ptr<Layer>>& layers, const std::vector<Shape4>& shapes,
+                 std::vector<ProgramReport::Row>& out) {
+    for (size_t i = 0; i < layers.size(); ++i) {
+      const auto* dense = dynamic_cast<const DenseLayer*>(layers[i].get());
+      out.push_back({layers[i]->name(), layers[i]->kind(), shapes[i + 1], layers[i]->weight_bytes(),
+                     dense ? dense->chunk_count() : 1});
+    }
+  };
+  rows(arm_, arm_shapes_, report.arm);
+  rows(head_, head_shapes_, report.head);
+  report.weight_bytes = weights_.allocated_bytes();
+  report.activation_bytes = activations_->size();
+  report.feature_bytes = features_->size();
+  report.staging_bytes = staging_in_->size() + staging_out_->size();
+  report.device_bytes = report.weight_bytes + report.activation_bytes + report.feature_bytes + report.staging_bytes;
+  return report;
+}
+
+std::string ProgramReport::str() const {
+  std::ostringstream out;
+  auto mib = [](uint64_t bytes) {
+    std::ostringstream s;
+    s.precision(2);
+    s << std::fixed << bytes / 1048576.0 << " MiB";
+    return s.str();
+  };
+  auto table = [&](const char* title, const std::vector<Row>& rows) {
+    out << title << "\n";
+    for (const Row& r : rows) {
+      out << "  " << r.name << std::string(r.name.size() < 10 ? 10 - r.name.size() : 1, ' ') << r.kind
+          << std::string(r.kind.size() < 11 ? 11 - r.kind.size() : 1, ' ') << r.output.str();
+      if (r.weight_bytes) out << "  weights " << mib(r.weight_bytes);
+      if (r.weight_chunks > 1) out << " in " << r.weight_chunks << " bindings";
+      out << "\n";
+    }
+  };
+  table("arm (both images as one batch of 2; shared weights):", arm);
+  table("head (on the concatenated features):", head);
+  out << "weights " << mib(weight_bytes) << ", activations " << mib(activation_bytes) << " (planned from lifetimes), "
+      << "features " << mib(feature_bytes) << ", staging " << mib(staging_bytes) << "; device total "
+      << mib(device_bytes) << "\n";
+  return out.str();
+}
+
+}  // namespace vkservo::network

@@ -1,0 +1,147 @@
+// The whole network on the device against the CPU reference: small and full-size
+// versions of both architectures, the cached-reference path, and the memory it takes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cpu_network.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::NetworkDesc;
+using network::SiameseProgram;
+
+// Twelve fp32 layers deep: each adds ~1e-6 relative (see op_test_util.hpp), and the
+// outputs are compared with the largest of them as the scale.
+constexpr double kNetworkTolerance = 1e-4;
+
+std::vector<float> random_image(const NetworkDesc& desc, uint32_t seed, float low, float high) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> dist(low, high);
+  std::vector<float> image(desc.image_shape().elements());
+  for (float& v : image) v = dist(rng);
+  return image;
+}
+
+class SiameseProgramTest : public VulkanTest {
+ protected:
+  // Runs `desc` as a pair and as encode + estimate, and checks both against the CPU.
+  void check_network(const NetworkDesc& desc, float low, float high) {
+    const uint32_t s = seed();
+    const auto a = random_image(desc, s, low, high), b = random_image(desc, s + 1, low, high);
+    const std::vector<double> expected = reference::run_network(desc, a, b);
+    SiameseProgram program(context(), desc);
+    const network::PoseVector pair = program.run_pair(a, b);
+    EXPECT_LE(reference::relative_error(pair, expected), kNetworkTolerance);
+    program.encode_reference(a);
+    const network::PoseVector cached = program.estimate(b);
+    // The same kernels on the same data in the same order: bit-identical in practice;
+    // 1e-6 relative is what the issue asks.
+    std::vector<double> pair_double(pair.begin(), pair.end());
+    EXPECT_LE(reference::relative_error(cached, pair_double), 1e-6);
+    // A second current image against the same cached reference.
+    const auto c = random_image(desc, s + 2, low, high);
+    EXPECT_LE(reference::relative_error(program.estimate(c), reference::run_network(desc, a, c)), kNetworkTolerance);
+  }
+};
+
+TEST_F(SiameseProgramTest, SmallPaperNetworkMatchesTheReference) {
+  check_network(network::paper_network(0.125f), -120.0f, 130.0f);
+}
+
+TEST_F(SiameseProgramTest, SmallVsnetMatchesTheReference) {
+  check_network(network::vsnet_network(0.125f, 120, 160), 0.0f, 1.0f);
+}
+
+TEST_F(SiameseProgramTest, FeaturesOfBFirstSwapTheImages) {
+  NetworkDesc desc = network::paper_network(0.125f);
+  NetworkDesc swapped = desc;
+  swapped.features_b_first = true;
+  const auto a = random_image(desc, seed(), -100, 100), b = random_image(desc, seed() + 1, -100, 100);
+  SiameseProgram program(context(), desc), swapped_program(context(), swapped);
+  const network::PoseVector straight = program.run_pair(b, a);
+  const network::PoseVector crossed = swapped_program.run_pair(a, b);
+  EXPECT_LE(reference::relative_error(crossed, std::vector<double>(straight.begin(), straight.end())), 1e-6);
+}
+
+TEST_F(SiameseProgramTest, FeatureSlotAtAnUnbindableOffsetIsCopied) {
+  // 5 features per image (20 bytes): the second slot's offset is not a legal binding
+  // offset, so the single-image recordings copy the arm's output into place.
+  NetworkDesc desc;
+  desc.architecture = "tiny";
+  desc.height = desc.width = 3;
+  network::Conv2dParams conv;
+  conv.out_channels = 5;
+  conv.kernel_h = conv.kernel_w = 3;
+  conv.relu = true;
+  std::mt19937 rng(seed());
+  std::uniform_real_distribution<float> dist(-1, 1);
+  auto random = [&](size_t n) {
+    std::vector<float> v(n);
+    for (float& x : v) x = dist(rng);
+    return v;
+  };
+  desc.arm.push_back({"conv", conv, random(5 * 27), random(5)});
+  desc.head.push_back({"fc", network::DenseParams{7, false}, random(7 * 10), random(7)});
+  check_network(desc, -1, 1);
+}
+
+TEST_F(SiameseProgramTest, EstimateWithoutAReferenceAndWrongImageSizesAreRefused) {
+  SiameseProgram program(context(), network::paper_network(0.125f));
+  std::vector<float> image(program.image_shape().elements(), 0.0f), short_image(10, 0.0f);
+  EXPECT_THROW(program.estimate(image), InputError);
+  try {
+    program.run_pair(image, short_image);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("1x3x227x227"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(SiameseProgramTest, AHeadThatDoesNotEndInSevenIsAModelError) {
+  NetworkDesc desc = network::paper_network(0.125f);
+  desc.head.pop_back();
+  EXPECT_THROW(SiameseProgram(context(), desc), ModelError);
+}
+
+// Full size, random weights made here: the paper's network at 227x227 ...
+TEST_F(SiameseProgramTest, FullPaperNetworkMatchesTheReference) {
+  check_network(network::paper_network(1.0f), -120.0f, 130.0f);
+}
+
+// ... and VSNet on 640x480, whose first dense layer (51072 x 4096, 837 MB) is far over
+// any maxStorageBufferRange. Its own context, so that the peak is this program's.
+TEST(FullVsnet, MatchesTheReferenceWithinOneAndAHalfTimesTheWeightsOfMemory) {
+  std::vector<std::string> messages;
+  std::unique_ptr<runtime::Context> context;
+  try {
+    context = std::make_unique<runtime::Context>(validated_options(&messages));
+  } catch (const DeviceError& error) {
+    GTEST_SKIP() << "no Vulkan device: " << error.what();
+  }
+  const NetworkDesc desc = network::vsnet_network(1.0f);
+  const auto a = random_image(desc, 11, 0, 1), b = random_image(desc, 12, 0, 1);
+  const std::vector<double> expected = reference::run_network(desc, a, b);
+  network::PoseVector pose{};
+  {
+    SiameseProgram program(*context, desc);
+    const network::ProgramReport report = program.report();
+    EXPECT_GT(report.head.front().weight_chunks, 1u) << "fc1 must be split";
+    pose = program.run_pair(a, b);
+    std::cout << report.str();
+  }
+  EXPECT_LE(reference::relative_error(pose, expected), kNetworkTolerance);
+  const double weights = static_cast<double>(desc.weight_bytes());
+  const double peak = static_cast<double>(context->peak_allocated_bytes());
+  std::cout << "weights " << weights / 1048576 << " MiB, peak device memory " << peak / 1048576 << " MiB ("
+            << peak / weights << "x)\n";
+  EXPECT_LT(peak, 1.5 * weights);
+  for (const std::string& message : messages) ADD_FAILURE() << message;
+}
+
+}  // namespace
+}  // namespace vkservo::testing
