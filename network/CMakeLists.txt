@@ -11,12 +11,21 @@ add_library(vkservo_network
   src/network_desc.cpp
   src/layer_factory.cpp
   src/activation_plan.cpp
-  src/siamese_program.cpp)
+  src/siamese_program.cpp
+  src/onnx_graph.cpp
+  src/onnx_import.cpp
+  src/preprocess.cpp
+  src/pose_output.cpp)
 add_library(vkservo::network ALIAS vkservo_network)
 set_target_properties(vkservo_network PROPERTIES EXPORT_NAME network)
 target_include_directories(vkservo_network PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vkservo_network PUBLIC vkservo_runtime)
+find_package(Protobuf REQUIRED)  # ONNXConfig.cmake needs protobuf::libprotobuf first
+find_package(ONNX REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+target_link_libraries(vkservo_network PUBLIC vkservo_runtime opencv_core Eigen3::Eigen
+                                      PRIVATE onnx onnx_proto opencv_imgproc opencv_imgcodecs)
 
 # The CPU reference of every op (plain loops, double accumulation): the oracle for the
 # tests, the benchmarks' output check and `vkservo smoke`. It shares only the parameter

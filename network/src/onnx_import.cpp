@@ -1,0 +1,420 @@
+#include "vkservo/network/onnx_import.hpp"
+
+#include <onnx/checker.h>
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "onnx_graph.hpp"
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::network {
+namespace {
+
+using onnx_import::GraphIndex;
+using onnx_import::float_attribute;
+using onnx_import::int_attribute;
+using onnx_import::ints_attribute;
+using onnx_import::string_attribute;
+
+constexpr const char* kArmOps = "Conv, Relu, LRN (or PyTorch's decomposition of it), MaxPool, Flatten, Reshape, Dropout, Identity";
+constexpr const char* kHeadOps = "Gemm, MatMul + Add, Relu, Dropout, Identity, Flatten";
+
+// What one step of an arm does; two arms must produce the same steps.
+struct Step {
+  size_t node;            // the step's first node (for messages)
+  std::string signature;  // op and attributes; weights are compared through `layer`
+  std::optional<LayerDesc> layer;
+  bool relu = false;  // fuse into the layer before
+};
+
+struct Branch {
+  std::string input;
+  std::vector<Step> steps;
+  size_t concat = 0;
+  std::string output;  // tensor that enters the Concat
+};
+
+std::string signature_of(const onnx::NodeProto& node) {
+  std::map<std::string, std::string> attributes;
+  for (const auto& a : node.attribute()) attributes[a.name()] = a.SerializeAsString();
+  std::string s = node.op_type();
+  for (const auto& [name, value] : attributes) s += "|" + name + "=" + value;
+  return s;
+}
+
+std::string node_name(const onnx::NodeProto& node) { return node.name().empty() ? node.output(0) : node.name(); }
+
+Conv2dParams conv_params(const GraphIndex& g, const onnx::NodeProto& n, const std::vector<int64_t>& w_dims) {
+  if (w_dims.size() != 4) g.fail(n, "only 2-D convolutions are supported (weight of rank " + std::to_string(w_dims.size()) + ")");
+  const std::string pad_mode = string_attribute(n, "auto_pad", "NOTSET");
+  if (pad_mode != "NOTSET" && pad_mode != "VALID") g.fail(n, "auto_pad=" + pad_mode + " is not supported (use explicit pads)");
+  Conv2dParams p;
+  p.out_channels = static_cast<uint32_t>(w_dims[0]);
+  p.kernel_h = static_cast<uint32_t>(w_dims[2]);
+  p.kernel_w = static_cast<uint32_t>(w_dims[3]);
+  const auto kernel = ints_attribute(n, "kernel_shape");
+  if (!kernel.empty() && (kernel.size() != 2 || kernel[0] != w_dims[2] || kernel[1] != w_dims[3]))
+    g.fail(n, "kernel_shape does not match the weight's shape");
+  const auto strides = ints_attribute(n, "strides"), pads = ints_attribute(n, "pads"), dil = ints_attribute(n, "dilations");
+  if (!strides.empty()) p.stride_h = static_cast<uint32_t>(strides.at(0)), p.stride_w = static_cast<uint32_t>(strides.at(1));
+  if (!dil.empty()) p.dilation_h = static_cast<uint32_t>(dil.at(0)), p.dilation_w = static_cast<uint32_t>(dil.at(1));
+  if (!pads.empty()) {
+    if (pads.size() != 4) g.fail(n, "pads must have 4 values");
+    p.pad_top = static_cast<uint32_t>(pads[0]), p.pad_left = static_cast<uint32_t>(pads[1]);
+    p.pad_bottom = static_cast<uint32_t>(pads[2]), p.pad_right = static_cast<uint32_t>(pads[3]);
+  }
+  p.groups = static_cast<uint32_t>(int_attribute(n, "group", 1));
+  return p;
+}
+
+MaxPool2dParams pool_params(const GraphIndex& g, const onnx::NodeProto& n) {
+  const auto kernel = ints_attribute(n, "kernel_shape"), strides = ints_attribute(n, "strides"),
+             pads = ints_attribute(n, "pads"), dil = ints_attribute(n, "dilations");
+  if (kernel.size() != 2) g.fail(n, "only 2-D max pooling is supported");
+  for (int64_t d : dil)
+    if (d != 1) g.fail(n, "dilated max pooling is not supported");
+  if (string_attribute(n, "auto_pad", "NOTSET") != "NOTSET") g.fail(n, "auto_pad is not supported (use explicit pads)");
+  if (int_attribute(n, "storage_order", 0) != 0) g.fail(n, "storage_order=1 is not supported");
+  if (n.output_size() > 1 && !g.consumers(n.output(1)).empty()) g.fail(n, "the indices output is not supported");
+  MaxPool2dParams p;
+  p.kernel_h = static_cast<uint32_t>(kernel[0]), p.kernel_w = static_cast<uint32_t>(kernel[1]);
+  if (!strides.empty()) p.stride_h = static_cast<uint32_t>(strides.at(0)), p.stride_w = static_cast<uint32_t>(strides.at(1));
+  if (!pads.empty()) {
+    if (pads.size() != 4) g.fail(n, "pads must have 4 values");
+    p.pad_top = static_cast<uint32_t>(pads[0]), p.pad_left = static_cast<uint32_t>(pads[1]);
+    p.pad_bottom = static_cast<uint32_t>(pads[2]), p.pad_right = static_cast<uint32_t>(pads[3]);
+  }
+  p.ceil_mode = int_attribute(n, "ceil_mode", 0) != 0;
+  return p;
+}
+
+// nn.LocalResponseNorm exported by PyTorch 1.13: x feeds Mul(x, x) -> ... AveragePool
+// over `size` channels ... Mul(alpha) -> Add(k) -> Pow(beta), and Div(x, that).
+std::optional<Step> match_torch_lrn(GraphIndex& g, const std::string& x, std::string& out) {
+  // x feeds the square, the division and, at some sizes, Shape nodes of the reshapes.
+  size_t square = SIZE_MAX, divide = SIZE_MAX;
+  std::vector<size_t> frontier;
+  for (size_t u : g.consumers(x)) {
+    const auto& n = g.node(u);
+    if (n.op_type() == "Mul" && n.input(0) == x && n.input(1) == x) square = u;
+    else if (n.op_type() == "Div" && n.input(0) == x) divide = u;
+    else if (n.op_type() == "Shape") frontier.push_back(u);
+    else return std::nullopt;
+  }
+  if (square == SIZE_MAX || divide == SIZE_MAX) return std::nullopt;
+  // Every node between x and the division.
+  frontier.push_back(square);
+  std::vector<size_t> region;
+  std::set<size_t> seen(frontier.begin(), frontier.end());
+  while (!frontier.empty()) {
+    const size_t i = frontier.back();
+    frontier.pop_back();
+    region.push_back(i);
+    for (const std::string& output : g.node(i).output())
+      for (size_t c : g.consumers(output))
+        if (c != divide && seen.insert(c).second) frontier.push_back(c);
+    if (region.size() > 128) return std::nullopt;
+  }
+  // And the constant computations feeding it (the pads, the reshape targets).
+  for (size_t r = 0; r < region.size(); ++r)
+    for (const std::string& input : g.node(region[r]).input())
+      if (auto p = g.producer(input); p && input != x && *p != divide && seen.insert(*p).second) region.push_back(*p);
+  std::optional<float> alpha, bias, beta;
+  int64_t size = 0;
+  for (size_t i : region) {
+    const auto& n = g.node(i);
+    auto constant_input = [&]() -> std::optional<float> {
+      for (const std::string& in : n.input())
+        if (auto v = g.scalar(in)) return v;
+      return std::nullopt;
+    };
+    if (n.op_type() == "AveragePool") size = ints_attribute(n, "kernel_shape").empty() ? 0 : ints_attribute(n, "kernel_shape")[0];
+    if (n.op_type() == "Mul" && i != square) alpha = constant_input();
+    if (n.op_type() == "Add") bias = constant_input();
+    if (n.op_type() == "Pow") beta = constant_input();
+  }
+  if (!alpha || !bias || !beta || size <= 0) return std::nullopt;
+  const auto& div = g.node(divide);
+  if (size % 2 == 0)
+    g.fail(div, "PyTorch's LocalResponseNorm with an even size (" + std::to_string(size) +
+                    ") uses a different window than ONNX LRN; export with an odd size or the LRN op");
+  for (size_t i : region) g.mark_used(i);
+  g.mark_used(divide);
+  out = div.output(0);
+  // PyTorch multiplies the window's mean by alpha: the same as ONNX's alpha / size on the sum.
+  LayerDesc layer{node_name(div), LrnParams{static_cast<uint32_t>(size), *alpha, *beta, *bias}, {}, {}};
+  return Step{divide, "LRN|torch|" + std::to_string(size), layer, false};
+}
+
+Branch walk_arm(GraphIndex& g, const std::string& input) {
+  Branch branch{input, {}, 0, {}};
+  std::string t = input;
+  for (;;) {
+    const auto& users = g.consumers(t);
+    if (users.empty()) g.fail("the arm of input '" + input + "' ends at tensor '" + t + "' without reaching a Concat");
+    if (users.size() > 1) {
+      std::string out;
+      if (auto step = match_torch_lrn(g, t, out)) {
+        branch.steps.push_back(std::move(*step));
+        t = out;
+        continue;
+      }
+      g.fail(g.node(users[0]), "tensor '" + t + "' of the arm of input '" + input + "' feeds " +
+                                   std::to_string(users.size()) + " nodes; an arm must be one chain of ops");
+    }
+    const size_t index = users[0];
+    const onnx::NodeProto& n = g.node(index);
+    if (n.op_type() == "Concat") {
+      branch.concat = index;
+      branch.output = t;
+      return branch;
+    }
+    if (n.input(0) != t) g.fail(n, "takes the arm's tensor '" + t + "' as a weight, not as its data input");
+    g.mark_used(index);
+    Step step{index, signature_of(n), std::nullopt, false};
+    const std::string& op = n.op_type();
+    if (op == "Conv") {
+      LayerDesc layer{node_name(n), conv_params(g, n, g.dims(n.input(1), n)), g.floats(n.input(1), n), {}};
+      if (n.input_size() > 2 && !n.input(2).empty()) layer.bias = g.floats(n.input(2), n);
+      step.layer = std::move(layer);
+    } else if (op == "Relu") {
+      step.relu = true;
+    } else if (op == "LRN") {
+      step.layer = LayerDesc{node_name(n),
+                             LrnParams{static_cast<uint32_t>(int_attribute(n, "size", 0)), float_attribute(n, "alpha", 1e-4f),
+                                       float_attribute(n, "beta", 0.75f), float_attribute(n, "bias", 1.0f)},
+                             {}, {}};
+    } else if (op == "MaxPool") {
+      step.layer = LayerDesc{node_name(n), pool_params(g, n), {}, {}};
+    } else if (op == "Flatten") {
+      if (int_attribute(n, "axis", 1) != 1) g.fail(n, "only Flatten with axis=1 is supported");
+    } else if (op == "Reshape") {
+      const auto shape = g.ints(n.input(1), n);
+      if (shape.size() != 2 || shape[1] != -1 || !(shape[0] == 1 || shape[0] == 0 || shape[0] == -1))
+        g.fail(n, "only a Reshape to [N, -1] (a flatten) is supported");
+    } else if (op != "Dropout" && op != "Identity") {
+      g.fail(n, std::string("is not supported in an arm; supported there: ") + kArmOps);
+    }
+    branch.steps.push_back(std::move(step));
+    t = n.output(0);
+  }
+}
+
+void check_same_arms(const GraphIndex& g, const Branch& a, const Branch& b) {
+  const size_t steps = std::min(a.steps.size(), b.steps.size());
+  for (size_t i = 0; i <= steps; ++i) {
+    if (i == steps) {
+      if (a.steps.size() == b.steps.size()) return;
+      g.fail("the arms of inputs '" + a.input + "' and '" + b.input + "' differ: " + std::to_string(a.steps.size()) +
+             " and " + std::to_string(b.steps.size()) + " ops");
+    }
+    const Step &x = a.steps[i], &y = b.steps[i];
+    std::string why;
+    if (x.signature != y.signature)
+      why = "different ops or attributes";
+    else if (x.layer && (x.layer->weight != y.layer->weight || x.layer->bias != y.layer->bias))
+      why = "different weights (the arms must share them)";
+    if (!why.empty())
+      g.fail("the arms of inputs '" + a.input + "' and '" + b.input + "' differ first at " + g.describe(g.node(x.node)) +
+             " and " + g.describe(g.node(y.node)) + ": " + why);
+  }
+}
+
+// Steps to layers: ReLUs fold into the Conv or dense layer before them.
+void append_layers(const GraphIndex& g, std::vector<Step>& steps, std::vector<LayerDesc>& layers) {
+  for (Step& step : steps) {
+    if (step.layer) {
+      layers.push_back(std::move(*step.layer));
+      continue;
+    }
+    if (!step.relu) continue;
+    bool* relu = nullptr;
+    if (!layers.empty()) {
+      if (auto* c = std::get_if<Conv2dParams>(&layers.back().params)) relu = &c->relu;
+      if (auto* d = std::get_if<DenseParams>(&layers.back().params)) relu = &d->relu;
+    }
+    if (!relu || *relu)
+      g.fail(g.node(step.node), "a Relu must follow a Conv or a dense layer directly (vkservo fuses it into that layer)");
+    *relu = true;
+  }
+}
+
+// Gemm / MatMul (+ Add) as a dense layer with weights [out][in].
+LayerDesc dense_layer(GraphIndex& g, const onnx::NodeProto& n, std::string& t) {
+  const std::vector<int64_t> w_dims = g.dims(n.input(1), n);
+  if (w_dims.size() != 2) g.fail(n, "the weight must be a matrix");
+  std::vector<float> w = g.floats(n.input(1), n), bias;
+  bool transposed = true;  // stored as [out][in]
+  float alpha = 1, beta = 1;
+  if (n.op_type() == "Gemm") {
+    if (int_attribute(n, "transA", 0) != 0) g.fail(n, "transA=1 is not supported");
+    transposed = int_attribute(n, "transB", 0) != 0;
+    alpha = float_attribute(n, "alpha", 1.0f);
+    beta = float_attribute(n, "beta", 1.0f);
+    if (n.input_size() > 2 && !n.input(2).empty()) bias = g.floats(n.input(2), n);
+  } else {
+    transposed = false;  // MatMul: x [N, in] times W [in, out]
+  }
+  const uint32_t out = static_cast<uint32_t>(transposed ? w_dims[0] : w_dims[1]);
+  const uint64_t in = static_cast<uint64_t>(transposed ? w_dims[1] : w_dims[0]);
+  if (!transposed) {
+    std::vector<float> t_w(w.size());
+    for (uint64_t i = 0; i < in; ++i)
+      for (uint64_t o = 0; o < out; ++o) t_w[o * in + i] = w[i * out + o];
+    w = std::move(t_w);
+  }
+  for (float& v : w) v *= alpha;
+  t = n.output(0);
+  if (n.op_type() == "MatMul") {  // the bias comes as a following Add
+    const auto& users = g.consumers(t);
+    if (users.size() == 1 && g.node(users[0]).op_type() == "Add") {
+      const auto& add = g.node(users[0]);
+      const std::string& other = add.input(0) == t ? add.input(1) : add.input(0);
+      if (g.constant(other)) {
+        bias = g.floats(other, add);
+        g.mark_used(users[0]);
+        t = add.output(0);
+      }
+    }
+  }
+  for (float& v : bias) v *= beta;
+  if (!bias.empty() && bias.size() != out)
+    g.fail(n, "bias of " + std::to_string(bias.size()) + " values for " + std::to_string(out) + " outputs");
+  return {node_name(n), DenseParams{out, false}, std::move(w), std::move(bias)};
+}
+
+std::string walk_head(GraphIndex& g, std::string t, std::vector<LayerDesc>& layers) {
+  std::vector<Step> steps;
+  for (;;) {
+    const auto& users = g.consumers(t);
+    if (users.size() != 1) break;
+    const size_t index = users[0];
+    const onnx::NodeProto& n = g.node(index);
+    const std::string& op = n.op_type();
+    if (op != "Gemm" && op != "MatMul" && op != "Relu" && op != "Dropout" && op != "Identity" && op != "Flatten") break;
+    if (n.input(0) != t) g.fail(n, "takes the head's tensor '" + t + "' as a weight, not as its data input");
+    g.mark_used(index);
+    if (op == "Gemm" || op == "MatMul") {
+      steps.push_back({index, op, dense_layer(g, n, t), false});
+      continue;
+    }
+    steps.push_back({index, op, std::nullopt, op == "Relu"});
+    t = n.output(0);
+  }
+  append_layers(g, steps, layers);
+  return t;
+}
+
+// What may follow the last dense layer: F.normalize of the quaternion and the concat
+// with the translation, which vkservo does on the host.
+void check_tail(GraphIndex& g) {
+  static const std::set<std::string> kTail = {"Slice",  "ReduceL2", "ReduceSum", "Clip",     "Shape",   "Expand",
+                                              "Div",    "Concat",   "Constant",  "Unsqueeze", "Squeeze", "Gather",
+                                              "Sqrt",   "Mul",      "Max",       "Identity", "Pow",     "Cast",
+                                              "Reshape", "ConstantOfShape", "Split", "Add"};
+  for (size_t i = 0; i < g.node_count(); ++i) {
+    if (g.used(i)) continue;
+    const onnx::NodeProto& n = g.node(i);
+    if (!kTail.count(n.op_type()))
+      g.fail(n, std::string("is not supported; vkservo maps ") + kArmOps + " in the arms, " + kHeadOps +
+                    " in the head, and a quaternion normalisation after the last dense layer");
+  }
+}
+
+void read_metadata(const onnx::ModelProto& model, NetworkDesc& desc) {
+  for (const auto& entry : model.metadata_props()) {
+    const std::string& key = entry.key();
+    const std::string& value = entry.value();
+    if (key == "vkservo.preprocess") {
+      if (value == "caffe_mean") desc.preprocess = {PreprocessSpec::Scale::caffe_mean, false, kCaffeMeanBgr};
+      else if (value == "unit_scale") desc.preprocess.scale = PreprocessSpec::Scale::unit;
+      else throw ModelError("metadata vkservo.preprocess=" + value + " is not caffe_mean or unit_scale");
+    } else if (key == "vkservo.label_convention") {
+      if (value == "paper") desc.convention = LabelConvention::paper;
+      else if (value == "code") desc.convention = LabelConvention::code;
+      else throw ModelError("metadata vkservo.label_convention=" + value + " is not paper or code");
+    } else if (key == "vkservo.architecture") {
+      desc.architecture = value;
+    }
+  }
+  for (const auto& entry : model.metadata_props())
+    if (entry.key() == "vkservo.channel_order") {
+      if (entry.value() != "rgb" && entry.value() != "bgr")
+        throw ModelError("metadata vkservo.channel_order=" + entry.value() + " is not rgb or bgr");
+      const bool rgb = entry.value() == "rgb";
+      if (rgb != desc.preprocess.rgb) std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
+      desc.preprocess.rgb = rgb;
+    }
+}
+
+}  // namespace
+
+NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source) {
+  if (bytes.empty()) throw ModelError(source + ": the file is empty");
+  onnx::ModelProto model;
+  if (!model.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
+    throw ModelError(source + ": not an ONNX model (the protobuf does not parse: truncated or corrupt file?)");
+  try {
+    onnx::checker::check_model(model);
+  } catch (const std::exception& error) {
+    throw ModelError(source + ": invalid ONNX model: " + error.what());
+  }
+  GraphIndex g(model.graph(), source);
+
+  std::vector<const onnx::ValueInfoProto*> images;
+  for (const auto& input : model.graph().input())
+    if (!g.is_initializer(input.name())) images.push_back(&input);
+  if (images.size() != 2) {
+    std::string names;
+    for (const auto* i : images) names += " '" + i->name() + "'";
+    g.fail("a Siamese pose model takes two images; this one has " + std::to_string(images.size()) + " inputs" + names);
+  }
+  NetworkDesc desc;
+  desc.architecture = model.graph().name().empty() ? "onnx" : model.graph().name();
+  for (const auto* image : images) {
+    const auto& shape = image->type().tensor_type().shape();
+    if (image->type().tensor_type().elem_type() != onnx::TensorProto::FLOAT || shape.dim_size() != 4)
+      g.fail("input '" + image->name() + "' must be a float32 tensor [1, C, H, W]");
+    uint32_t dims[3];
+    for (int d = 1; d < 4; ++d) {
+      if (!shape.dim(d).has_dim_value() || shape.dim(d).dim_value() <= 0)
+        g.fail("input '" + image->name() + "' needs a fixed channel count, height and width");
+      dims[d - 1] = static_cast<uint32_t>(shape.dim(d).dim_value());
+    }
+    if (image == images[0]) std::tie(desc.channels, desc.height, desc.width) = std::tie(dims[0], dims[1], dims[2]);
+    else if (dims[0] != desc.channels || dims[1] != desc.height || dims[2] != desc.width)
+      g.fail("the two image inputs have different shapes");
+  }
+
+  Branch a = walk_arm(g, images[0]->name()), b = walk_arm(g, images[1]->name());
+  if (a.concat != b.concat) g.fail("the arms of the two inputs do not meet in one Concat");
+  check_same_arms(g, a, b);
+  const onnx::NodeProto& concat = g.node(a.concat);
+  const int64_t axis = int_attribute(concat, "axis", 0);
+  if (concat.input_size() != 2 || (axis != 1 && axis != -1))
+    g.fail(concat, "the arms must be joined by a Concat of their two flattened features along axis 1");
+  g.mark_used(a.concat);
+  desc.features_b_first = concat.input(0) == b.output;
+  append_layers(g, a.steps, desc.arm);
+  if (desc.arm.empty()) g.fail("the arms have no layers");
+  walk_head(g, concat.output(0), desc.head);
+  if (desc.head.empty()) g.fail(concat, "is not followed by a dense layer (Gemm or MatMul)");
+  const auto* last = std::get_if<DenseParams>(&desc.head.back().params);
+  if (!last || last->out_features != 7)
+    g.fail("the last dense layer '" + desc.head.back().name + "' has " +
+           std::to_string(last ? last->out_features : 0) + " outputs; a pose needs 7 (translation, quaternion)");
+  check_tail(g);
+  read_metadata(model, desc);
+  return desc;
+}
+
+NetworkDesc import_onnx(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ModelError(file.string() + ": cannot open the model file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return import_onnx_bytes(bytes, file.string());
+}
+
+}  // namespace vkservo::network

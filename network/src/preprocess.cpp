@@ -1,0 +1,60 @@
+#include "vkservo/network/preprocess.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::network {
+
+std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, uint32_t channels, uint32_t height,
+                              uint32_t width, const std::string& what) {
+  if (image.empty()) throw InputError(what + " is empty");
+  if (image.depth() != CV_8U)
+    throw InputError(what + " has " + std::to_string(8 * image.elemSize1()) +
+                     "-bit channels; vkservo takes 8-bit BGR, BGRA or gray images");
+  if (channels != 1 && channels != 3)
+    throw InputError("the network takes " + std::to_string(channels) + " channels; vkservo prepares 1 or 3");
+  cv::Mat bgr;
+  switch (image.channels()) {
+    case 1: bgr = image; break;
+    case 3: bgr = image; break;
+    case 4: cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR); break;
+    default:
+      throw InputError(what + " has " + std::to_string(image.channels()) + " channels; vkservo takes 1 (gray), 3 (BGR) or 4 (BGRA)");
+  }
+  cv::Mat converted;
+  if (channels == 3 && bgr.channels() == 1) cv::cvtColor(bgr, converted, cv::COLOR_GRAY2BGR);
+  else if (channels == 1 && bgr.channels() == 3) cv::cvtColor(bgr, converted, cv::COLOR_BGR2GRAY);
+  else converted = bgr;
+  if (channels == 3 && spec.rgb) cv::cvtColor(converted, converted, cv::COLOR_BGR2RGB);
+
+  cv::Mat sized = converted;
+  if (converted.rows != static_cast<int>(height) || converted.cols != static_cast<int>(width)) {
+    const bool shrinking = converted.rows > static_cast<int>(height) || converted.cols > static_cast<int>(width);
+    cv::resize(converted, sized, cv::Size(static_cast<int>(width), static_cast<int>(height)), 0, 0,
+               shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+  }
+
+  std::vector<float> tensor(uint64_t{channels} * height * width);
+  const uint64_t plane = uint64_t{height} * width;
+  for (uint32_t y = 0; y < height; ++y) {
+    const uint8_t* row = sized.ptr<uint8_t>(static_cast<int>(y));
+    for (uint32_t x = 0; x < width; ++x)
+      for (uint32_t c = 0; c < channels; ++c) {
+        const float v = row[x * channels + c];
+        tensor[c * plane + y * width + x] =
+            spec.scale == PreprocessSpec::Scale::caffe_mean ? v - spec.mean[c] : v / 255.0f;
+      }
+  }
+  return tensor;
+}
+
+cv::Mat read_image(const std::string& path) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (image.empty()) throw InputError(path + ": cannot read the image (missing, or not a format OpenCV decodes)");
+  if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
+  return image;
+}
+
+}  // namespace vkservo::network

@@ -1,0 +1,233 @@
+// ONNX models exported from PyTorch (tools/make_fixtures.py) against PyTorch's own
+// outputs, against OpenCV DNN as a second implementation, and malformed files.
+#include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
+
+#include <fstream>
+#include <opencv2/dnn.hpp>
+
+#include "cpu_network.hpp"
+#include "golden.hpp"
+#include "vkservo/network/onnx_import.hpp"
+#include "vkservo/network/pose_output.hpp"
+#include "vkservo/network/preprocess.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::NetworkDesc;
+
+// fp32 on both sides through a dozen layers in different summation orders; the error
+// is relative to the largest output (see reference::relative_error).
+constexpr double kParityTolerance = 1e-4;
+
+std::vector<float> prepare(const NetworkDesc& desc, const cv::Mat& image) {
+  return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
+}
+
+// The 7 outputs as PyTorch gives them: translation and the normalised quaternion.
+std::vector<double> normalised(const network::PoseVector& raw) {
+  const network::PoseEstimate pose = network::decode_pose(raw, network::LabelConvention::paper);
+  const double sign = raw[3] < 0 ? -1 : 1;  // decode_pose picks w >= 0; PyTorch keeps the sign
+  return {pose.translation.x(), pose.translation.y(), pose.translation.z(), sign * pose.rotation.w(),
+          sign * pose.rotation.x(), sign * pose.rotation.y(), sign * pose.rotation.z()};
+}
+
+double error_against(const std::vector<double>& got, const std::array<float, 7>& expected) {
+  const std::vector<double> e(expected.begin(), expected.end());
+  std::vector<float> g(got.begin(), got.end());
+  return reference::relative_error(g, e);
+}
+
+class GoldenParity : public VulkanTest, public ::testing::WithParamInterface<std::pair<const char*, const char*>> {};
+
+TEST_P(GoldenParity, MatchesPyTorch) {
+  const auto [model, golden] = GetParam();
+  const NetworkDesc desc = network::import_onnx(fixture(model));
+  network::SiameseProgram program(context(), desc);
+  for (const GoldenPair& pair : read_golden(fixture(golden))) {
+    const auto a = prepare(desc, pair.image_a), b = prepare(desc, pair.image_b);
+    const network::PoseVector raw = program.run_pair(a, b);
+    EXPECT_LE(error_against(normalised(raw), pair.pose), kParityTolerance)
+        << model << ": got " << raw[0] << " " << raw[1] << " " << raw[2] << ", expected " << pair.pose[0] << " "
+        << pair.pose[1] << " " << pair.pose[2];
+    program.encode_reference(a);
+    const network::PoseVector cached = program.estimate(b);
+    EXPECT_LE(reference::relative_error(cached, std::vector<double>(raw.begin(), raw.end())), 1e-6);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, GoldenParity,
+                         ::testing::Values(std::pair{"paper_small.onnx", "paper_small.golden"},
+                                           std::pair{"paper_small_torchlrn.onnx", "paper_small.golden"},
+                                           std::pair{"vsnet_small.onnx", "vsnet_small.golden"}),
+                         [](const auto& info) {
+                           std::string name = info.param.first;
+                           return name.substr(0, name.find('.'));
+                         });
+
+TEST(OnnxImport, ReadsTheArchitectureAndMetadata) {
+  const NetworkDesc paper = network::import_onnx(fixture("paper_small.onnx"));
+  EXPECT_EQ(paper.architecture, "paper");
+  EXPECT_EQ(paper.height, 227u);
+  EXPECT_EQ(paper.arm.size(), 11u);  // 5 conv, 2 LRN, 3 pools, the reduction (ReLUs fused)
+  EXPECT_EQ(paper.head.size(), 8u);
+  EXPECT_EQ(paper.preprocess.scale, network::PreprocessSpec::Scale::caffe_mean);
+  EXPECT_FALSE(paper.preprocess.rgb);
+  EXPECT_FALSE(paper.features_b_first);
+  const auto* conv2 = std::get_if<network::Conv2dParams>(&paper.arm[3].params);
+  ASSERT_NE(conv2, nullptr);
+  EXPECT_EQ(conv2->groups, 2u);
+  EXPECT_TRUE(conv2->relu);
+  const NetworkDesc torch_lrn = network::import_onnx(fixture("paper_small_torchlrn.onnx"));
+  ASSERT_EQ(torch_lrn.arm.size(), paper.arm.size());
+  const auto* lrn = std::get_if<network::LrnParams>(&torch_lrn.arm[1].params);
+  ASSERT_NE(lrn, nullptr);
+  EXPECT_EQ(lrn->size, 5u);
+  EXPECT_FLOAT_EQ(lrn->alpha, 1e-4f);
+  EXPECT_FLOAT_EQ(lrn->beta, 0.75f);
+  const NetworkDesc vsnet = network::import_onnx(fixture("vsnet_small.onnx"));
+  EXPECT_EQ(vsnet.preprocess.scale, network::PreprocessSpec::Scale::unit);
+  EXPECT_TRUE(vsnet.preprocess.rgb);
+  EXPECT_EQ(vsnet.width, 160u);
+}
+
+// OpenCV DNN reads the same files: a second implementation that must agree with
+// vkservo. (It cannot import PyTorch's ~30-node LocalResponseNorm, so the _torchlrn
+// variant is left out; its weights are those of paper_small.)
+class OpenCvDnn : public VulkanTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(OpenCvDnn, AgreesWithVkservo) {
+  const NetworkDesc desc = network::import_onnx(fixture(GetParam()));
+  network::SiameseProgram program(context(), desc);
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(fixture(GetParam()));
+  const int shape[] = {1, static_cast<int>(desc.channels), static_cast<int>(desc.height), static_cast<int>(desc.width)};
+  cv::RNG rng(seed());
+  for (int trial = 0; trial < 2; ++trial) {
+    cv::Mat image_a(static_cast<int>(desc.height), static_cast<int>(desc.width), CV_8UC3);
+    cv::Mat image_b = image_a.clone();
+    rng.fill(image_a, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(image_b, cv::RNG::UNIFORM, 0, 256);
+    std::vector<float> a = prepare(desc, image_a), b = prepare(desc, image_b);
+    net.setInput(cv::Mat(4, shape, CV_32F, a.data()), "image_a");
+    net.setInput(cv::Mat(4, shape, CV_32F, b.data()), "image_b");
+    const cv::Mat out = net.forward();
+    ASSERT_EQ(out.total(), 7u);
+    std::array<float, 7> expected;
+    std::memcpy(expected.data(), out.ptr<float>(), sizeof expected);
+    EXPECT_LE(error_against(normalised(program.run_pair(a, b)), expected), kParityTolerance);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, OpenCvDnn, ::testing::Values("paper_small.onnx", "vsnet_small.onnx"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+// ---- malformed models
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string expect_model_error(const std::string& bytes, const std::string& needle) {
+  try {
+    network::import_onnx_bytes(bytes, "test.onnx");
+  } catch (const ModelError& error) {
+    EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("test.onnx"), std::string::npos) << error.what();
+    return error.what();
+  }
+  ADD_FAILURE() << "no ModelError (expected one about '" << needle << "')";
+  return {};
+}
+
+onnx::ModelProto load_fixture(const std::string& name) {
+  onnx::ModelProto model;
+  EXPECT_TRUE(model.ParseFromString(file_bytes(fixture(name))));
+  return model;
+}
+
+TEST(OnnxErrors, MissingEmptyTruncatedAndCorruptFiles) {
+  EXPECT_THROW(network::import_onnx("/nonexistent/model.onnx"), ModelError);
+  expect_model_error("", "empty");
+  const std::string bytes = file_bytes(fixture("paper_small.onnx"));
+  ASSERT_GT(bytes.size(), 1000u);
+  expect_model_error(bytes.substr(0, bytes.size() / 2), "test.onnx");
+  std::string corrupt = bytes;
+  for (size_t i = 0; i < 64; ++i) corrupt[i] = static_cast<char>(0xff - i);
+  expect_model_error(corrupt, "test.onnx");
+  expect_model_error(std::string(5000, 'x'), "test.onnx");
+}
+
+TEST(OnnxErrors, ArmsWithDifferentAttributesNameTheFirstDifference) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  // The second Conv node of the graph belongs to the first arm; find the second arm's
+  // first Conv (after the first Flatten) and change its stride.
+  bool second_arm = false;
+  for (auto& node : *model.mutable_graph()->mutable_node()) {
+    if (node.op_type() == "Flatten") second_arm = true;
+    if (second_arm && node.op_type() == "Conv") {
+      for (auto& attribute : *node.mutable_attribute())
+        if (attribute.name() == "strides") attribute.set_ints(0, 3);
+      break;
+    }
+  }
+  const std::string message = expect_model_error(model.SerializeAsString(), "differ first at");
+  EXPECT_NE(message.find("Conv"), std::string::npos) << message;
+}
+
+TEST(OnnxErrors, ArmsWithDifferentWeightsAreRefused) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  auto* graph = model.mutable_graph();
+  // A copy of conv1's weight with one value changed, used by the second arm only.
+  const onnx::TensorProto* original = nullptr;
+  for (const auto& t : graph->initializer())
+    if (t.name() == "arm.0.weight") original = &t;
+  ASSERT_NE(original, nullptr);
+  onnx::TensorProto changed = *original;
+  changed.set_name("arm.0.weight.other");
+  std::string raw = changed.raw_data();
+  raw[0] ^= 0x40;
+  changed.set_raw_data(raw);
+  *graph->add_initializer() = changed;
+  bool second_arm = false;
+  for (auto& node : *graph->mutable_node()) {
+    if (node.op_type() == "Flatten") second_arm = true;
+    if (second_arm && node.op_type() == "Conv") {
+      node.set_input(1, "arm.0.weight.other");
+      break;
+    }
+  }
+  expect_model_error(model.SerializeAsString(), "different weights");
+}
+
+TEST(OnnxErrors, UnsupportedOpsNameTheNodeAndWhatIsSupported) {
+  onnx::ModelProto model = load_fixture("vsnet_small.onnx");
+  for (auto& node : *model.mutable_graph()->mutable_node())
+    if (node.op_type() == "Relu") node.set_op_type("Sigmoid");
+  const std::string message = expect_model_error(model.SerializeAsString(), "Sigmoid");
+  EXPECT_NE(message.find("supported"), std::string::npos) << message;
+}
+
+TEST(OnnxErrors, AModelWithOneImageInputIsRefused) {
+  onnx::ModelProto model = load_fixture("vsnet_small.onnx");
+  auto* graph = model.mutable_graph();
+  graph->mutable_input()->DeleteSubrange(1, 1);
+  expect_model_error(model.SerializeAsString(), "test.onnx");
+}
+
+TEST(OnnxErrors, AWeightWithTooFewBytesIsRefused) {
+  onnx::ModelProto model = load_fixture("vsnet_small.onnx");
+  for (auto& t : *model.mutable_graph()->mutable_initializer())
+    if (t.name() == "arm.0.weight") t.set_raw_data(t.raw_data().substr(0, 100));
+  expect_model_error(model.SerializeAsString(), "arm.0.weight");
+}
+
+}  // namespace
+}  // namespace vkservo::testing
