@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(vkservo_cli main.cpp devices_command.cpp smoke_command.cpp)
+add_executable(vkservo_cli main.cpp devices_command.cpp smoke_command.cpp model_commands.cpp)
 set_target_properties(vkservo_cli PROPERTIES OUTPUT_NAME vkservo)
 target_link_libraries(vkservo_cli PRIVATE vkservo_network vkservo_reference CLI11::CLI11)
 install(TARGETS vkservo_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,5 +6,7 @@ namespace vkservo::apps {
 
 void add_devices_command(CLI::App& app);
 void add_smoke_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_estimate_command(CLI::App& app);
 
 }  // namespace vkservo::apps

@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vkservo::apps::add_devices_command(app);
   vkservo::apps::add_smoke_command(app);
+  vkservo::apps::add_info_command(app);
+  vkservo::apps::add_estimate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

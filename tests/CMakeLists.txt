@@ -15,8 +15,26 @@ vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp run
 vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp)
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
+vkservo_test(pose_tests pose_preprocess_test.cpp)
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS dnn)
 target_link_libraries(onnx_tests PRIVATE onnx_proto opencv_dnn)
 target_compile_definitions(onnx_tests PRIVATE VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# The CLI end to end on the fixtures, under validation: JSON out; a bad path is an error.
+if(TARGET vkservo_cli)
+  set(images ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png)
+  add_test(NAME cli.estimate COMMAND vkservo_cli estimate --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx ${images})
+  set_tests_properties(cli.estimate PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "\"translation_mm\": \\[[-0-9.]+, [-0-9.]+, [-0-9.]+\\]"
+    FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.info COMMAND vkservo_cli info --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/vsnet_small.onnx)
+  set_tests_properties(cli.info PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "planned from lifetimes" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.estimate_missing_image COMMAND vkservo_cli estimate
+    --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx /nonexistent.png /nonexistent.png)
+  set_tests_properties(cli.estimate_missing_image PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli.estimate_corrupt_model COMMAND vkservo_cli estimate --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden ${images})
+  set_tests_properties(cli.estimate_corrupt_model PROPERTIES PASS_REGULAR_EXPRESSION "not an ONNX model")
+endif()

@@ -1,6 +1,7 @@
 #include "vkservo/network/siamese_program.hpp"
 
 #include <cstring>
+#include <iomanip>
 #include <sstream>
 
 #include "vkservo/network/activation_plan.hpp"
@@ -164,6 +165,8 @@ ProgramReport SiameseProgram::report() const {
   rows(head_, head_shapes_, report.head);
   report.weight_bytes = weights_.allocated_bytes();
   report.activation_bytes = activations_->size();
+  for (size_t i = 0; i < arm_.size(); ++i) report.unplanned_activation_bytes += arm_shapes_[i].bytes();
+  for (size_t j = 1; j < head_shapes_.size(); ++j) report.unplanned_activation_bytes += head_shapes_[j].bytes();
   report.feature_bytes = features_->size();
   report.staging_bytes = staging_in_->size() + staging_out_->size();
   report.device_bytes = report.weight_bytes + report.activation_bytes + report.feature_bytes + report.staging_bytes;
@@ -171,28 +174,34 @@ ProgramReport SiameseProgram::report() const {
 }
 
 std::string ProgramReport::str() const {
-  std::ostringstream out;
-  auto mib = [](uint64_t bytes) {
+  auto bytes = [](uint64_t b) {
     std::ostringstream s;
-    s.precision(2);
-    s << std::fixed << bytes / 1048576.0 << " MiB";
+    s.precision(b < 1024 ? 0 : 2);
+    if (b < 1024) s << b << " B";
+    else if (b < 1048576) s << std::fixed << b / 1024.0 << " KiB";
+    else s << std::fixed << b / 1048576.0 << " MiB";
     return s.str();
   };
+  size_t width = 4;
+  for (const auto* rows : {&arm, &head})
+    for (const Row& r : *rows) width = std::max(width, r.name.size());
+  std::ostringstream out;
   auto table = [&](const char* title, const std::vector<Row>& rows) {
     out << title << "\n";
     for (const Row& r : rows) {
-      out << "  " << r.name << std::string(r.name.size() < 10 ? 10 - r.name.size() : 1, ' ') << r.kind
-          << std::string(r.kind.size() < 11 ? 11 - r.kind.size() : 1, ' ') << r.output.str();
-      if (r.weight_bytes) out << "  weights " << mib(r.weight_bytes);
-      if (r.weight_chunks > 1) out << " in " << r.weight_chunks << " bindings";
-      out << "\n";
+      std::ostringstream line;
+      line << "  " << std::left << std::setw(static_cast<int>(width) + 2) << r.name << std::setw(11) << r.kind
+           << std::setw(16) << r.output.str();
+      if (r.weight_bytes) line << "weights " << bytes(r.weight_bytes);
+      if (r.weight_chunks > 1) line << " in " << r.weight_chunks << " bindings (maxStorageBufferRange)";
+      out << line.str() << "\n";
     }
   };
-  table("arm (both images as one batch of 2; shared weights):", arm);
-  table("head (on the concatenated features):", head);
-  out << "weights " << mib(weight_bytes) << ", activations " << mib(activation_bytes) << " (planned from lifetimes), "
-      << "features " << mib(feature_bytes) << ", staging " << mib(staging_bytes) << "; device total "
-      << mib(device_bytes) << "\n";
+  table("arm (both images as one batch of 2, shared weights):", arm);
+  table("head (on the two arms' features, concatenated in place):", head);
+  out << "device memory: weights " << bytes(weight_bytes) << ", activations " << bytes(activation_bytes)
+      << " (planned from lifetimes; " << bytes(unplanned_activation_bytes) << " without), features "
+      << bytes(feature_bytes) << ", staging " << bytes(staging_bytes) << "; total " << bytes(device_bytes) << "\n";
   return out.str();
 }
 

@@ -37,6 +37,7 @@ struct ProgramReport {
   };
   std::vector<Row> arm, head;
   uint64_t weight_bytes = 0, activation_bytes = 0, feature_bytes = 0, staging_bytes = 0;
+  uint64_t unplanned_activation_bytes = 0;  // one buffer per tensor, for comparison
   uint64_t device_bytes = 0;  // everything this program holds on the device
   std::string str() const;
 };

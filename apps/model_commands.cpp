@@ -1,0 +1,130 @@
+// `vkservo info` and `vkservo estimate`: an ONNX model on the chosen device.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "vkservo/network/onnx_import.hpp"
+#include "vkservo/network/pose_output.hpp"
+#include "vkservo/network/preprocess.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::apps {
+namespace {
+
+struct ModelOptions {
+  std::string model;
+  std::string scale, channel_order, convention;  // overrides of the model's metadata
+
+  void add_to(CLI::App* command) {
+    command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    command->add_option("--preprocess", scale, "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
+        ->check(CLI::IsMember({"caffe_mean", "unit"}));
+    command->add_option("--channel-order", channel_order, "rgb or bgr; default: the model's metadata")
+        ->check(CLI::IsMember({"rgb", "bgr"}));
+    command->add_option("--convention", convention, "label convention: paper (T_A x T_B^-1) or code (T_B^-1 x T_A)")
+        ->check(CLI::IsMember({"paper", "code"}));
+  }
+
+  network::NetworkDesc load() const {
+    network::NetworkDesc desc = network::import_onnx(model);
+    if (scale == "caffe_mean") desc.preprocess = {network::PreprocessSpec::Scale::caffe_mean, false, network::kCaffeMeanBgr};
+    if (scale == "unit") desc.preprocess = {network::PreprocessSpec::Scale::unit, desc.preprocess.rgb, {0, 0, 0}};
+    if (!channel_order.empty() && (channel_order == "rgb") != desc.preprocess.rgb) {
+      desc.preprocess.rgb = channel_order == "rgb";
+      std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
+    }
+    if (!convention.empty())
+      desc.convention = convention == "code" ? network::LabelConvention::code : network::LabelConvention::paper;
+    return desc;
+  }
+};
+
+std::string describe_model(const network::NetworkDesc& desc) {
+  std::ostringstream out;
+  out << "architecture " << desc.architecture << ", input " << desc.channels << "x" << desc.height << "x" << desc.width
+      << " per image, preprocessing: " << desc.preprocess.str() << ", label convention "
+      << network::convention_name(desc.convention) << "\n";
+  return out.str();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0 : values[values.size() / 2];
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("info", "Layers, shapes and memory of an ONNX model on the chosen device");
+  auto options = std::make_shared<ModelOptions>();
+  options->add_to(command);
+  command->callback([options] {
+    network::NetworkDesc desc = options->load();
+    const std::string header = describe_model(desc);
+    runtime::Context context;
+    network::SiameseProgram program(context, std::move(desc));
+    std::cout << options->model << ": " << header << "device: " << context.info().name << "\n"
+              << program.report().str();
+  });
+}
+
+void add_estimate_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("estimate", "Relative pose between a reference and a current image, as JSON");
+  auto options = std::make_shared<ModelOptions>();
+  auto reference = std::make_shared<std::string>(), current = std::make_shared<std::string>();
+  auto repeat = std::make_shared<int>(3);
+  options->add_to(command);
+  command->add_option("reference", *reference, "image taken at the pose to return to (image A)")->required();
+  command->add_option("current", *current, "image taken at the current pose (image B)")->required();
+  command->add_option("--repeat", *repeat, "runs to time (the median is printed)")->check(CLI::Range(1, 1000));
+  command->callback([options, reference, current, repeat] {
+    network::NetworkDesc desc = options->load();
+    const auto image_a = network::preprocess(network::read_image(*reference), desc.preprocess, desc.channels,
+                                             desc.height, desc.width, *reference);
+    const auto image_b = network::preprocess(network::read_image(*current), desc.preprocess, desc.channels,
+                                             desc.height, desc.width, *current);
+    const network::LabelConvention convention = desc.convention;
+    runtime::Context context;
+    network::SiameseProgram program(context, std::move(desc), /*timestamps=*/true);
+    network::PoseVector raw{};
+    std::vector<double> pair_ms, device_ms, cached_ms;
+    using clock = std::chrono::steady_clock;
+    for (int i = 0; i < *repeat; ++i) {
+      const auto start = clock::now();
+      raw = program.run_pair(image_a, image_b);
+      pair_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
+      device_ms.push_back(program.pair_sequence().total_milliseconds());
+    }
+    program.encode_reference(image_a);
+    for (int i = 0; i < *repeat; ++i) {
+      const auto start = clock::now();
+      program.estimate(image_b);
+      cached_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
+    }
+    const network::PoseEstimate pose = network::decode_pose(raw, convention);
+    const Eigen::Vector3d rpy = network::roll_pitch_yaw(pose.rotation.toRotationMatrix()) * 180.0 / M_PI;
+    const Eigen::Vector3d mm = pose.translation * 1000.0;
+    std::cout << std::fixed << std::setprecision(4) << "{\n"
+              << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"
+              << "  \"quaternion_wxyz\": [" << pose.rotation.w() << ", " << pose.rotation.x() << ", "
+              << pose.rotation.y() << ", " << pose.rotation.z() << "],\n"
+              << "  \"roll_pitch_yaw_deg\": [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "],\n"
+              << "  \"label_convention\": \"" << (convention == network::LabelConvention::paper ? "paper" : "code")
+              << "\",\n"
+              << std::setprecision(2) << "  \"ms_per_pair\": " << median(pair_ms) << ",\n"
+              << "  \"device_ms_per_pair\": " << median(device_ms) << ",\n"
+              << "  \"ms_per_estimate_with_cached_reference\": " << median(cached_ms) << ",\n"
+              << "  \"device\": \"" << context.info().name << "\"\n}\n";
+  });
+}
+
+}  // namespace vkservo::apps
