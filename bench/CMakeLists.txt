@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(vkservo_bench_kernels kernels_bench.cpp roofline.cpp)
 target_link_libraries(vkservo_bench_kernels PRIVATE vkservo_network vkservo_reference benchmark::benchmark)
+find_package(OpenCV REQUIRED COMPONENTS dnn)
+add_executable(vkservo_bench_end_to_end end_to_end_bench.cpp)
+target_link_libraries(vkservo_bench_end_to_end PRIVATE vkservo_network benchmark::benchmark opencv_dnn)

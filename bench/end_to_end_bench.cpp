@@ -1,0 +1,116 @@
+// End-to-end: one image pair, one servo iteration with the cached reference, and a
+// cold start (context + program) with and without the pipeline cache, all on the same
+// model; OpenCV DNN on the same ONNX file in the same process as the peer.
+//
+//   /usr/bin/python3 tools/export_onnx.py --arch paper --out build/paper_random.onnx
+//   VKSERVO_BENCH_MODEL=build/paper_random.onnx build/bench/vkservo_bench_end_to_end \
+//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Without VKSERVO_BENCH_MODEL the built-in paper network (random weights) is used and the
+// OpenCV rows are skipped.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/dnn.hpp>
+#include <random>
+
+#include "vkservo/network/onnx_import.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/runtime/context.hpp"
+
+namespace vkservo::bench {
+namespace {
+
+const char* model_path() { return std::getenv("VKSERVO_BENCH_MODEL"); }
+
+network::NetworkDesc load() { return model_path() ? network::import_onnx(model_path()) : network::paper_network(1.0f); }
+
+std::vector<float> random_image(const network::NetworkDesc& desc, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> dist(-100, 100);
+  std::vector<float> v(desc.image_shape().elements());
+  for (float& x : v) x = dist(rng);
+  return v;
+}
+
+struct Shared {
+  runtime::Context context;
+  network::NetworkDesc desc = load();
+  std::vector<float> a = random_image(desc, 1), b = random_image(desc, 2);
+  network::SiameseProgram program{context, desc, true};
+};
+Shared& shared() {
+  static Shared s;
+  return s;
+}
+
+void pair(benchmark::State& state) {
+  Shared& s = shared();
+  for (auto _ : state) benchmark::DoNotOptimize(s.program.run_pair(s.a, s.b));
+  state.counters["device_ms"] = s.program.pair_sequence().total_milliseconds();
+}
+
+void cached_iteration(benchmark::State& state) {
+  Shared& s = shared();
+  s.program.encode_reference(s.a);
+  for (auto _ : state) benchmark::DoNotOptimize(s.program.estimate(s.b));
+  state.counters["device_ms"] = s.program.estimate_sequence().total_milliseconds();
+}
+
+void cold_start(benchmark::State& state, bool cache) {
+  const network::NetworkDesc desc = load();
+  const auto dir = std::filesystem::temp_directory_path() / "vkservo-bench-cache";
+  std::filesystem::remove_all(dir);
+  runtime::ContextOptions options = runtime::ContextOptions::from_environment();
+  options.pipeline_cache_dir = cache ? dir : std::filesystem::path();
+  if (cache) {  // warm the cache once
+    runtime::Context context(options);
+    network::SiameseProgram program(context, desc);
+  }
+  for (auto _ : state) {
+    runtime::Context context(options);
+    network::SiameseProgram program(context, desc);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+void opencv_pair(benchmark::State& state) {
+  if (!model_path()) {
+    state.SkipWithError("set VKSERVO_BENCH_MODEL to an ONNX file to compare with OpenCV DNN");
+    return;
+  }
+  Shared& s = shared();
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(model_path());
+  const int shape[] = {1, int(s.desc.channels), int(s.desc.height), int(s.desc.width)};
+  for (auto _ : state) {
+    net.setInput(cv::Mat(4, shape, CV_32F, s.a.data()), "image_a");
+    net.setInput(cv::Mat(4, shape, CV_32F, s.b.data()), "image_b");
+    benchmark::DoNotOptimize(net.forward());
+  }
+}
+
+}  // namespace
+}  // namespace vkservo::bench
+
+int main(int argc, char** argv) {
+  using namespace vkservo::bench;
+  benchmark::RegisterBenchmark("end_to_end/pair", pair)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("end_to_end/servo_iteration_cached_reference", cached_iteration)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("end_to_end/opencv_dnn_pair", opencv_pair)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("cold_start/pipeline_cache", [](benchmark::State& s) { cold_start(s, true); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("cold_start/no_pipeline_cache", [](benchmark::State& s) { cold_start(s, false); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::cout << "device: " << shared().context.info().name << ", model: "
+            << (model_path() ? model_path() : "built-in paper network (random weights)") << "\n";
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
