@@ -52,7 +52,7 @@ std::string describe_model(const network::NetworkDesc& desc) {
   std::ostringstream out;
   out << "architecture " << desc.architecture << ", input " << desc.channels << "x" << desc.height << "x" << desc.width
       << " per image, preprocessing: " << desc.preprocess.str() << ", label convention "
-      << network::convention_name(desc.convention) << "\n";
+      << servo::convention_name(desc.convention) << "\n";
   return out.str();
 }
 
@@ -111,12 +111,12 @@ void add_estimate_command(CLI::App& app) {
       cached_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
     }
     const network::PoseEstimate pose = network::decode_pose(raw, convention);
-    const Eigen::Vector3d rpy = network::roll_pitch_yaw(pose.rotation.toRotationMatrix()) * 180.0 / M_PI;
-    const Eigen::Vector3d mm = pose.translation * 1000.0;
+    const servo::PoseVector7 v = servo::to_vector(pose.delta);
+    const Eigen::Vector3d rpy = servo::roll_pitch_yaw(pose.delta.linear()) * 180.0 / M_PI;
+    const Eigen::Vector3d mm = pose.delta.translation() * 1000.0;
     std::cout << std::fixed << std::setprecision(4) << "{\n"
               << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"
-              << "  \"quaternion_wxyz\": [" << pose.rotation.w() << ", " << pose.rotation.x() << ", "
-              << pose.rotation.y() << ", " << pose.rotation.z() << "],\n"
+              << "  \"quaternion_wxyz\": [" << v[3] << ", " << v[4] << ", " << v[5] << ", " << v[6] << "],\n"
               << "  \"roll_pitch_yaw_deg\": [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "],\n"
               << "  \"label_convention\": \"" << (convention == network::LabelConvention::paper ? "paper" : "code")
               << "\",\n"

@@ -16,6 +16,16 @@ vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
 vkservo_test(pose_tests pose_preprocess_test.cpp)
+
+# servo/ tests: no Vulkan device, no network.
+function(vkservo_servo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vkservo_servo GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+vkservo_servo_test(servo_tests servo_pose_test.cpp servo_loop_test.cpp servo_sim_test.cpp)
+find_package(OpenCV REQUIRED COMPONENTS calib3d imgcodecs imgproc)
+target_link_libraries(servo_tests PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc)
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS dnn)

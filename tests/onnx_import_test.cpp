@@ -30,10 +30,9 @@ std::vector<float> prepare(const NetworkDesc& desc, const cv::Mat& image) {
 
 // The 7 outputs as PyTorch gives them: translation and the normalised quaternion.
 std::vector<double> normalised(const network::PoseVector& raw) {
-  const network::PoseEstimate pose = network::decode_pose(raw, network::LabelConvention::paper);
-  const double sign = raw[3] < 0 ? -1 : 1;  // decode_pose picks w >= 0; PyTorch keeps the sign
-  return {pose.translation.x(), pose.translation.y(), pose.translation.z(), sign * pose.rotation.w(),
-          sign * pose.rotation.x(), sign * pose.rotation.y(), sign * pose.rotation.z()};
+  const servo::PoseVector7 v = servo::to_vector(network::decode_pose(raw, network::LabelConvention::paper).delta);
+  const double sign = raw[3] < 0 ? -1 : 1;  // to_vector picks w >= 0; PyTorch keeps the sign
+  return {v[0], v[1], v[2], sign * v[3], sign * v[4], sign * v[5], sign * v[6]};
 }
 
 double error_against(const std::vector<double>& got, const std::array<float, 7>& expected) {

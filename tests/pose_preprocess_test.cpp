@@ -39,29 +39,13 @@ TEST(PoseOutput, BothConventionsLeadBackToTheReferencePose) {
     const PoseEstimate code = decode_pose(to_vector(b.inverse() * a, -0.5), LabelConvention::code);
     EXPECT_LT((paper.target(b).matrix() - a.matrix()).norm(), 1e-5) << "trial " << trial;
     EXPECT_LT((code.target(b).matrix() - a.matrix()).norm(), 1e-5) << "trial " << trial;
-    EXPECT_NEAR(paper.rotation.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(Eigen::Quaterniond(paper.delta.linear()).norm(), 1.0, 1e-12);
   }
 }
 
 TEST(PoseOutput, NonFiniteOrZeroQuaternionIsRefused) {
   EXPECT_THROW(decode_pose({0, 0, 0, 0, 0, 0, 0}, LabelConvention::paper), InputError);
   EXPECT_THROW(decode_pose({NAN, 0, 0, 1, 0, 0, 0}, LabelConvention::paper), InputError);
-}
-
-TEST(PoseOutput, RollPitchYawIsZyx) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> angle(-1.2, 1.2);
-  for (int trial = 0; trial < 50; ++trial) {
-    const double roll = angle(rng), pitch = angle(rng), yaw = angle(rng);
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-    const Eigen::Vector3d rpy = roll_pitch_yaw(r);
-    EXPECT_NEAR(rpy.x(), roll, 1e-9);
-    EXPECT_NEAR(rpy.y(), pitch, 1e-9);
-    EXPECT_NEAR(rpy.z(), yaw, 1e-9);
-  }
 }
 
 cv::Mat random_image(int rows, int cols, int type, uint64_t seed) {

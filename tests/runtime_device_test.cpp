@@ -5,7 +5,7 @@
 #include "vkservo/runtime/buffer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/device_info.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {

@@ -125,10 +125,6 @@ NetworkDesc vsnet_network(float width, uint32_t height, uint32_t image_width, ui
   return desc;
 }
 
-std::string convention_name(LabelConvention convention) {
-  return convention == LabelConvention::paper ? "paper (T_delta = T_A x T_B^-1)" : "code (T_delta = T_B^-1 x T_A)";
-}
-
 std::string PreprocessSpec::str() const {
   std::string text = scale == Scale::caffe_mean ? "0-255 minus mean (" : "scaled to [0, 1]";
   if (scale == Scale::caffe_mean)

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/pipeline_cache.hpp"
 

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 
 namespace vkservo::runtime {
 

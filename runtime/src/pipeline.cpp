@@ -1,7 +1,7 @@
 #include "vkservo/runtime/pipeline.hpp"
 
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 #include "vkservo/runtime/pipeline_cache.hpp"
 
 namespace vkservo::runtime {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 
 namespace vkservo::runtime {
 namespace {

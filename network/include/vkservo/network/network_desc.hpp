@@ -10,6 +10,7 @@
 
 #include "vkservo/network/op_case.hpp"
 #include "vkservo/network/preprocess_spec.hpp"
+#include "vkservo/servo/pose.hpp"
 
 namespace vkservo::network {
 
@@ -19,10 +20,8 @@ struct LayerDesc {
   std::vector<float> weight, bias;  // empty for pooling and LRN
 };
 
-// Which relative pose the network was trained to output for images (A, B):
-//   paper: T_delta = T_A x T_B^-1 (the paper's text); the target is T_delta x T_current
-//   code:  T_delta = T_B^-1 x T_A (the authors' code);  the target is T_current x T_delta
-enum class LabelConvention { paper, code };
+// Which relative pose the network was trained to output (see vkservo/servo/pose.hpp).
+using servo::LabelConvention;
 
 struct NetworkDesc {
   std::string architecture;  // "paper", "vsnet", or what the model file says
@@ -43,7 +42,5 @@ struct NetworkDesc {
 // weights from `seed` (uniform +-1/sqrt(fan-in), as PyTorch initialises them).
 NetworkDesc paper_network(float width = 1.0f, uint32_t height = 227, uint32_t image_width = 227, uint32_t seed = 1);
 NetworkDesc vsnet_network(float width = 1.0f, uint32_t height = 480, uint32_t image_width = 640, uint32_t seed = 1);
-
-std::string convention_name(LabelConvention convention);
 
 }  // namespace vkservo::network

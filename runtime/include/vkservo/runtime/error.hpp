@@ -1,8 +1,8 @@
 #pragma once
 // Errors thrown by vkservo. One type per kind of failure, all deriving from Error, so a
 // caller can catch what it can handle (a bad input) and let the rest (a lost device) go.
-#include <vulkan/vulkan_core.h>
-
+// Header-only and free of Vulkan, so that servo/ (which knows no Vulkan) throws them too.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -17,12 +17,12 @@ class Error : public std::runtime_error {
 // The Vulkan device or driver failed, or none is there.
 class DeviceError : public Error {
  public:
-  DeviceError(std::string message, VkResult result = VK_SUCCESS)
-      : Error(std::move(message)), result_(result) {}
-  VkResult result() const { return result_; }
+  // `result`: the VkResult of the failed call, 0 (VK_SUCCESS) when none failed.
+  explicit DeviceError(std::string message, int32_t result = 0) : Error(std::move(message)), result_(result) {}
+  int32_t result() const { return result_; }
 
  private:
-  VkResult result_;
+  int32_t result_;
 };
 
 // A shader or pipeline cannot be built for this device.
@@ -42,11 +42,5 @@ class InputError : public Error {
  public:
   using Error::Error;
 };
-
-// "VK_ERROR_OUT_OF_DEVICE_MEMORY" for a result code; "VkResult(<n>)" for unknown ones.
-std::string result_name(VkResult result);
-
-// Throws DeviceError naming `call` and the result code unless `result` is VK_SUCCESS.
-void check(VkResult result, std::string_view call);
 
 }  // namespace vkservo

@@ -1,4 +1,4 @@
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/vk_check.hpp"
 
 #include <vulkan/vulkan.hpp>  // vk::to_string, used here only
 

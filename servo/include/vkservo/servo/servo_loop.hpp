@@ -1,0 +1,73 @@
+#pragma once
+// The servo loop: capture, estimate the delta to the reference pose, command
+// T_target = delta x T_current (or a part of that step), until the estimate says the
+// reference is reached, or a limit is hit.
+//
+// Far from the goal the loop takes `gain` of each estimated step. Once the estimated
+// step is within the fine radius it takes `fine_gain` of it: each new image then averages
+// into the pose (a first-order filter), so the final error is well below the error of
+// one estimate. It stops (converged) when, after at least `min_fine_iterations` fine
+// steps, the estimated step is below the stop thresholds.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkservo/servo/interfaces.hpp"
+
+namespace vkservo::servo {
+
+struct ServoOptions {
+  double gain = 1.0;
+  double fine_gain = 0.3;
+  double fine_translation_mm = 2.0, fine_rotation_deg = 1.0;
+  double stop_translation_mm = 1.0, stop_rotation_deg = 0.6;
+  int min_fine_iterations = 8;
+  int max_iterations = 60;
+  // Diverged: the estimated step grew this many iterations in a row (outside the fine
+  // radius), or the pose left this box around the default pose.
+  int growth_limit = 4;
+  double workspace_mm = 150, workspace_deg = 60;
+
+  void validate() const;  // InputError naming a gain outside (0, 1] or a limit below 1
+};
+
+enum class ServoStatus { converged, diverged, not_converged };
+std::string status_name(ServoStatus status);
+
+struct ServoIteration {
+  int index = 0;
+  Pose pose;      // where the robot was when the image was taken
+  Pose estimate;  // the estimated delta to the reference
+  Pose command;   // where the robot was sent
+  double step_mm = 0, step_deg = 0;  // size of the estimated delta
+  bool fine = false;
+  std::optional<AxisErrors> error;  // of `pose` against the true reference, when known
+};
+
+struct ServoResult {
+  ServoStatus status = ServoStatus::not_converged;
+  std::string reason;
+  std::vector<ServoIteration> iterations;
+  Pose final_pose = Pose::Identity();
+  std::optional<AxisErrors> final_error;  // against the true reference, when known
+  std::vector<cv::Mat> images;            // one per iteration when asked for
+};
+
+struct ServoRun {
+  ServoOptions options;
+  std::optional<Pose> true_reference;  // the simulator knows it: errors get logged
+  bool keep_images = false;
+  std::function<void(const ServoIteration&)> on_iteration;  // e.g. print each one
+};
+
+// InputError (bad pose, bad options) is thrown; a camera that sees nothing or an
+// estimate that is not a pose ends the run as diverged with the reason.
+ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, Camera& camera, Robot& robot,
+                      const ServoRun& run);
+
+// Size of a transform: translation norm in mm and rotation angle in degrees.
+double translation_mm(const Pose& pose);
+double rotation_deg(const Pose& pose);
+
+}  // namespace vkservo::servo

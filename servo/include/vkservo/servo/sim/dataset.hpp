@@ -1,0 +1,64 @@
+#pragma once
+// Training data as the paper collected it: end-effector poses sampled around the default
+// pose — the origin uniformly in a vertical cylinder of radius 5 mm and height 10 mm
+// whose bottom centre is the default pose (so only upwards), roll and pitch uniformly
+// in +-5 degrees, yaw in +-10 degrees — and for each an image and its label T_d2e.
+//
+// A dataset directory holds the images (000000.png ...) and labels.csv:
+//   # vkservo dataset v1; connector=B2; seed=7; camera=640x480 fov=70 ...
+//   file,split,x_m,y_m,z_m,qw,qx,qy,qz
+//   000000.png,train,0.0012,-0.0031,-0.0047,0.9991,0.0123,-0.0345,0.0211
+// x, y, z and the quaternion are T_d2e in the default pose's frame (its z points down,
+// so z < 0 is above the default pose). Splits follow the paper: 50 validation and 50
+// test samples per connector (a tenth each below 500 samples), the rest train. Pairs
+// are formed on the fly: n samples give n^2 ordered pairs (see pair_of).
+#include <filesystem>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vkservo/servo/pose.hpp"
+#include "vkservo/servo/sim/renderer.hpp"
+
+namespace vkservo::servo::sim {
+
+struct SampleRanges {
+  double radius_mm = 5.0, height_mm = 10.0;
+  double roll_pitch_deg = 5.0, yaw_deg = 10.0;
+};
+
+// One T_d2e drawn from the ranges.
+Pose sample_pose(std::mt19937& rng, const SampleRanges& ranges = {});
+
+struct Sample {
+  std::string file;
+  std::string split;  // train, val or test
+  Pose t_d2e;
+};
+
+struct DatasetOptions {
+  std::filesystem::path directory;
+  ConnectorSpec connector;
+  int count = 1000;
+  uint32_t seed = 1;
+  bool augment = true;  // random lighting, noise and blur per image (RenderOptions::random)
+  SampleRanges ranges;
+};
+
+// The split of sample i of n.
+std::string split_of(int index, int count);
+
+// Writes the images and labels.csv. InputError, with nothing written, when the
+// directory exists and is not empty or the count is not positive. `progress` is called
+// after each sample with (done, count).
+std::vector<Sample> write_dataset(const DatasetOptions& options,
+                                  const std::function<void(int, int)>& progress = {});
+
+// Reads labels.csv back; InputError naming the file and line when it is malformed.
+std::vector<Sample> read_labels(const std::filesystem::path& directory);
+
+// Pair k of n samples (k < n^2): (reference, current) indices.
+inline std::pair<int, int> pair_of(long long k, int n) { return {static_cast<int>(k / n), static_cast<int>(k % n)}; }
+
+}  // namespace vkservo::servo::sim

@@ -1,0 +1,113 @@
+#include "vkservo/servo/sim/dataset.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::servo::sim {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+}
+
+Pose sample_pose(std::mt19937& rng, const SampleRanges& r) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double radius = r.radius_mm * std::sqrt(u(rng)) * 1e-3, angle = 2 * M_PI * u(rng);
+  const double up = r.height_mm * u(rng) * 1e-3;
+  auto symmetric = [&](double limit_deg) { return (2 * u(rng) - 1) * limit_deg * kDeg; };
+  const double roll = symmetric(r.roll_pitch_deg), pitch = symmetric(r.roll_pitch_deg), yaw = symmetric(r.yaw_deg);
+  // The default frame's z points down: up is -z.
+  return pose_from_rpy({radius * std::cos(angle), radius * std::sin(angle), -up}, roll, pitch, yaw);
+}
+
+std::string split_of(int index, int count) {
+  const int held = count >= 500 ? 50 : count / 10;
+  if (index >= count - held) return "test";
+  if (index >= count - 2 * held) return "val";
+  return "train";
+}
+
+std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<void(int, int)>& progress) {
+  if (o.count <= 0) throw InputError("dataset count must be positive, not " + std::to_string(o.count));
+  std::error_code error;
+  if (std::filesystem::exists(o.directory)) {
+    if (!std::filesystem::is_directory(o.directory))
+      throw InputError(o.directory.string() + " exists and is not a directory; nothing was written");
+    if (!std::filesystem::is_empty(o.directory))
+      throw InputError(o.directory.string() + " exists and is not empty; choose a new directory (nothing was overwritten)");
+  }
+  std::filesystem::create_directories(o.directory, error);
+  if (error) throw InputError("cannot create " + o.directory.string() + ": " + error.message());
+
+  const Renderer renderer(connector_scene(o.connector));
+  std::mt19937 rng(o.seed);
+  std::vector<Sample> samples;
+  std::ofstream labels(o.directory / "labels.csv");
+  const CameraModel& camera = renderer.camera();
+  labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
+         << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
+         << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0) << "\n"
+         << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n"
+         << std::setprecision(9);
+  const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
+  for (int i = 0; i < o.count; ++i) {
+    Sample s;
+    std::ostringstream name;
+    name << std::setw(6) << std::setfill('0') << i << ".png";
+    s.file = name.str();
+    s.split = split_of(i, o.count);
+    s.t_d2e = sample_pose(rng, o.ranges);
+    const RenderOptions look = o.augment ? RenderOptions::random(rng) : RenderOptions{};
+    if (!cv::imwrite((o.directory / s.file).string(), renderer.render(s.t_d2e, look), png))
+      throw InputError("cannot write " + (o.directory / s.file).string());
+    const PoseVector7 v = to_vector(s.t_d2e);
+    labels << s.file << "," << s.split;
+    for (double x : v) labels << "," << x;
+    labels << "\n";
+    samples.push_back(s);
+    if (progress) progress(i + 1, o.count);
+  }
+  if (!labels) throw InputError("cannot write " + (o.directory / "labels.csv").string());
+  return samples;
+}
+
+std::vector<Sample> read_labels(const std::filesystem::path& directory) {
+  const std::filesystem::path path = directory / "labels.csv";
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open (not a vkservo dataset directory?)");
+  std::vector<Sample> samples;
+  std::string line;
+  int number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line.rfind("file,split,", 0) != 0) throw InputError(path.string() + ":" + std::to_string(number) + ": expected the header line");
+      header = true;
+      continue;
+    }
+    std::stringstream fields(line);
+    Sample s;
+    std::getline(fields, s.file, ',');
+    std::getline(fields, s.split, ',');
+    PoseVector7 v{};
+    std::string cell;
+    for (double& x : v) {
+      if (!std::getline(fields, cell, ',')) throw InputError(path.string() + ":" + std::to_string(number) + ": expected 9 columns");
+      try {
+        x = std::stod(cell);
+      } catch (const std::exception&) {
+        throw InputError(path.string() + ":" + std::to_string(number) + ": '" + cell + "' is not a number");
+      }
+    }
+    s.t_d2e = from_vector(v);
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+}  // namespace vkservo::servo::sim

@@ -1,0 +1,159 @@
+// The servo loop with oracle estimators (no device, no network), and the insertion model.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+#include "vkservo/servo/oracle_estimator.hpp"
+#include "vkservo/servo/servo_loop.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/simulated_arm.hpp"
+
+namespace vkservo::servo {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Table I of the paper, transcribed here from its LaTeX source: rows 0.00 ... 2.25 deg,
+// columns 0.0 ... 0.7 mm.
+const char* kPaperTable[10] = {"1111111x", "1111111x", "11111xxx", "1111xxxx", "111xxxxx",
+                               "111xxxxx", "11xxxxxx", "11xxxxxx", "11xxxxxx", "xxxxxxxx"};
+
+TEST(InsertionModel, EveryCellOfThePapersTable) {
+  for (int r = 0; r < 10; ++r)
+    for (int t = 0; t < 8; ++t) {
+      const bool expected = kPaperTable[r][t] == '1';
+      EXPECT_EQ(insertion_succeeds(0.1 * t, 0.25 * r), expected) << t * 0.1 << " mm, " << r * 0.25 << " deg";
+      // Just below a cell's values belongs to that cell too.
+      if (t > 0 && r > 0) EXPECT_EQ(insertion_succeeds(0.1 * t - 0.03, 0.25 * r - 0.1), expected);
+    }
+}
+
+TEST(InsertionModel, TheIssuesExamplesAndBeyondTheTable) {
+  EXPECT_TRUE(insertion_succeeds(0.6, 0.25));
+  EXPECT_FALSE(insertion_succeeds(0.6, 0.5));
+  for (double t = 0; t <= 0.7; t += 0.1) EXPECT_FALSE(insertion_succeeds(t, 2.25));
+  EXPECT_FALSE(insertion_succeeds(0.71, 0.0));
+  EXPECT_FALSE(insertion_succeeds(0.0, 2.3));
+  EXPECT_FALSE(insertion_succeeds(NAN, 0.0));
+  AxisErrors e;
+  e.x_mm = 0.2, e.y_mm = 0.55, e.z_mm = 0.1, e.yaw_deg = 0.2;
+  EXPECT_TRUE(insertion_succeeds(e));  // judged by its largest components: (0.55, 0.2) -> cell (0.6, 0.25)
+  e.pitch_deg = 0.3;
+  EXPECT_FALSE(insertion_succeeds(e));  // (0.55, 0.3) -> cell (0.6, 0.5)
+}
+
+// The oracle ignores images: the loop's logic alone, fast.
+class BlankCamera : public Camera {
+ public:
+  cv::Mat capture() override { return {}; }
+};
+
+class BlindCamera : public Camera {
+ public:
+  cv::Mat capture() override { throw InputError("the camera looks away from the scene (nothing visible)"); }
+};
+
+// 3 cm in a random direction and 20 degrees about a random axis away from `reference`.
+Pose offset_start(const Pose& reference, std::mt19937& rng, double mm, double deg) {
+  std::normal_distribution<double> n(0, 1);
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  return make_pose(dir * mm * 1e-3, Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, axis))) * reference;
+}
+
+TEST(ServoLoop, NoisyOracleEndsWithinTheInsertionToleranceFromFarAway) {
+  // The paper's single-shot claim: errors below 0.6 mm and 0.4 degrees per axis.
+  std::mt19937 rng(2026);
+  int successes = 0, converged = 0, iterations = 0;
+  const int trials = 200;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Pose reference = sim::sample_pose(rng);
+    sim::SimulatedRobot robot(offset_start(reference, rng, 30.0, 20.0));
+    OracleEstimator oracle(robot, reference, {0.6, 0.4, 1.0, static_cast<uint32_t>(trial + 1)});
+    BlankCamera camera;
+    ServoRun run;
+    run.true_reference = reference;
+    const ServoResult result = run_servo({}, oracle, camera, robot, run);
+    converged += result.status == ServoStatus::converged;
+    successes += insertion_succeeds(*result.final_error);
+    iterations += static_cast<int>(result.iterations.size());
+  }
+  const double rate = 100.0 * successes / trials;
+  std::cout << "noisy oracle (+-0.6 mm, +-0.4 deg per axis) from 30 mm / 20 deg: " << successes << "/" << trials
+            << " insertions succeed (" << rate << "%), " << converged << " converged, "
+            << double(iterations) / trials << " images per trial on average\n";
+  EXPECT_EQ(converged, trials);
+  EXPECT_GE(rate, 97.5);
+}
+
+TEST(ServoLoop, AnEstimatorThatUndershootsByHalfStillConverges) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose reference = sim::sample_pose(rng);
+    sim::SimulatedRobot robot(offset_start(reference, rng, 30.0, 20.0));
+    OracleEstimator oracle(robot, reference, {0.0, 0.0, 0.5, 1});
+    BlankCamera camera;
+    ServoRun run;
+    run.true_reference = reference;
+    const ServoResult result = run_servo({}, oracle, camera, robot, run);
+    EXPECT_EQ(result.status, ServoStatus::converged) << result.reason;
+    // It stops on its own (halved) estimate being below the stop thresholds, so the
+    // true error is at most twice them: the loop cannot see a bias, only survive it.
+    EXPECT_LE(translation_mm(result.final_pose * reference.inverse()), 2 * run.options.stop_translation_mm);
+    EXPECT_LE(rotation_deg(result.final_pose * reference.inverse()), 2 * run.options.stop_rotation_deg);
+  }
+}
+
+TEST(ServoLoop, AnEstimatorPointingAwayDiverges) {
+  const Pose reference = Pose::Identity();
+  sim::SimulatedRobot robot(pose_from_rpy({0.01, 0, 0}, 0, 0, 0));
+  OracleEstimator oracle(robot, reference, {0.0, 0.0, -0.8, 1});
+  BlankCamera camera;
+  const ServoResult result = run_servo({}, oracle, camera, robot, {});
+  EXPECT_EQ(result.status, ServoStatus::diverged) << result.reason;
+}
+
+TEST(ServoLoop, ACameraThatSeesNothingEndsTheRunAsDiverged) {
+  sim::SimulatedRobot robot(Pose::Identity());
+  OracleEstimator oracle(robot, Pose::Identity(), {});
+  BlindCamera camera;
+  const ServoResult result = run_servo({}, oracle, camera, robot, {});
+  EXPECT_EQ(result.status, ServoStatus::diverged);
+  EXPECT_NE(result.reason.find("nothing visible"), std::string::npos) << result.reason;
+}
+
+TEST(ServoLoop, BadStartPoseOrOptionsAreRefused) {
+  Pose nan_pose = Pose::Identity();
+  nan_pose.translation().x() = NAN;
+  EXPECT_THROW(sim::SimulatedRobot{nan_pose}, InputError);
+  sim::SimulatedRobot robot(Pose::Identity());
+  OracleEstimator oracle(robot, Pose::Identity(), {});
+  BlankCamera camera;
+  ServoRun run;
+  run.options.gain = 0;
+  EXPECT_THROW(run_servo({}, oracle, camera, robot, run), InputError);
+  run.options = {};
+  run.true_reference = nan_pose;
+  EXPECT_THROW(run_servo({}, oracle, camera, robot, run), InputError);
+}
+
+TEST(ServoLoop, WithTheRenderedCameraInTheLoop) {
+  const sim::Renderer renderer(sim::connector_scene({'B', 2}));
+  std::mt19937 rng(3);
+  const Pose reference = sim::sample_pose(rng);
+  sim::SimulatedRobot robot(offset_start(reference, rng, 15.0, 8.0));
+  OracleEstimator oracle(robot, reference, {0.3, 0.2, 1.0, 5});
+  sim::SimulatedCamera camera(renderer, robot, {});
+  ServoRun run;
+  run.true_reference = reference;
+  run.keep_images = true;
+  const ServoResult result = run_servo(renderer.render(reference), oracle, camera, robot, run);
+  EXPECT_EQ(result.status, ServoStatus::converged) << result.reason;
+  ASSERT_EQ(result.images.size(), result.iterations.size());
+  EXPECT_EQ(result.images.front().size(), cv::Size(640, 480));
+}
+
+}  // namespace
+}  // namespace vkservo::servo

@@ -1,0 +1,216 @@
+// The simulator: geometry against cv::projectPoints, the paper's sampling ranges,
+// datasets on disk, and bad input.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>  // before OpenCV's Eigen bridge
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/renderer.hpp"
+
+namespace vkservo::servo::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// White plane with dark Gaussian dots (sigma 0.8 mm) at known positions, drawn
+// analytically per texel so each dot is symmetric about its centre.
+SceneTexture dot_scene(const std::vector<cv::Point2d>& dots_mm) {
+  SceneTexture scene;
+  scene.mm_per_px = 0.1;
+  scene.image = cv::Mat(1200, 1600, CV_8UC3);
+  scene.left_mm = -80 + 0.05;
+  scene.top_mm = 60 - 0.05;
+  scene.connector_mm = cv::Rect2d(-5, -5, 10, 10);
+  const double sigma = 0.8;
+  for (int v = 0; v < scene.image.rows; ++v)
+    for (int u = 0; u < scene.image.cols; ++u) {
+      const double x = scene.left_mm + u * scene.mm_per_px, y = scene.top_mm - v * scene.mm_per_px;
+      double dark = 0;
+      for (const auto& d : dots_mm) dark += std::exp(-((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y)) / (2 * sigma * sigma));
+      const auto value = static_cast<uint8_t>(std::lround(255 - 220 * std::min(dark, 1.0)));
+      scene.image.at<cv::Vec3b>(v, u) = {value, value, value};
+    }
+  return scene;
+}
+
+cv::Point2d dark_centroid(const cv::Mat& image, cv::Point2d around, int radius) {
+  double sx = 0, sy = 0, sw = 0;
+  for (int y = int(around.y) - radius; y <= int(around.y) + radius; ++y)
+    for (int x = int(around.x) - radius; x <= int(around.x) + radius; ++x) {
+      const double w = 255.0 - image.at<cv::Vec3b>(y, x)[0];
+      sx += w * x, sy += w * y, sw += w;
+    }
+  return {sx / sw, sy / sw};
+}
+
+TEST(Renderer, ScenePointsLandWhereProjectPointsPutsThem) {
+  const std::vector<cv::Point2d> dots = {{0, 0}, {-12, 8}, {15, -9}, {-20, -14}, {22, 12}, {5, 18}};
+  const Renderer renderer(dot_scene(dots));
+  const CameraModel& camera = renderer.camera();
+  std::mt19937 rng(1);
+  double worst = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pose t_d2e = trial == 0 ? Pose::Identity() : sample_pose(rng);
+    const cv::Mat image = renderer.render(t_d2e);
+    // The independent projection: OpenCV's, from the camera pose.
+    const Pose camera_from_world = camera.world_from_camera(t_d2e).inverse();
+    cv::Matx33d r;
+    cv::eigen2cv(Eigen::Matrix3d(camera_from_world.linear()), r);
+    cv::Mat rvec;
+    cv::Rodrigues(r, rvec);
+    const Eigen::Vector3d t = camera_from_world.translation();
+    std::vector<cv::Point3d> points;
+    for (const auto& d : dots) points.push_back({d.x / 1000.0, d.y / 1000.0, 0.0});
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(points, rvec, cv::Vec3d(t.x(), t.y(), t.z()), camera.intrinsics(), cv::noArray(), projected);
+    for (const cv::Point2d& p : projected) {
+      if (p.x < 12 || p.y < 12 || p.x > image.cols - 13 || p.y > image.rows - 13) continue;
+      const cv::Point2d seen = dark_centroid(image, p, 9);
+      worst = std::max(worst, cv::norm(seen - p));
+      EXPECT_LT(cv::norm(seen - p), 0.1) << "trial " << trial << ": projected " << p << ", rendered " << seen;
+    }
+  }
+  std::cout << "largest distance between projected and rendered dot centres: " << worst << " px\n";
+}
+
+TEST(Renderer, DefaultViewShowsTheConnectorBesideTheImageCentre) {
+  const Renderer renderer(connector_scene({'A', 1}));
+  const cv::Point2d c = renderer.project_mm(Pose::Identity(), {0, 0});
+  // The camera sits 30 mm beside the tool axis at 15 cm: 0.2 x f = 91 px off centre.
+  EXPECT_NEAR(c.x, 319.5 - 0.2 * renderer.camera().focal_px(), 1e-6);
+  EXPECT_NEAR(c.y, 239.5, 1e-6);
+  const cv::Mat image = renderer.render(Pose::Identity());
+  // The blue body of A1 is at the connector's place.
+  // 6 mm below the centre: past the socket (4.6 mm), on the body (8 mm).
+  const cv::Vec3b body = image.at<cv::Vec3b>(int(c.y) + 19, int(c.x));
+  EXPECT_GT(body[0], body[2] + 60) << "expected blue at the connector, got " << body;
+}
+
+TEST(Renderer, NineConnectorsLookDifferent) {
+  std::vector<cv::Mat> views;
+  for (char shape : {'A', 'B', 'C'})
+    for (int size = 1; size <= 3; ++size) views.push_back(Renderer(connector_scene({shape, size})).render(Pose::Identity()));
+  for (size_t i = 0; i < views.size(); ++i)
+    for (size_t j = i + 1; j < views.size(); ++j) EXPECT_GT(cv::norm(views[i], views[j], cv::NORM_L1), 1e5);
+}
+
+TEST(Renderer, OptionsChangeTheImageAndStayInRange) {
+  const Renderer renderer(connector_scene({'C', 2}));
+  const cv::Mat plain = renderer.render(Pose::Identity());
+  RenderOptions o;
+  o.gradient = 0.3, o.shadow = 0.4, o.specular = 0.5, o.noise_sigma = 3, o.blur_sigma = 1, o.occlusion = 0.5, o.seed = 4;
+  const cv::Mat changed = renderer.render(Pose::Identity(), o);
+  EXPECT_EQ(changed.type(), CV_8UC3);
+  EXPECT_GT(cv::norm(plain, changed, cv::NORM_L1), 1e6);
+  o.shadow = 1.5;
+  EXPECT_THROW(renderer.render(Pose::Identity(), o), InputError);
+}
+
+TEST(Renderer, LookingAwayOrANanPoseIsAClearError) {
+  const Renderer renderer(connector_scene({'B', 1}));
+  try {
+    renderer.render(pose_from_rpy({0, 0, 0}, 0, 80 * kDeg, 0));
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("nothing visible"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(renderer.render(pose_from_rpy({0, 0, 0.2}, 0, 0, 0)), InputError);  // 5 cm behind the plane
+  Pose nan_pose = Pose::Identity();
+  nan_pose.translation().y() = NAN;
+  EXPECT_THROW(renderer.render(nan_pose), InputError);
+  EXPECT_THROW(texture_from_file("/nonexistent/texture.png", 100, 100), InputError);
+  EXPECT_THROW(ConnectorSpec::parse("D4"), InputError);
+}
+
+TEST(Renderer, AnyImageCanBeTheScene) {
+  const auto path = std::filesystem::temp_directory_path() / "vkservo-texture-test.png";
+  cv::Mat photo(300, 400, CV_8UC3, cv::Scalar(200, 200, 200));
+  cv::circle(photo, {200, 150}, 40, cv::Scalar(0, 0, 255), cv::FILLED);
+  cv::imwrite(path.string(), photo);
+  const Renderer renderer(texture_from_file(path.string(), 80, 60));
+  const cv::Mat image = renderer.render(Pose::Identity());
+  const cv::Point2d c = renderer.project_mm(Pose::Identity(), {0, 0});
+  const cv::Vec3b centre = image.at<cv::Vec3b>(int(c.y), int(c.x));
+  EXPECT_GT(centre[2], 200);  // the red disc at the texture's centre
+  EXPECT_LT(centre[0], 60);
+  std::filesystem::remove(path);
+}
+
+TEST(Sampling, FollowsThePapersRanges) {
+  std::mt19937 rng(11);
+  const int n = 20000;
+  int inner = 0;
+  double min_z = 0, max_z = -1, max_roll = 0, max_yaw = 0, max_pitch = 0;
+  for (int i = 0; i < n; ++i) {
+    const Pose p = sample_pose(rng);
+    const Eigen::Vector3d t = p.translation() * 1000.0;
+    const double r = std::hypot(t.x(), t.y());
+    ASSERT_LE(r, 5.0 + 1e-9);
+    ASSERT_LE(t.z(), 1e-9);  // above the default pose only (its z points down)
+    ASSERT_GE(t.z(), -10.0 - 1e-9);
+    inner += r <= 5.0 / std::sqrt(2.0);
+    min_z = std::min(min_z, t.z()), max_z = std::max(max_z, t.z());
+    const Eigen::Vector3d rpy = roll_pitch_yaw(p.linear()) / kDeg;
+    ASSERT_LE(std::abs(rpy.x()), 5.0 + 1e-6);
+    ASSERT_LE(std::abs(rpy.y()), 5.0 + 1e-6);
+    ASSERT_LE(std::abs(rpy.z()), 10.0 + 1e-6);
+    max_roll = std::max(max_roll, std::abs(rpy.x())), max_pitch = std::max(max_pitch, std::abs(rpy.y()));
+    max_yaw = std::max(max_yaw, std::abs(rpy.z()));
+  }
+  // Uniform in the disc: half the samples within r / sqrt(2) (binomial sd 0.35%).
+  EXPECT_NEAR(double(inner) / n, 0.5, 0.015);
+  EXPECT_LT(min_z, -9.9);
+  EXPECT_GT(max_z, -0.1);
+  EXPECT_GT(max_roll, 4.95);
+  EXPECT_GT(max_pitch, 4.95);
+  EXPECT_GT(max_yaw, 9.9);
+}
+
+TEST(Dataset, WritesImagesAndLabelsAndRefusesToOverwrite) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-dataset-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  DatasetOptions options;
+  options.directory = dir;
+  options.connector = {'B', 2};
+  options.count = 20;
+  options.seed = 5;
+  int calls = 0;
+  const std::vector<Sample> written = write_dataset(options, [&](int done, int count) {
+    ++calls;
+    EXPECT_EQ(count, 20);
+    EXPECT_EQ(done, calls);
+  });
+  EXPECT_EQ(calls, 20);
+  const std::vector<Sample> read = read_labels(dir);
+  ASSERT_EQ(read.size(), 20u);
+  int val = 0, test = 0;
+  for (size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(read[i].file, written[i].file);
+    EXPECT_LT((read[i].t_d2e.matrix() - written[i].t_d2e.matrix()).norm(), 1e-7);
+    const cv::Mat image = cv::imread((dir / read[i].file).string());
+    EXPECT_EQ(image.size(), cv::Size(640, 480));
+    val += read[i].split == "val";
+    test += read[i].split == "test";
+  }
+  EXPECT_EQ(val, 2);
+  EXPECT_EQ(test, 2);
+  const auto before = std::filesystem::last_write_time(dir / "labels.csv");
+  EXPECT_THROW(write_dataset(options), InputError);
+  EXPECT_EQ(std::filesystem::last_write_time(dir / "labels.csv"), before);
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(split_of(899, 1000), "train");
+  EXPECT_EQ(split_of(900, 1000), "val");
+  EXPECT_EQ(split_of(949, 1000), "val");
+  EXPECT_EQ(split_of(950, 1000), "test");
+  EXPECT_EQ(split_of(999, 1000), "test");
+  EXPECT_EQ(pair_of(7, 3), (std::pair<int, int>{2, 1}));
+}
+
+}  // namespace
+}  // namespace vkservo::servo::sim
