@@ -8,5 +8,8 @@ void add_devices_command(CLI::App& app);
 void add_smoke_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_estimate_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_dataset_command(CLI::App& app);
+void add_servo_command(CLI::App& app);
 
 }  // namespace vkservo::apps

@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   vkservo::apps::add_smoke_command(app);
   vkservo::apps::add_info_command(app);
   vkservo::apps::add_estimate_command(app);
+  vkservo::apps::add_render_command(app);
+  vkservo::apps::add_dataset_command(app);
+  vkservo::apps::add_servo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -48,3 +48,29 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.estimate_corrupt_model COMMAND vkservo_cli estimate --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden ${images})
   set_tests_properties(cli.estimate_corrupt_model PROPERTIES PASS_REGULAR_EXPRESSION "not an ONNX model")
 endif()
+
+# The simulator commands end to end (no device: the oracle estimator).
+if(TARGET vkservo_cli)
+  set(sim_out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli)
+  add_test(NAME cli.render COMMAND vkservo_cli render --connector C2 --pose 1,2,-3,2,-1,4 --random-lighting --out ${sim_out}-render.png)
+  set_tests_properties(cli.render PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*640x480")
+  add_test(NAME cli.render_looking_away COMMAND vkservo_cli render --pose 0,0,0,0,80,0 --out ${sim_out}-away.png)
+  set_tests_properties(cli.render_looking_away PROPERTIES PASS_REGULAR_EXPRESSION "nothing visible")
+  add_test(NAME cli.render_nan_pose COMMAND vkservo_cli render --pose 0,nan,0,0,0,0 --out ${sim_out}-nan.png)
+  set_tests_properties(cli.render_nan_pose PROPERTIES PASS_REGULAR_EXPRESSION "not (finite|a number)")
+  add_test(NAME cli.render_bad_texture COMMAND vkservo_cli render --texture ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden
+    --texture-size 100 80 --out ${sim_out}-texture.png)
+  set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "cannot read the image")
+  add_test(NAME cli.servo_oracle COMMAND vkservo_cli servo --sim --estimator oracle --connector B2 --seed 3 --out ${sim_out}-servo)
+  set_tests_properties(cli.servo_oracle PROPERTIES PASS_REGULAR_EXPRESSION "converged:.*insertion .*SUCCEEDS")
+  # The dataset test writes a fresh directory, then refuses to write over it.
+  add_test(NAME cli.dataset COMMAND sh -c "rm -rf '${sim_out}-dataset' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${sim_out}-dataset' --connector A3 --count 30 --seed 2")
+  set_tests_properties(cli.dataset PROPERTIES PASS_REGULAR_EXPRESSION "wrote 30 samples")
+  add_test(NAME cli.dataset_existing_dir COMMAND vkservo_cli dataset --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --count 5)
+  set_tests_properties(cli.dataset_existing_dir PROPERTIES PASS_REGULAR_EXPRESSION "not empty.*nothing was overwritten")
+endif()
+
+# servo/ knows no Vulkan (DESIGN.md): none of its files includes a Vulkan or runtime header
+# other than the Vulkan-free error types.
+add_test(NAME servo.includes_no_vulkan COMMAND sh -c
+  "! grep -rnE '#include [<\"](vulkan/|vkservo/runtime/(context|buffer|sequence|vk_check|pipeline|device_info|transfer|descriptor)|vkservo/network/)' '${CMAKE_SOURCE_DIR}/servo'")

@@ -1,6 +1,9 @@
 #include "vkservo/servo/sim/dataset.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <fstream>
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
@@ -52,7 +55,8 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
          << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0) << "\n"
          << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n"
          << std::setprecision(9);
-  const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
+  // Poses and looks are drawn in order (the seed fixes the dataset), images rendered
+  // and written in parallel.
   for (int i = 0; i < o.count; ++i) {
     Sample s;
     std::ostringstream name;
@@ -60,15 +64,31 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
     s.file = name.str();
     s.split = split_of(i, o.count);
     s.t_d2e = sample_pose(rng, o.ranges);
-    const RenderOptions look = o.augment ? RenderOptions::random(rng) : RenderOptions{};
-    if (!cv::imwrite((o.directory / s.file).string(), renderer.render(s.t_d2e, look), png))
-      throw InputError("cannot write " + (o.directory / s.file).string());
+    samples.push_back(s);
+  }
+  std::vector<RenderOptions> looks(o.count);
+  if (o.augment)
+    for (RenderOptions& look : looks) look = RenderOptions::random(rng);
+  const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
+  std::atomic<int> done{0}, failed{-1};
+  std::mutex progress_mutex;
+  cv::parallel_for_(cv::Range(0, o.count), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      if (!cv::imwrite((o.directory / samples[i].file).string(), renderer.render(samples[i].t_d2e, looks[i]), png))
+        failed = i;
+      const int finished = ++done;
+      if (progress) {
+        std::lock_guard lock(progress_mutex);
+        progress(finished, o.count);
+      }
+    }
+  });
+  if (failed >= 0) throw InputError("cannot write " + (o.directory / samples[failed].file).string());
+  for (const Sample& s : samples) {
     const PoseVector7 v = to_vector(s.t_d2e);
     labels << s.file << "," << s.split;
     for (double x : v) labels << "," << x;
     labels << "\n";
-    samples.push_back(s);
-    if (progress) progress(i + 1, o.count);
   }
   if (!labels) throw InputError("cannot write " + (o.directory / "labels.csv").string());
   return samples;

@@ -93,9 +93,12 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   if (o.gradient > 0) {
     const double a = o.gradient_angle_deg * M_PI / 180.0, dx = std::cos(a), dy = std::sin(a);
     const double span = std::abs(dx) * w + std::abs(dy) * h;
-    for (int y = 0; y < image.rows; ++y)
-      for (int x = 0; x < image.cols; ++x)
-        light.at<float>(y, x) *= static_cast<float>(1.0 - o.gradient * (((x - w / 2) * dx + (y - h / 2) * dy) / span + 0.5));
+    for (int y = 0; y < image.rows; ++y) {
+      float* row = light.ptr<float>(y);
+      const double base = 1.0 - o.gradient * (((-w / 2) * dx + (y - h / 2) * dy) / span + 0.5);
+      const double per_x = -o.gradient * dx / span;
+      for (int x = 0; x < image.cols; ++x) row[x] = static_cast<float>(base + per_x * x);
+    }
   }
   if (o.shadow > 0) {  // the arm's shadow: a soft band across part of the view
     cv::Mat band(image.size(), CV_32F, cv::Scalar(0));
@@ -103,7 +106,11 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
     const double a = M_PI * u(rng), len = w + h;
     const cv::Point2d d(std::cos(a) * len, std::sin(a) * len);
     cv::line(band, c - d, c + d, cv::Scalar(1.0), static_cast<int>(w * (0.15 + 0.25 * u(rng))), cv::LINE_AA);
-    cv::GaussianBlur(band, band, cv::Size(0, 0), w * 0.04);
+    // A soft edge; blurred at quarter size (it is smooth anyway), then scaled back.
+    cv::Mat small;
+    cv::resize(band, small, band.size() / 4, 0, 0, cv::INTER_AREA);
+    cv::GaussianBlur(small, small, cv::Size(0, 0), w * 0.01);
+    cv::resize(small, band, band.size(), 0, 0, cv::INTER_LINEAR);
     light = light.mul(1.0 - o.shadow * band);
   }
   cv::Mat value;

@@ -73,7 +73,7 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
                                                 std::to_string(i + 1) + " images");
     }
     fine_iterations += it.fine ? 1 : 0;
-    const Pose target = reference_from_label(it.estimate, it.pose, LabelConvention::paper);
+    const Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
     it.command = interpolate(it.pose, target, it.fine ? o.fine_gain : o.gain);
     result.iterations.push_back(it);
     if (run.on_iteration) run.on_iteration(it);

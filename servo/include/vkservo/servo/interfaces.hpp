@@ -6,13 +6,15 @@
 
 namespace vkservo::servo {
 
-// Estimates, from the current image, the transform that takes the current pose to the
-// reference pose, in the paper's convention: reference = delta x current.
+// Estimates, from the current image, the delta between the current and the reference
+// pose as a network trained on `convention()` outputs it (reference = delta x current
+// for the paper's convention, current x delta for the code's).
 class PoseEstimator {
  public:
   virtual ~PoseEstimator() = default;
   virtual void set_reference(const cv::Mat& reference_image) = 0;
   virtual Pose estimate(const cv::Mat& current_image) = 0;
+  virtual LabelConvention convention() const { return LabelConvention::paper; }
 };
 
 class Camera {

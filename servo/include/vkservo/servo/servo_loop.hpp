@@ -1,7 +1,8 @@
 #pragma once
 // The servo loop: capture, estimate the delta to the reference pose, command
-// T_target = delta x T_current (or a part of that step), until the estimate says the
-// reference is reached, or a limit is hit.
+// T_target = delta x T_current (the paper's convention; T_current x delta for the code's),
+// or a part of that step, until the estimate says the reference is reached, or a limit
+// is hit.
 //
 // Far from the goal the loop takes `gain` of each estimated step. Once the estimated
 // step is within the fine radius it takes `fine_gain` of it: each new image then averages

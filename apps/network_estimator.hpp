@@ -1,0 +1,27 @@
+#pragma once
+// The Siamese network as the servo loop's PoseEstimator: the reference image encoded
+// once, one arm plus the head per iteration.
+#include <memory>
+
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/servo/interfaces.hpp"
+
+namespace vkservo::apps {
+
+class NetworkEstimator : public servo::PoseEstimator {
+ public:
+  NetworkEstimator(runtime::Context& context, network::NetworkDesc desc);
+  void set_reference(const cv::Mat& reference_image) override;
+  servo::Pose estimate(const cv::Mat& current_image) override;
+  servo::LabelConvention convention() const override { return convention_; }
+  const network::SiameseProgram& program() const { return program_; }
+
+ private:
+  std::vector<float> prepare(const cv::Mat& image) const;
+  network::PreprocessSpec preprocess_;
+  uint32_t channels_, height_, width_;
+  servo::LabelConvention convention_;
+  network::SiameseProgram program_;
+};
+
+}  // namespace vkservo::apps

@@ -1,0 +1,130 @@
+// `vkservo servo --sim`: the servo loop in the simulator, with the network (or an
+// oracle) as the estimator.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "commands.hpp"
+#include "network_estimator.hpp"
+#include "servo_report.hpp"
+#include "sim_options.hpp"
+#include "vkservo/network/onnx_import.hpp"
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+#include "vkservo/servo/oracle_estimator.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/simulated_arm.hpp"
+
+namespace vkservo::apps {
+namespace {
+
+struct ServoCommandOptions {
+  bool sim = false;
+  SceneOptions scene;
+  LookOptions look;
+  std::string model, estimator = "network";
+  std::string reference = "0,0,0,0,0,0", start;
+  double offset_mm = 30, offset_deg = 20;
+  double noise_mm = 0.6, noise_deg = 0.4;
+  std::string out = "servo-run";
+  servo::ServoOptions loop;
+};
+
+servo::Pose random_offset(std::mt19937& rng, double mm, double deg) {
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(0.5, 1.0);
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), 0.3 * n(rng)).normalized();
+  // Mostly yaw (the camera must keep the connector in view): tilt stays a third of it.
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), n(rng)).normalized();
+  return servo::make_pose(dir * mm * u(rng) * 1e-3,
+                          Eigen::Quaterniond(Eigen::AngleAxisd(deg * u(rng) * M_PI / 180.0, axis)));
+}
+
+}  // namespace
+
+void add_servo_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("servo", "Servo to a reference pose (in the simulator: --sim)");
+  auto o = std::make_shared<ServoCommandOptions>();
+  command->add_flag("--sim", o->sim, "run in the simulator (a real arm plugs in through servo::Robot and servo::Camera)");
+  o->scene.add_to(command);
+  o->look.add_to(command);
+  command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
+      ->check(CLI::IsMember({"network", "oracle"}));
+  command->add_option("--model", o->model, "ONNX model for the network estimator")->check(CLI::ExistingFile);
+  command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
+  command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
+  command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation");
+  command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation");
+  command->add_option("--seed", o->look.seed, "seed of the random start, lighting and oracle noise");
+  command->add_option("--noise-mm", o->noise_mm, "oracle noise per axis (uniform in +-)");
+  command->add_option("--noise-deg", o->noise_deg, "oracle noise per axis (uniform in +-)");
+  command->add_option("--gain", o->loop.gain, "fraction of each step taken far from the goal");
+  command->add_option("--fine-gain", o->loop.fine_gain, "fraction taken near the goal (averages noise)");
+  command->add_option("--max-iterations", o->loop.max_iterations, "give up after this many images");
+  command->add_option("--out", o->out, "directory for strip.png, errors.png and iterations.csv");
+  command->callback([o] {
+    if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
+    if (o->estimator == "network" && o->model.empty()) throw InputError("--estimator network needs --model M.onnx");
+    const servo::sim::Renderer renderer(o->scene.build());
+    const servo::sim::RenderOptions look = o->look.build();
+    std::mt19937 rng(o->look.seed);
+    const servo::Pose reference = parse_pose(o->reference);
+    const servo::Pose start = (o->start.empty() ? random_offset(rng, o->offset_mm, o->offset_deg) : parse_pose(o->start)) * reference;
+    const cv::Mat reference_image = renderer.render(reference, look);
+
+    servo::sim::SimulatedRobot robot(start);
+    servo::sim::SimulatedCamera camera(renderer, robot, look);
+    std::unique_ptr<runtime::Context> context;
+    std::unique_ptr<servo::PoseEstimator> estimator;
+    std::string device = "none";
+    if (o->estimator == "network") {
+      context = std::make_unique<runtime::Context>();
+      device = context->info().name;
+      estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model));
+    } else {
+      estimator = std::make_unique<servo::OracleEstimator>(
+          robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
+    }
+    std::cout << "servo in the simulator: " << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture)
+              << ", estimator " << o->estimator << (o->estimator == "network" ? " (" + o->model + " on " + device + ")" : "")
+              << "\nreference " << format_pose(reference) << "\nstart     " << format_pose(start) << "\n";
+    std::printf("%4s  %-44s  %9s %9s  %s\n", "iter", "pose (relative to the default pose)", "step mm", "step deg",
+                "true error: max mm, max deg");
+    servo::ServoRun run;
+    run.options = o->loop;
+    run.true_reference = reference;
+    run.keep_images = true;
+    run.on_iteration = [](const servo::ServoIteration& it) {
+      std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f%s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
+                  it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), it.fine ? "  (fine)" : "");
+    };
+    const servo::ServoResult result = servo::run_servo(reference_image, *estimator, camera, robot, run);
+    const servo::AxisErrors& e = *result.final_error;
+    const bool inserted = servo::insertion_succeeds(e);
+    std::printf("%s: %s\nfinal error: x %.3f y %.3f z %.3f mm, roll %.3f pitch %.3f yaw %.3f deg\n",
+                servo::status_name(result.status).c_str(), result.reason.c_str(), e.x_mm, e.y_mm, e.z_mm, e.roll_deg,
+                e.pitch_deg, e.yaw_deg);
+    std::printf("insertion (paper's tolerance table, largest axis errors %.3f mm, %.3f deg): %s\n", e.max_translation_mm(),
+                e.max_rotation_deg(), inserted ? "SUCCEEDS" : "FAILS");
+    std::filesystem::create_directories(o->out);
+    write_image_strip(result, reference_image, (std::filesystem::path(o->out) / "strip.png").string());
+    write_error_plot(result, (std::filesystem::path(o->out) / "errors.png").string());
+    FILE* csv = std::fopen((std::filesystem::path(o->out) / "iterations.csv").c_str(), "w");
+    if (!csv) throw InputError("cannot write " + o->out + "/iterations.csv");
+    std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg\n");
+    for (const auto& it : result.iterations) {
+      const Eigen::Vector3d t = it.pose.translation() * 1e3, r = servo::roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
+      std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", it.index, t.x(), t.y(), t.z(), r.x(), r.y(),
+                   r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg());
+    }
+    std::fclose(csv);
+    std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";
+    if (result.status != servo::ServoStatus::converged) throw Error("the servo loop " + servo::status_name(result.status));
+  });
+}
+
+}  // namespace vkservo::apps

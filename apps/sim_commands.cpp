@@ -1,0 +1,62 @@
+// `vkservo render` and `vkservo dataset`: the simulator on its own.
+#include <chrono>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "commands.hpp"
+#include "sim_options.hpp"
+#include "vkservo/runtime/error.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+
+namespace vkservo::apps {
+
+void add_render_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("render", "Render the simulated camera's view at a pose to a PNG");
+  auto scene = std::make_shared<SceneOptions>();
+  auto look = std::make_shared<LookOptions>();
+  auto pose = std::make_shared<std::string>("0,0,0,0,0,0");
+  auto out = std::make_shared<std::string>();
+  scene->add_to(command);
+  look->add_to(command);
+  command->add_option("--pose", *pose, "end-effector pose relative to the default pose: x,y,z,roll,pitch,yaw (mm, deg)");
+  command->add_option("--seed", look->seed, "seed of random lighting and noise");
+  command->add_option("--out", *out, "PNG to write")->required();
+  command->callback([scene, look, pose, out] {
+    const servo::sim::Renderer renderer(scene->build());
+    const cv::Mat image = renderer.render(parse_pose(*pose), look->build());
+    if (!cv::imwrite(*out, image)) throw InputError("cannot write " + *out);
+    std::cout << "wrote " << *out << " (" << image.cols << "x" << image.rows << ")\n";
+  });
+}
+
+void add_dataset_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("dataset", "Write a training dataset as the paper collected it");
+  auto options = std::make_shared<servo::sim::DatasetOptions>();
+  auto connector = std::make_shared<std::string>("A1");
+  auto plain = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>();
+  command->add_option("--out", *out, "new (or empty) directory for the PNGs and labels.csv")->required();
+  command->add_option("--connector", *connector, "A1 ... C3");
+  command->add_option("--count", options->count, "samples")->check(CLI::PositiveNumber);
+  command->add_option("--seed", options->seed, "seed of the poses and lighting");
+  command->add_flag("--no-augment", *plain, "plain lighting, no noise or blur");
+  command->callback([options, connector, plain, out] {
+    options->directory = *out;
+    options->connector = servo::sim::ConnectorSpec::parse(*connector);
+    options->augment = !*plain;
+    const auto start = std::chrono::steady_clock::now();
+    servo::sim::write_dataset(*options, [&](int done, int count) {
+      if (done % 10 != 0 && done != count) return;
+      const int width = 40, filled = done * width / count;
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done << "/" << count
+                << "  " << static_cast<int>(done / std::max(seconds, 1e-3)) << " samples/s" << std::flush;
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "\n";
+    std::cout << "wrote " << options->count << " samples of " << *connector << " to " << *out << " in " << seconds
+              << " s (labels.csv: file,split,x_m,y_m,z_m,qw,qx,qy,qz = T_d2e)\n";
+  });
+}
+
+}  // namespace vkservo::apps

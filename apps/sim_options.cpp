@@ -1,0 +1,74 @@
+#include "sim_options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include "vkservo/runtime/error.hpp"
+
+namespace vkservo::apps {
+
+void SceneOptions::add_to(CLI::App* command) {
+  command->add_option("--connector", connector, "A1 ... C3: shape A (blue), B (white), C (black), size 1-3");
+  command->add_option("--texture", texture, "an image file as the scene instead of a connector")->check(CLI::ExistingFile);
+  command->add_option("--texture-size", texture_size, "the texture's width and height in mm")->expected(2);
+  command->add_option("--connector-offset", offset_mm, "move the connector on the sheet: x y in mm")->expected(2);
+}
+
+servo::sim::SceneTexture SceneOptions::build() const {
+  if (!texture.empty()) {
+    if (texture_size.size() != 2) throw InputError("--texture needs --texture-size WIDTH HEIGHT (mm)");
+    return servo::sim::texture_from_file(texture, texture_size[0], texture_size[1]);
+  }
+  return servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(connector), {offset_mm[0], offset_mm[1]});
+}
+
+void LookOptions::add_to(CLI::App* command) {
+  command->add_option("--gradient", render.gradient, "uneven lighting, 0-1");
+  command->add_option("--shadow", render.shadow, "darkness of the arm's shadow, 0-1");
+  command->add_option("--specular", render.specular, "brightness of a specular spot, 0-1");
+  command->add_option("--noise", render.noise_sigma, "sensor noise (standard deviation, 0-255 scale)");
+  command->add_option("--blur", render.blur_sigma, "blur in pixels");
+  command->add_option("--occlusion", render.occlusion, "fraction of the connector covered, 0-1");
+  command->add_flag("--random-lighting", random, "draw lighting, noise and blur at random (from --seed)");
+}
+
+servo::sim::RenderOptions LookOptions::build() const {
+  servo::sim::RenderOptions o = render;
+  if (random) {
+    std::mt19937 rng(seed);
+    const double occlusion = o.occlusion;
+    o = servo::sim::RenderOptions::random(rng);
+    o.occlusion = occlusion;
+  }
+  o.seed = seed;
+  o.validate();
+  return o;
+}
+
+servo::Pose parse_pose(const std::string& text) {
+  std::stringstream in(text);
+  double v[6];
+  std::string cell;
+  for (int i = 0; i < 6; ++i) {
+    if (!std::getline(in, cell, ',')) throw InputError("pose '" + text + "': expected x,y,z,roll,pitch,yaw (mm, degrees)");
+    try {
+      v[i] = std::stod(cell);
+    } catch (const std::exception&) {
+      throw InputError("pose '" + text + "': '" + cell + "' is not a number");
+    }
+    if (!std::isfinite(v[i])) throw InputError("pose '" + text + "': '" + cell + "' is not finite");
+  }
+  const double d = M_PI / 180.0;
+  return servo::pose_from_rpy({v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}, v[3] * d, v[4] * d, v[5] * d);
+}
+
+std::string format_pose(const servo::Pose& pose) {
+  const Eigen::Vector3d t = pose.translation() * 1e3, r = servo::roll_pitch_yaw(pose.linear()) * 180.0 / M_PI;
+  char text[160];
+  std::snprintf(text, sizeof text, "%7.2f %7.2f %7.2f mm %7.2f %7.2f %7.2f deg", t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
+  return text;
+}
+
+}  // namespace vkservo::apps
