@@ -74,3 +74,11 @@ endif()
 # other than the Vulkan-free error types.
 add_test(NAME servo.includes_no_vulkan COMMAND sh -c
   "! grep -rnE '#include [<\"](vulkan/|vkservo/runtime/(context|buffer|sequence|vk_check|pipeline|device_info|transfer|descriptor)|vkservo/network/)' '${CMAKE_SOURCE_DIR}/servo'")
+
+# The network as the servo loop's estimator (random weights: it need not converge, it must run).
+if(TARGET vkservo_cli)
+  add_test(NAME cli.servo_network COMMAND vkservo_cli servo --sim --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx
+    --connector A1 --max-iterations 3 --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-network)
+  set_tests_properties(cli.servo_network PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "estimator network.*(converged|diverged): " FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+endif()
