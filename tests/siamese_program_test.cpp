@@ -43,6 +43,10 @@ class SiameseProgramTest : public VulkanTest {
     // 1e-6 relative is what the issue asks.
     std::vector<double> pair_double(pair.begin(), pair.end());
     EXPECT_LE(reference::relative_error(cached, pair_double), 1e-6);
+    // Features once, then the head alone (the evaluation path).
+    const std::vector<float> fa = program.encode_features(a), fb = program.encode_features(b);
+    EXPECT_LE(reference::relative_error(program.run_head(fa, fb), pair_double), 1e-6);
+    program.encode_reference(a);
     // A second current image against the same cached reference.
     const auto c = random_image(desc, s + 2, low, high);
     EXPECT_LE(reference::relative_error(program.estimate(c), reference::run_network(desc, a, c)), kNetworkTolerance);

@@ -45,7 +45,9 @@ class LRN(nn.Module):
         self.size, self.alpha, self.beta, self.k = size, alpha, beta, k
 
     def forward(self, x):
-        return _LrnOp.apply(x, self.size, self.alpha, self.beta, self.k)
+        if torch.onnx.is_in_onnx_export():  # one ONNX node; the Function has no backward
+            return _LrnOp.apply(x, self.size, self.alpha, self.beta, self.k)
+        return F.local_response_norm(x, self.size, self.alpha, self.beta, self.k)
 
 
 def _scaled(channels: int, width: float) -> int:

@@ -9,6 +9,7 @@
 #include "vkservo/network/layer_factory.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/error.hpp"
+#include "vkservo/runtime/transfer.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -43,7 +44,7 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
 
   uint32_t sets = 0, buffers = 0;
   for (const auto& layer : arm_) sets += 3 * layer->descriptor_sets(), buffers += 3 * layer->descriptor_buffers();
-  for (const auto& layer : head_) sets += 2 * layer->descriptor_sets(), buffers += 2 * layer->descriptor_buffers();
+  for (const auto& layer : head_) sets += 3 * layer->descriptor_sets(), buffers += 3 * layer->descriptor_buffers();
   descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
 
   pair_ = std::make_unique<runtime::Sequence>(context_, timestamps);
@@ -54,7 +55,9 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
   estimate_ = std::make_unique<runtime::Sequence>(context_, timestamps);
   record_arm(*estimate_, 1, 0, 1 - slot_of_a());
   record_head(*estimate_);
-  for (auto* sequence : {pair_.get(), encode_.get(), estimate_.get()}) sequence->finish();
+  head_only_ = std::make_unique<runtime::Sequence>(context_, timestamps);
+  record_head(*head_only_);
+  for (auto* sequence : {pair_.get(), encode_.get(), estimate_.get(), head_only_.get()}) sequence->finish();
 }
 
 SiameseProgram::~SiameseProgram() = default;
@@ -148,6 +151,26 @@ PoseVector SiameseProgram::estimate(std::span<const float> image_b) {
   check_image(image_b, "current image");
   std::memcpy(staging_in_->mapped(), image_b.data(), image_shape_.bytes());
   estimate_->run();
+  return read_output();
+}
+
+std::vector<float> SiameseProgram::encode_features(std::span<const float> image) {
+  encode_reference(image);
+  has_reference_ = false;  // the slot is the caller's now
+  std::vector<float> features(feature_count());
+  runtime::download(context_, runtime::BufferSlice::whole(*features_).sub(slot_of_a() * feature_bytes_, feature_bytes_),
+                    std::span<float>(features));
+  return features;
+}
+
+PoseVector SiameseProgram::run_head(std::span<const float> features_a, std::span<const float> features_b) {
+  if (features_a.size() != feature_count() || features_b.size() != feature_count())
+    throw InputError("run_head() takes " + std::to_string(feature_count()) + " features per image");
+  const runtime::BufferSlice all = runtime::BufferSlice::whole(*features_);
+  runtime::upload(context_, all.sub(slot_of_a() * feature_bytes_, feature_bytes_), features_a);
+  runtime::upload(context_, all.sub((1 - slot_of_a()) * feature_bytes_, feature_bytes_), features_b);
+  has_reference_ = false;
+  head_only_->run();
   return read_output();
 }
 

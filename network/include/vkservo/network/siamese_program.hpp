@@ -54,6 +54,12 @@ class SiameseProgram {
   // Against the encoded reference; InputError before encode_reference().
   PoseVector estimate(std::span<const float> image_b);
 
+  // For evaluations over many pairs: each image's features once, then the head alone
+  // per pair. encode_features() leaves no reference encoded.
+  std::vector<float> encode_features(std::span<const float> image);
+  PoseVector run_head(std::span<const float> features_a, std::span<const float> features_b);
+  uint64_t feature_count() const { return feature_bytes_ / sizeof(float); }
+
   Shape4 image_shape() const { return image_shape_; }
   const NetworkDesc& desc() const { return desc_; }  // without its weights
   ProgramReport report() const;
@@ -80,7 +86,7 @@ class SiameseProgram {
   uint64_t feature_bytes_ = 0;  // one image's features
   std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
-  std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_;
+  std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;
   bool has_reference_ = false;
 };
 

@@ -1,0 +1,255 @@
+#!/usr/bin/python3
+"""Trains a Siamese pose network on datasets written by `vkservo dataset`.
+
+    LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libtcmalloc_minimal.so.4 /usr/bin/python3 tools/train.py \
+        --data build/data/A1 build/data/B2 ... --arch paper --width 0.25 --out build/train/run1 \
+        [--epochs 10 --pairs-per-epoch 20000 --batch 32 --lr 1e-4 --seed 1] [--resume] [--minutes 60]
+
+As the paper trains it: pairs (A, B) of samples of the same connector formed on the fly
+(n samples give n^2 pairs) with label T_delta = T_A x T_B^-1 (translation in metres, unit
+quaternion w, x, y, z); loss w * RMS(t) + (1 - w) * RMS(q) with w = 0.99 and quaternions
+normalised; Adam (0.9, 0.999, 1e-8, no weight decay); the learning rate halved after the
+4th, 6th and 8th epoch (scaled to --epochs). Every epoch a checkpoint (model, optimiser,
+epoch) is written; --resume continues from the last one. The validation split gives the
+mean per-axis error in mm and degrees. At the end (or when --minutes runs out) the best
+model by validation error is exported to ONNX for vkservo (out/model.onnx).
+
+Images are prepared exactly as vkservo prepares them (network/preprocess.hpp): resized
+with area interpolation to the input size, then BGR minus the Caffe mean (paper) or RGB
+/ 255 (vsnet).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+import torch
+from tqdm import tqdm
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import export_onnx  # noqa: E402
+import vkservo_models  # noqa: E402
+
+CAFFE_MEAN_BGR = np.array([104.0, 117.0, 123.0], dtype=np.float32)
+W_TRANSLATION = 0.99
+
+
+def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int]) -> np.ndarray:
+    h, w = size
+    if image_bgr.shape[0] != h or image_bgr.shape[1] != w:
+        shrinking = image_bgr.shape[0] > h or image_bgr.shape[1] > w
+        image_bgr = cv2.resize(image_bgr, (w, h), interpolation=cv2.INTER_AREA if shrinking else cv2.INTER_LINEAR)
+    x = image_bgr.astype(np.float32)
+    x = x - CAFFE_MEAN_BGR if arch == "paper" else x[:, :, ::-1] / np.float32(255.0)
+    return np.ascontiguousarray(x.transpose(2, 0, 1))
+
+
+def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def matrix_to_quaternion(r: np.ndarray) -> np.ndarray:
+    w = math.sqrt(max(0.0, 1 + r[0, 0] + r[1, 1] + r[2, 2])) / 2
+    x = math.copysign(math.sqrt(max(0.0, 1 + r[0, 0] - r[1, 1] - r[2, 2])) / 2, r[2, 1] - r[1, 2])
+    y = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] + r[1, 1] - r[2, 2])) / 2, r[0, 2] - r[2, 0])
+    z = math.copysign(math.sqrt(max(0.0, 1 - r[0, 0] - r[1, 1] + r[2, 2])) / 2, r[1, 0] - r[0, 1])
+    q = np.array([w, x, y, z])
+    return q / np.linalg.norm(q)
+
+
+def rpy_deg(r: np.ndarray) -> np.ndarray:
+    """ZYX roll, pitch, yaw in degrees (as vkservo's servo::roll_pitch_yaw)."""
+    pitch = math.asin(max(-1.0, min(1.0, -r[2, 0])))
+    return np.degrees([math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])])
+
+
+def pose_matrix(t: np.ndarray, q: np.ndarray) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, :3] = quaternion_to_matrix(q)
+    m[:3, 3] = t
+    return m
+
+
+def label(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """T_A x T_B^-1 as (t, q) with w >= 0."""
+    d = a @ np.linalg.inv(b)
+    q = matrix_to_quaternion(d[:3, :3])
+    if q[0] < 0:
+        q = -q
+    return np.concatenate([d[:3, 3], q]).astype(np.float32)
+
+
+class Dataset:
+    """The samples of one split of several dataset directories, images preprocessed once."""
+
+    def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int]):
+        self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector: images, poses
+        for directory in directories:
+            images, poses = [], []
+            with open(directory / "labels.csv") as f:
+                rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:]
+            for row in rows:
+                if row[1] != split:
+                    continue
+                image = cv2.imread(str(directory / row[0]), cv2.IMREAD_COLOR)
+                if image is None:
+                    raise SystemExit(f"{directory / row[0]}: cannot read")
+                images.append(prepare(image, arch, size))
+                values = np.array([float(v) for v in row[2:9]])
+                poses.append(pose_matrix(values[:3], values[3:]))
+            if images:
+                self.groups.append((np.stack(images), np.stack(poses)))
+        if not self.groups:
+            raise SystemExit(f"no '{split}' samples in {', '.join(map(str, directories))}")
+
+    def pair_count(self) -> int:
+        return sum(len(g[0]) ** 2 for g in self.groups)
+
+    def batch(self, rng: np.random.Generator, size: int):
+        a_images, b_images, labels = [], [], []
+        for _ in range(size):
+            images, poses = self.groups[rng.integers(len(self.groups))]
+            i, j = rng.integers(len(images), size=2)
+            a_images.append(images[i])
+            b_images.append(images[j])
+            labels.append(label(poses[i], poses[j]))
+        return torch.from_numpy(np.stack(a_images)), torch.from_numpy(np.stack(b_images)), torch.from_numpy(np.stack(labels))
+
+    def all_pairs(self, limit: int, rng: np.random.Generator):
+        """Up to `limit` pairs, each pair of a connector's samples at most once."""
+        pairs = [(g, i, j) for g, (images, _) in enumerate(self.groups) for i in range(len(images)) for j in range(len(images))]
+        rng.shuffle(pairs)
+        return pairs[:limit]
+
+
+def loss_fn(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    t_rms = torch.sqrt(torch.mean((output[:, :3] - target[:, :3]) ** 2, dim=1) + 1e-12)
+    q = output[:, 3:] / torch.linalg.norm(output[:, 3:], dim=1, keepdim=True)
+    q_rms = torch.sqrt(torch.mean((q - target[:, 3:]) ** 2, dim=1) + 1e-12)
+    return torch.mean(W_TRANSLATION * t_rms + (1 - W_TRANSLATION) * q_rms)
+
+
+def axis_errors(output: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Per-axis absolute errors: x, y, z in mm and roll, pitch, yaw in degrees."""
+    errors = []
+    for o, t in zip(output, target):
+        eo, et = quaternion_to_matrix(o[3:]), quaternion_to_matrix(t[3:])
+        d = np.abs(rpy_deg(eo) - rpy_deg(et))
+        d = np.minimum(d, 360 - d)
+        errors.append(np.concatenate([np.abs(o[:3] - t[:3]) * 1000, d]))
+    return np.array(errors)
+
+
+def evaluate(net, data: Dataset, pairs, batch: int) -> np.ndarray:
+    net.eval()
+    outputs, targets = [], []
+    with torch.no_grad():
+        for k in range(0, len(pairs), batch):
+            chunk = pairs[k:k + batch]
+            a = torch.from_numpy(np.stack([data.groups[g][0][i] for g, i, _ in chunk]))
+            b = torch.from_numpy(np.stack([data.groups[g][0][j] for g, _, j in chunk]))
+            outputs.append(net(a, b).numpy())
+            targets.append(np.stack([label(data.groups[g][1][i], data.groups[g][1][j]) for g, i, j in chunk]))
+    net.train()
+    return axis_errors(np.concatenate(outputs), np.concatenate(targets)).mean(axis=0)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", type=Path, nargs="+", required=True, help="dataset directories (one per connector)")
+    p.add_argument("--arch", choices=sorted(vkservo_models.ARCHITECTURES), default="paper")
+    p.add_argument("--width", type=float, default=0.25)
+    p.add_argument("--height", type=int, default=227)
+    p.add_argument("--width-px", type=int, default=227)
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--epochs", type=int, default=10)
+    p.add_argument("--pairs-per-epoch", type=int, default=20000)
+    p.add_argument("--batch", type=int, default=32)
+    p.add_argument("--lr", type=float, default=1e-4)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--val-pairs", type=int, default=800)
+    p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
+    p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
+    p.add_argument("--resume", action="store_true")
+    args = p.parse_args()
+    import os
+    torch.set_num_threads(args.threads or os.cpu_count() or 1)
+    torch.manual_seed(args.seed)
+    rng = np.random.default_rng(args.seed)
+    size = (args.height, args.width_px)
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    train = Dataset(args.data, "train", args.arch, size)
+    val = Dataset(args.data, "val", args.arch, size)
+    val_pairs = val.all_pairs(args.val_pairs, np.random.default_rng(0))
+    print(f"train: {sum(len(g[0]) for g in train.groups)} samples ({train.pair_count()} pairs), "
+          f"val: {len(val_pairs)} pairs", flush=True)
+
+    net = vkservo_models.ARCHITECTURES[args.arch](args.width, size)
+    optimiser = torch.optim.Adam(net.parameters(), lr=args.lr, betas=(0.9, 0.999), eps=1e-8, weight_decay=0)
+    # The paper halves after epochs 4, 6 and 8 of 10: the same fractions of --epochs.
+    milestones = [max(1, round(args.epochs * f)) for f in (0.4, 0.6, 0.8)]
+    schedule = torch.optim.lr_scheduler.MultiStepLR(optimiser, milestones=milestones, gamma=0.5)
+    start_epoch, best, history = 0, math.inf, []
+    checkpoint = args.out / "checkpoint.pt"
+    if args.resume and checkpoint.exists():
+        state = torch.load(checkpoint)
+        net.load_state_dict(state["model"])
+        optimiser.load_state_dict(state["optimiser"])
+        schedule.load_state_dict(state["schedule"])
+        start_epoch, best, history = state["epoch"], state["best"], state["history"]
+        rng = np.random.default_rng(args.seed + start_epoch)
+        print(f"resumed after epoch {start_epoch}", flush=True)
+
+    started = time.time()
+    steps = max(1, args.pairs_per_epoch // args.batch)
+    out_of_time = False
+    for epoch in range(start_epoch, args.epochs):
+        net.train()
+        running = None
+        bar = tqdm(range(steps), desc=f"epoch {epoch + 1}/{args.epochs}", file=sys.stdout, mininterval=5)
+        for _ in bar:
+            a, b, target = train.batch(rng, args.batch)
+            loss = loss_fn(net(a, b), target)
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            running = loss.item() if running is None else 0.98 * running + 0.02 * loss.item()
+            bar.set_postfix(loss=f"{running:.5f}")
+            if args.minutes and time.time() - started > args.minutes * 60:
+                out_of_time = True
+                break
+        schedule.step()
+        err = evaluate(net, val, val_pairs, 64)
+        score = err[:3].mean() + err[3:].mean()  # mm + degrees
+        history.append({"epoch": epoch + 1, "loss": running, "val_mm": err[:3].tolist(), "val_deg": err[3:].tolist(),
+                        "lr": optimiser.param_groups[0]["lr"], "minutes": (time.time() - started) / 60})
+        print(f"epoch {epoch + 1}: loss {running:.5f}, validation error x/y/z {err[0]:.2f} {err[1]:.2f} {err[2]:.2f} mm, "
+              f"roll/pitch/yaw {err[3]:.2f} {err[4]:.2f} {err[5]:.2f} deg", flush=True)
+        if score < best:
+            best = score
+            torch.save(net.state_dict(), args.out / "best.pt")
+        torch.save({"model": net.state_dict(), "optimiser": optimiser.state_dict(), "schedule": schedule.state_dict(),
+                    "epoch": epoch + 1, "best": best, "history": history}, checkpoint)
+        (args.out / "history.json").write_text(json.dumps(history, indent=1))
+        if out_of_time:
+            print(f"stopping: --minutes {args.minutes} used", flush=True)
+            break
+
+    net.load_state_dict(torch.load(args.out / "best.pt"))
+    export_onnx.export(net.eval(), args.arch, args.out / "model.onnx")
+    print(f"wrote {args.out / 'model.onnx'} (best validation score {best:.3f} mm+deg)", flush=True)
+
+
+if __name__ == "__main__":
+    main()
