@@ -11,5 +11,6 @@ void add_estimate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_dataset_command(CLI::App& app);
 void add_servo_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace vkservo::apps
