@@ -94,7 +94,7 @@ void add_eval_command(CLI::App& app) {
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
     NetworkEstimator estimator(context, desc);
-    network::SiameseProgram& program = const_cast<network::SiameseProgram&>(estimator.program());
+    network::SiameseProgram& program = estimator.program();
     Mean training_mean, held_mean;
     struct Trials {
       int one_shot = 0, iterative = 0, count = 0;

@@ -14,7 +14,7 @@ class NetworkEstimator : public servo::PoseEstimator {
   void set_reference(const cv::Mat& reference_image) override;
   servo::Pose estimate(const cv::Mat& current_image) override;
   servo::LabelConvention convention() const override { return convention_; }
-  const network::SiameseProgram& program() const { return program_; }
+  network::SiameseProgram& program() { return program_; }
 
  private:
   std::vector<float> prepare(const cv::Mat& image) const;

@@ -16,6 +16,9 @@ vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
 vkservo_test(pose_tests pose_preprocess_test.cpp)
+vkservo_test(shipped_model_tests shipped_model_test.cpp)
+target_link_libraries(shipped_model_tests PRIVATE vkservo_servo)
+target_compile_definitions(shipped_model_tests PRIVATE VKSERVO_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 
 # servo/ tests: no Vulkan device, no network.
 function(vkservo_servo_test name)

@@ -22,24 +22,12 @@ class Builder {
 
   void conv(const std::string& name, uint32_t out, uint32_t kernel, uint32_t stride, uint32_t pad, uint32_t groups,
             bool relu) {
-    Conv2dParams p;
-    p.out_channels = out;
-    p.kernel_h = p.kernel_w = kernel;
-    p.stride_h = p.stride_w = stride;
-    p.pad_top = p.pad_left = p.pad_bottom = p.pad_right = pad;
-    p.groups = groups;
-    p.relu = relu;
+    const Conv2dParams p = square_conv(out, kernel, stride, pad, groups, relu);
     const uint64_t fan_in = uint64_t{shape_.c / groups} * kernel * kernel;
     add(desc_.arm, {name, p, random(out * fan_in, fan_in), random(out, fan_in)});
   }
   void lrn(const std::string& name) { add(desc_.arm, {name, LrnParams{5, 1e-4f, 0.75f, 1.0f}, {}, {}}); }
-  void pool(const std::string& name, bool ceil_mode) {
-    MaxPool2dParams p;
-    p.kernel_h = p.kernel_w = 3;
-    p.stride_h = p.stride_w = 2;
-    p.ceil_mode = ceil_mode;
-    add(desc_.arm, {name, p, {}, {}});
-  }
+  void pool(const std::string& name, bool ceil_mode) { add(desc_.arm, {name, square_pool(3, 2, ceil_mode), {}, {}}); }
   void start_head() { shape_ = {1, 2 * static_cast<uint32_t>(shape_.features()), 1, 1}; }
   void dense(const std::string& name, uint32_t out, bool relu) {
     const uint64_t fan_in = shape_.features();

@@ -7,19 +7,9 @@ namespace vkservo::network {
 std::vector<OpCase> paper_op_cases(uint32_t arm_batch, uint32_t head_batch) {
   const uint32_t n = arm_batch;
   auto conv = [](uint32_t out, uint32_t k, uint32_t stride, uint32_t pad, uint32_t groups) {
-    Conv2dParams p;
-    p.out_channels = out;
-    p.kernel_h = p.kernel_w = k;
-    p.stride_h = p.stride_w = stride;
-    p.pad_top = p.pad_left = p.pad_bottom = p.pad_right = pad;
-    p.groups = groups;
-    p.relu = true;
-    return p;
+    return square_conv(out, k, stride, pad, groups, true);
   };
-  MaxPool2dParams pool;
-  pool.kernel_h = pool.kernel_w = 3;
-  pool.stride_h = pool.stride_w = 2;
-  pool.ceil_mode = true;  // Caffe rounds up; at these sizes floor gives the same
+  const MaxPool2dParams pool = square_pool(3, 2, true);  // Caffe rounds up; at these sizes floor gives the same
   const LrnParams lrn{5, 1e-4f, 0.75f, 1.0f};
   auto dense = [](uint32_t out, bool relu) { return DenseParams{out, relu}; };
   const uint32_t h = head_batch;

@@ -34,4 +34,26 @@ struct DenseParams {
   bool relu = false;
 };
 
+// Square kernels with the same stride and padding on every side, as CaffeNet and
+// AlexNet use them.
+inline Conv2dParams square_conv(uint32_t out_channels, uint32_t kernel, uint32_t stride, uint32_t pad, uint32_t groups,
+                                bool relu) {
+  Conv2dParams p;
+  p.out_channels = out_channels;
+  p.kernel_h = p.kernel_w = kernel;
+  p.stride_h = p.stride_w = stride;
+  p.pad_top = p.pad_left = p.pad_bottom = p.pad_right = pad;
+  p.groups = groups;
+  p.relu = relu;
+  return p;
+}
+
+inline MaxPool2dParams square_pool(uint32_t kernel, uint32_t stride, bool ceil_mode) {
+  MaxPool2dParams p;
+  p.kernel_h = p.kernel_w = kernel;
+  p.stride_h = p.stride_w = stride;
+  p.ceil_mode = ceil_mode;
+  return p;
+}
+
 }  // namespace vkservo::network

@@ -1,0 +1,56 @@
+// The shipped model (models/) on fixed simulated pairs: its error must stay under a
+// bound a little above what it measured when it was trained (docs/evaluation.md). A
+// broken model file or importer gives errors of centimetres and tens of degrees.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "vkservo/network/onnx_import.hpp"
+#include "vkservo/network/pose_output.hpp"
+#include "vkservo/network/preprocess.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+// Measured on these pairs when the model was shipped (2.16 mm, 1.26 deg, 7.63 deg),
+// plus about 30%. Yaw is at chance level for this model (see docs/evaluation.md).
+constexpr double kBoundMm = 2.8, kBoundRollPitchDeg = 1.65, kBoundYawDeg = 10.0;
+
+class ShippedModel : public VulkanTest {};
+
+TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
+  const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/paper-w025.onnx");
+  const auto prepare = [&](const cv::Mat& image) {
+    return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
+  };
+  const servo::LabelConvention convention = desc.convention;
+  network::SiameseProgram program(context(), desc);
+  double sum_mm = 0, sum_roll_pitch = 0, sum_yaw = 0;
+  int pairs = 0;
+  for (const char* name : {"A1", "B3", "C2", "A2"}) {
+    const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
+    std::mt19937 rng(42);  // fixed poses: the same pairs every run
+    for (int k = 0; k < 3; ++k) {
+      const servo::Pose a = servo::sim::sample_pose(rng), b = servo::sim::sample_pose(rng);
+      const servo::Pose estimate =
+          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), convention).delta;
+      const servo::AxisErrors e = servo::axis_errors(estimate, servo::pair_label(a, b, convention));
+      sum_mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
+      sum_roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
+      sum_yaw += e.yaw_deg;
+      ++pairs;
+    }
+  }
+  const double mm = sum_mm / pairs, roll_pitch = sum_roll_pitch / pairs, yaw = sum_yaw / pairs;
+  std::cout << "shipped model on " << pairs << " fixed pairs: mean error " << mm << " mm, roll/pitch " << roll_pitch
+            << " deg, yaw " << yaw << " deg\n";
+  EXPECT_LT(mm, kBoundMm);
+  EXPECT_LT(roll_pitch, kBoundRollPitchDeg);
+  EXPECT_LT(yaw, kBoundYawDeg);
+}
+
+}  // namespace
+}  // namespace vkservo::testing
