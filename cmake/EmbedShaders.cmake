@@ -16,7 +16,7 @@ function(vkservo_embed_shaders)
     add_custom_command(
       OUTPUT ${header}
       COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -Os
-              -I${CMAKE_CURRENT_SOURCE_DIR}/include
+              -I${CMAKE_CURRENT_SOURCE_DIR}
               --vn vkservo_spirv_${name} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${ARG_DEPENDS}
       COMMENT "Compiling shader ${src} to SPIR-V"

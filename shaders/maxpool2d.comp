@@ -14,7 +14,7 @@ layout(push_constant) uniform Params {
 layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
 layout(set = 0, binding = 1) writeonly restrict buffer Output { float y[]; };
 
-#include "linear_index.glsl"
+#include "include/linear_index.glsl"
 
 void main() {
   const uint index = linear_invocation_index();

@@ -9,7 +9,7 @@ layout(push_constant) uniform Params { uint count; } p;  // vec4 elements
 layout(set = 0, binding = 0) readonly restrict buffer Input { vec4 x[]; };
 layout(set = 0, binding = 1) writeonly restrict buffer Output { vec4 y[]; };
 
-#include "linear_index.glsl"
+#include "include/linear_index.glsl"
 
 void main() {
   const uint i = linear_invocation_index();
