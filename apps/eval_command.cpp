@@ -49,14 +49,6 @@ struct Mean {
   double operator[](int i) const { return count ? sum[i] / count : 0; }
 };
 
-servo::Pose random_offset(std::mt19937& rng, double mm, double deg) {
-  std::normal_distribution<double> n(0, 1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), 0.3 * n(rng)).normalized();
-  const Eigen::Vector3d axis = Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), n(rng)).normalized();
-  return servo::make_pose(dir * mm * u(rng) * 1e-3, Eigen::Quaterniond(Eigen::AngleAxisd(deg * u(rng) * M_PI / 180, axis)));
-}
-
 void print_row(const std::string& name, const Mean& m, const char* note = "") {
   std::printf("%-10s %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f  %7ld%s\n", name.c_str(), m[0], m[1], m[2], m[3], m[4], m[5],
               m.count, note);
@@ -160,7 +152,7 @@ void add_eval_command(CLI::App& app) {
           t.one_shot += record("one_shot", r);
         }
         {
-          servo::sim::SimulatedRobot robot(random_offset(rng, o->offset_mm, o->offset_deg) * reference);
+          servo::sim::SimulatedRobot robot(servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.0) * reference);
           servo::sim::SimulatedCamera camera(renderer, robot, look);
           servo::ServoRun run;
           run.true_reference = reference;

@@ -34,16 +34,6 @@ struct ServoCommandOptions {
   servo::ServoOptions loop;
 };
 
-servo::Pose random_offset(std::mt19937& rng, double mm, double deg) {
-  std::normal_distribution<double> n(0, 1);
-  std::uniform_real_distribution<double> u(0.5, 1.0);
-  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), 0.3 * n(rng)).normalized();
-  // Mostly yaw (the camera must keep the connector in view): tilt stays a third of it.
-  const Eigen::Vector3d axis = Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), n(rng)).normalized();
-  return servo::make_pose(dir * mm * u(rng) * 1e-3,
-                          Eigen::Quaterniond(Eigen::AngleAxisd(deg * u(rng) * M_PI / 180.0, axis)));
-}
-
 }  // namespace
 
 void add_servo_command(CLI::App& app) {
@@ -73,7 +63,7 @@ void add_servo_command(CLI::App& app) {
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
     const servo::Pose reference = parse_pose(o->reference);
-    const servo::Pose start = (o->start.empty() ? random_offset(rng, o->offset_mm, o->offset_deg) : parse_pose(o->start)) * reference;
+    const servo::Pose start = (o->start.empty() ? servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.5) : parse_pose(o->start)) * reference;
     const cv::Mat reference_image = renderer.render(reference, look);
 
     servo::sim::SimulatedRobot robot(start);

@@ -26,6 +26,14 @@ Pose sample_pose(std::mt19937& rng, const SampleRanges& r) {
   return pose_from_rpy({radius * std::cos(angle), radius * std::sin(angle), -up}, roll, pitch, yaw);
 }
 
+Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, double min_fraction) {
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(min_fraction, 1.0);
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), 0.3 * n(rng)).normalized();
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), n(rng)).normalized();
+  return make_pose(dir * max_mm * u(rng) * 1e-3, Eigen::Quaterniond(Eigen::AngleAxisd(max_deg * u(rng) * kDeg, axis)));
+}
+
 std::string split_of(int index, int count) {
   const int held = count >= 500 ? 50 : count / 10;
   if (index >= count - held) return "test";

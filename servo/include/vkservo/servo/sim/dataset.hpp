@@ -31,6 +31,12 @@ struct SampleRanges {
 // One T_d2e drawn from the ranges.
 Pose sample_pose(std::mt19937& rng, const SampleRanges& ranges = {});
 
+// A start offset for servo runs: translation up to `max_mm` in a mostly horizontal
+// direction, rotation up to `max_deg` about a mostly vertical axis (tilt a third of it,
+// so the camera keeps the connector in view); magnitudes uniform in
+// [min_fraction, 1] of the maxima. Apply as offset x reference.
+Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, double min_fraction = 0.0);
+
 struct Sample {
   std::string file;
   std::string split;  // train, val or test
