@@ -4,6 +4,8 @@
 //   2. Insertion: trials from random start poses, one-shot (one estimate, one move) and
 //      iterative (the servo loop from up to --offset-mm / --offset-deg), judged by the
 //      paper's insertion tolerance table; the median number of images per converged run.
+//   3. Hard cases: iterative runs from starts where only 100%, 50% or 30% of the
+//      connector is visible, as the paper's iterative table.
 // Per-pair and per-trial CSVs go to --out for tools/plot_eval.py.
 #include <algorithm>
 #include <cstdio>
@@ -34,6 +36,8 @@ struct EvalOptions {
   std::vector<std::string> connectors{"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
   std::string held_out = "A2";
   int pairs = 2500, trials = 25;
+  int hard_tests = 3;  // per difficulty, as the paper's iterative table
+  std::string hard_connector = "A1";
   double offset_mm = 30, offset_deg = 20;
   uint32_t seed = 1;
 };
@@ -54,6 +58,60 @@ void print_row(const std::string& name, const Mean& m, const char* note = "") {
               m.count, note);
 }
 
+// The paper's iterative table: starts from which only 100%, 50% or 30% of the connector
+// is visible (moved sideways from a test pose, turned up to 10 degrees), iterations to
+// converge and whether the insertion succeeds.
+void run_hard_cases(const EvalOptions& o, servo::PoseEstimator& estimator, std::mt19937& rng) {
+  const std::filesystem::path dir = std::filesystem::path(o.data) / o.hard_connector;
+  if (!std::filesystem::exists(dir / "labels.csv")) {
+    std::cout << "\nhard cases: no dataset at " << dir.string() << " (--hard-connector), skipped\n";
+    return;
+  }
+  std::vector<servo::sim::Sample> test;
+  for (const auto& s : servo::sim::read_labels(dir))
+    if (s.split == "test") test.push_back(s);
+  if (test.empty()) throw InputError(dir.string() + ": no test samples for the hard cases");
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.hard_connector)));
+  std::ofstream csv(std::filesystem::path(o.out) / "hard_cases.csv");
+  csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
+  std::cout << "\nhard cases (" << o.hard_connector << "; iterative from starts with part of the connector visible): "
+            << "images to converge, * = inserted\n";
+  std::printf("%-8s %8s", "visible", "");
+  for (int k = 0; k < o.hard_tests; ++k) std::printf("  test %-3d", k + 1);
+  std::printf("  inserted\n");
+  for (const double fraction : {1.0, 0.5, 0.3}) {
+    std::printf("%6.0f%% %9s", fraction * 100, "");
+    int inserted_count = 0;
+    for (int k = 0; k < o.hard_tests; ++k) {
+      std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
+      std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+      const servo::Pose reference = test[pick(rng)].t_d2e;
+      const servo::Pose turn = servo::sim::random_start_offset(rng, 0, 10, 0.5);
+      const servo::Pose start = servo::sim::start_with_visible_fraction(renderer, reference, fraction, angle(rng), turn);
+      const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
+      servo::sim::SimulatedRobot robot(start);
+      servo::sim::SimulatedCamera camera(renderer, robot, look);
+      servo::ServoRun run;
+      run.true_reference = reference;
+      run.options.max_iterations = 100;
+      const servo::ServoResult r = servo::run_servo(renderer.render(reference, look), estimator, camera, robot, run);
+      const servo::AxisErrors& e = *r.final_error;
+      const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
+      inserted_count += inserted;
+      const servo::Pose offset = start * reference.inverse();
+      csv << o.hard_connector << "," << fraction << "," << k + 1 << "," << servo::translation_mm(offset) << ","
+          << servo::rotation_deg(offset) << "," << servo::status_name(r.status) << "," << r.iterations.size() << ","
+          << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << ","
+          << inserted << ",\"" << r.reason << "\"\n";
+      const std::string cell = r.status == servo::ServoStatus::converged ? std::to_string(r.iterations.size()) + (inserted ? "*" : "")
+                                                                          : servo::status_name(r.status);
+      std::printf("  %-8s", cell.c_str());
+      std::fflush(stdout);
+    }
+    std::printf("  %d/%d\n", inserted_count, o.hard_tests);
+  }
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -69,6 +127,8 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--trials", o->trials, "insertion trials per connector");
   command->add_option("--offset-mm", o->offset_mm, "largest start offset of the iterative trials");
   command->add_option("--offset-deg", o->offset_deg, "largest start rotation of the iterative trials");
+  command->add_option("--hard-tests", o->hard_tests, "tests per difficulty of the hard cases (0: none)");
+  command->add_option("--hard-connector", o->hard_connector, "connector of the hard cases");
   command->add_option("--seed", o->seed, "seed of the trials");
   command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
   command->callback([o] {
@@ -185,7 +245,9 @@ void add_eval_command(CLI::App& app) {
       std::printf("%-10s %8d %9.1f%% %9.1f%% %14d\n", label, total->count, 100.0 * total->one_shot / total->count,
                   100.0 * total->iterative / total->count, total->images.empty() ? 0 : total->images[total->images.size() / 2]);
     }
-    std::cout << "\nwrote " << o->out << "/single_shot.csv and insertion.csv (plots: tools/plot_eval.py " << o->out << ")\n";
+    if (o->hard_tests > 0) run_hard_cases(*o, estimator, rng);
+    std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
+              << " (plots: tools/plot_eval.py " << o->out << ")\n";
   });
 }
 

@@ -89,7 +89,7 @@ endif()
 # The evaluation end to end on a tiny dataset with the fixture model (random weights).
 if(TARGET vkservo_cli)
   set(eval_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli)
-  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --out '${eval_dir}/out'")
+  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
   set_tests_properties(cli.eval PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*insertion trials.*wrote" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*insertion trials.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 endif()

@@ -106,6 +106,26 @@ TEST(ServoLoop, AnEstimatorThatUndershootsByHalfStillConverges) {
   }
 }
 
+TEST(ServoLoop, FarStartsMoveInStepsNoLongerThanTheTrustRegion) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Pose reference = sim::sample_pose(rng);
+    sim::SimulatedRobot robot(offset_start(reference, rng, 100.0, 30.0));
+    OracleEstimator oracle(robot, reference, {0.3, 0.2, 1.0, static_cast<uint32_t>(trial + 1)});
+    BlankCamera camera;
+    ServoRun run;
+    run.true_reference = reference;
+    const ServoResult result = run_servo({}, oracle, camera, robot, run);
+    EXPECT_EQ(result.status, ServoStatus::converged) << result.reason;
+    EXPECT_GE(result.iterations.size(), 10u);  // 100 mm in steps of at most 10 mm
+    for (const ServoIteration& it : result.iterations) {
+      // The tool's own travel and turn (poses are of the tool in the default frame).
+      EXPECT_LE((it.command.translation() - it.pose.translation()).norm() * 1000, run.options.max_step_mm + 1e-6);
+      EXPECT_LE(rotation_deg(Pose(it.command.linear() * it.pose.linear().transpose())), run.options.max_step_deg + 1e-6);
+    }
+  }
+}
+
 TEST(ServoLoop, AnEstimatorPointingAwayDiverges) {
   const Pose reference = Pose::Identity();
   sim::SimulatedRobot robot(pose_from_rpy({0.01, 0, 0}, 0, 0, 0));

@@ -128,6 +128,51 @@ TEST(Renderer, LookingAwayOrANanPoseIsAClearError) {
   EXPECT_THROW(ConnectorSpec::parse("D4"), InputError);
 }
 
+// The share of the connector body inside the image, independently: its outline projected
+// by cv::projectPoints, filled at 4x on a canvas wider than the image, pixels counted.
+double rasterised_visible_fraction(const Renderer& renderer, const Pose& t_d2e) {
+  const Pose camera_from_world = renderer.camera().world_from_camera(t_d2e).inverse();
+  cv::Matx33d r;
+  cv::eigen2cv(Eigen::Matrix3d(camera_from_world.linear()), r);
+  cv::Mat rvec;
+  cv::Rodrigues(r, rvec);
+  const Eigen::Vector3d t = camera_from_world.translation();
+  const cv::Rect2d b = renderer.scene().connector_mm;
+  std::vector<cv::Point3d> corners;
+  for (const cv::Point2d c : {b.tl(), cv::Point2d(b.br().x, b.y), b.br(), cv::Point2d(b.x, b.br().y)})
+    corners.push_back({c.x / 1000.0, c.y / 1000.0, 0.0});
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(corners, rvec, cv::Vec3d(t.x(), t.y(), t.z()), renderer.camera().intrinsics(), cv::noArray(), projected);
+  const int w = renderer.camera().width, h = renderer.camera().height, scale = 4;
+  cv::Mat canvas(3 * h * scale, 3 * w * scale, CV_8U, cv::Scalar(0));
+  std::vector<cv::Point> polygon;
+  for (const cv::Point2d& p : projected) polygon.emplace_back(int(std::lround((p.x + 0.5 + w) * scale)), int(std::lround((p.y + 0.5 + h) * scale)));
+  cv::fillConvexPoly(canvas, polygon, cv::Scalar(1));
+  const double all = cv::countNonZero(canvas);
+  return all > 0 ? cv::countNonZero(canvas(cv::Rect(w * scale, h * scale, w * scale, h * scale))) / all : 0.0;
+}
+
+TEST(Renderer, StartsWithPartOfTheConnectorInViewMatchAnIndependentCount) {
+  const Renderer renderer(connector_scene({'A', 1}));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  for (const double fraction : {1.0, 0.5, 0.3}) {
+    for (int k = 0; k < 3; ++k) {
+      const Pose reference = sample_pose(rng);
+      const double direction = angle(rng);
+      const Pose start = start_with_visible_fraction(renderer, reference, fraction, direction, random_start_offset(rng, 0, 10, 0.5));
+      EXPECT_NEAR(rasterised_visible_fraction(renderer, start), fraction, 0.02) << "fraction " << fraction << " test " << k;
+      EXPECT_NO_THROW(renderer.render(start));  // a partial view is a view
+      // 2 mm further along the same direction loses more of the connector.
+      const Pose further = make_pose(2e-3 * Eigen::Vector3d(std::cos(direction), std::sin(direction), 0),
+                                     Eigen::Quaterniond::Identity()) * start;
+      EXPECT_LT(*renderer.visible_fraction(further), fraction - 0.01);
+    }
+  }
+  EXPECT_THROW(start_with_visible_fraction(renderer, Pose::Identity(), 0, 0), InputError);
+  EXPECT_THROW(start_with_visible_fraction(renderer, Pose::Identity(), 1.5, 0), InputError);
+}
+
 TEST(Renderer, AnyImageCanBeTheScene) {
   const auto path = std::filesystem::temp_directory_path() / "vkservo-texture-test.png";
   cv::Mat photo(300, 400, CV_8UC3, cv::Scalar(200, 200, 200));

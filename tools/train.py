@@ -3,7 +3,7 @@
 
     LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libtcmalloc_minimal.so.4 /usr/bin/python3 tools/train.py \
         --data build/data/A1 build/data/B2 ... --arch paper --width 0.25 --out build/train/run1 \
-        [--epochs 10 --pairs-per-epoch 20000 --batch 32 --lr 1e-4 --seed 1] [--resume] [--minutes 60]
+        [--epochs 10 --pairs-per-epoch 20000 --batch 32 --lr 1e-4 --seed 1] [--resume] [--minutes 60] [--init best.pt]
 
 As the paper trains it: pairs (A, B) of samples of the same connector formed on the fly
 (n samples give n^2 pairs) with label T_delta = T_A x T_B^-1 (translation in metres, unit
@@ -132,11 +132,11 @@ class Dataset:
         return pairs[:limit]
 
 
-def loss_fn(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION) -> torch.Tensor:
     t_rms = torch.sqrt(torch.mean((output[:, :3] - target[:, :3]) ** 2, dim=1) + 1e-12)
     q = output[:, 3:] / torch.linalg.norm(output[:, 3:], dim=1, keepdim=True)
     q_rms = torch.sqrt(torch.mean((q - target[:, 3:]) ** 2, dim=1) + 1e-12)
-    return torch.mean(W_TRANSLATION * t_rms + (1 - W_TRANSLATION) * q_rms)
+    return torch.mean(w * t_rms + (1 - w) * q_rms)
 
 
 def axis_errors(output: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -164,6 +164,13 @@ def evaluate(net, data: Dataset, pairs, batch: int) -> np.ndarray:
     return axis_errors(np.concatenate(outputs), np.concatenate(targets)).mean(axis=0)
 
 
+def validation_summary(history: list[dict]) -> str:
+    if not history:
+        return "after this epoch"
+    mm, deg = history[-1]["val_mm"], history[-1]["val_deg"]
+    return "/".join(f"{v:.2f}" for v in mm) + " mm " + "/".join(f"{v:.2f}" for v in deg) + " deg"
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, nargs="+", required=True, help="dataset directories (one per connector)")
@@ -178,9 +185,13 @@ def main() -> None:
     p.add_argument("--lr", type=float, default=1e-4)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--val-pairs", type=int, default=800)
+    p.add_argument("--translation-weight", type=float, default=W_TRANSLATION,
+                   help="w of the loss (the paper's 0.99, translation in metres); lower gives rotation more of the gradient")
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
+    p.add_argument("--init", type=Path, help="start from these weights (a best.pt, or a checkpoint.pt) with a fresh "
+                   "optimiser and schedule: fine-tuning, e.g. the shipped model's on your own images")
     args = p.parse_args()
     import os
     torch.set_num_threads(args.threads or os.cpu_count() or 1)
@@ -201,6 +212,10 @@ def main() -> None:
     milestones = [max(1, round(args.epochs * f)) for f in (0.4, 0.6, 0.8)]
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimiser, milestones=milestones, gamma=0.5)
     start_epoch, best, history = 0, math.inf, []
+    if args.init:
+        state = torch.load(args.init)
+        net.load_state_dict(state.get("model", state))
+        print(f"weights from {args.init}", flush=True)
     checkpoint = args.out / "checkpoint.pt"
     if args.resume and checkpoint.exists():
         state = torch.load(checkpoint)
@@ -220,12 +235,12 @@ def main() -> None:
         bar = tqdm(range(steps), desc=f"epoch {epoch + 1}/{args.epochs}", file=sys.stdout, mininterval=5)
         for _ in bar:
             a, b, target = train.batch(rng, args.batch)
-            loss = loss_fn(net(a, b), target)
+            loss = loss_fn(net(a, b), target, args.translation_weight)
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
             running = loss.item() if running is None else 0.98 * running + 0.02 * loss.item()
-            bar.set_postfix(loss=f"{running:.5f}")
+            bar.set_postfix_str(f"loss {running:.5f}, last validation {validation_summary(history)}")
             if args.minutes and time.time() - started > args.minutes * 60:
                 out_of_time = True
                 break

@@ -34,6 +34,25 @@ Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, doubl
   return make_pose(dir * max_mm * u(rng) * 1e-3, Eigen::Quaterniond(Eigen::AngleAxisd(max_deg * u(rng) * kDeg, axis)));
 }
 
+Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference, double fraction, double direction_rad,
+                                 const Pose& rotation) {
+  if (!(fraction > 0 && fraction <= 1)) throw InputError("visible fraction must lie in (0, 1], not " + std::to_string(fraction));
+  const Eigen::Vector3d direction(std::cos(direction_rad), std::sin(direction_rad), 0);
+  auto moved = [&](double metres) { return make_pose(direction * metres, Eigen::Quaterniond::Identity()) * rotation * reference; };
+  auto seen = [&](double metres) { return renderer.visible_fraction(moved(metres)).value_or(0.0); };
+  // Full view needs the whole body inside (up to float rounding of the clipped area).
+  const double wanted = fraction >= 1 ? 1 - 1e-6 : fraction;
+  if (seen(0) < wanted)
+    throw InputError("the turned reference pose sees only " + std::to_string(seen(0) * 100) + "% of the connector, less than " +
+                     std::to_string(fraction * 100) + "%");
+  double inside = 0, outside = 0.5;  // half a metre sideways sees nothing at any servo height
+  for (int i = 0; i < 50; ++i) {
+    const double middle = (inside + outside) / 2;
+    (seen(middle) >= wanted ? inside : outside) = middle;
+  }
+  return moved(inside);
+}
+
 std::string split_of(int index, int count) {
   const int held = count >= 500 ? 50 : count / 10;
   if (index >= count - held) return "test";

@@ -1,5 +1,6 @@
 #include "vkservo/servo/sim/renderer.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/runtime/error.hpp"
@@ -56,19 +57,37 @@ cv::Point2d Renderer::project_mm(const Pose& t_d2e, cv::Point2d p) const {
   return {k(0, 0) * c.x() / c.z() + k(0, 2), k(1, 1) * c.y() / c.z() + k(1, 2)};
 }
 
-void Renderer::check_visible(const Pose& t_d2e) const {
+std::optional<double> Renderer::visible_fraction(const Pose& t_d2e) const {
   check_pose(t_d2e, "the render pose");
   const Pose camera_from_world = camera_.world_from_camera(t_d2e).inverse();
-  const cv::Rect2d& body = scene_.connector_mm;
-  const cv::Point2d centre(body.x + body.width / 2, body.y + body.height / 2);
-  const Eigen::Vector3d c = camera_from_world * Eigen::Vector3d(centre.x / 1000.0, centre.y / 1000.0, 0);
-  if (c.z() <= 1e-3)
+  const cv::Rect2d& b = scene_.connector_mm;
+  std::vector<cv::Point2f> outline;
+  for (const cv::Point2d corner : {b.tl(), cv::Point2d(b.br().x, b.y), b.br(), cv::Point2d(b.x, b.br().y)}) {
+    const Eigen::Vector3d c = camera_from_world * Eigen::Vector3d(corner.x / 1000.0, corner.y / 1000.0, 0);
+    if (c.z() <= 1e-3) return std::nullopt;  // behind the camera: its projection means nothing
+    outline.push_back(cv::Point2f(project_mm(t_d2e, corner)));
+  }
+  // The image is the square of pixel centres widened by half a pixel.
+  const std::vector<cv::Point2f> image{{-0.5f, -0.5f}, {camera_.width - 0.5f, -0.5f},
+                                       {camera_.width - 0.5f, camera_.height - 0.5f}, {-0.5f, camera_.height - 0.5f}};
+  const double area = std::abs(cv::contourArea(outline));
+  if (area <= 0) return 0.0;
+  std::vector<cv::Point2f> inside;
+  const double visible = cv::intersectConvexConvex(outline, image, inside);
+  return std::clamp(visible / area, 0.0, 1.0);
+}
+
+void Renderer::check_visible(const Pose& t_d2e) const {
+  const std::optional<double> fraction = visible_fraction(t_d2e);
+  if (!fraction)
     throw InputError("the camera looks away from the scene: the connector is behind it (nothing visible)");
-  const cv::Point2d p = project_mm(t_d2e, centre);
-  if (p.x < 0 || p.y < 0 || p.x > camera_.width - 1 || p.y > camera_.height - 1)
+  if (*fraction <= 0) {
+    const cv::Rect2d& b = scene_.connector_mm;
+    const cv::Point2d p = project_mm(t_d2e, {b.x + b.width / 2, b.y + b.height / 2});
     throw InputError("the camera looks away from the scene: the connector projects to (" + std::to_string(int(p.x)) +
                      ", " + std::to_string(int(p.y)) + "), outside the " + std::to_string(camera_.width) + "x" +
                      std::to_string(camera_.height) + " image (nothing visible)");
+  }
 }
 
 cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {

@@ -1,5 +1,6 @@
 #include "vkservo/servo/servo_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vkservo/runtime/error.hpp"
@@ -15,6 +16,7 @@ void ServoOptions::validate() const {
   if (max_iterations < 1 || min_fine_iterations < 0 || growth_limit < 1)
     throw InputError("servo iteration limits must be positive");
   if (!(stop_translation_mm > 0) || !(stop_rotation_deg > 0)) throw InputError("servo stop thresholds must be positive");
+  if (!(max_step_mm > 0) || !(max_step_deg > 0)) throw InputError("servo step limits must be positive");
 }
 
 std::string status_name(ServoStatus status) {
@@ -74,7 +76,12 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
     }
     fine_iterations += it.fine ? 1 : 0;
     const Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
-    it.command = interpolate(it.pose, target, it.fine ? o.fine_gain : o.gain);
+    // How far the tool itself would travel and turn to reach the target, for the cap.
+    const double travel_mm = (target.translation() - it.pose.translation()).norm() * 1000.0;
+    const double turn_deg = rotation_deg(Pose(target.linear() * it.pose.linear().transpose()));
+    const double gain = std::min({it.fine ? o.fine_gain : o.gain, o.max_step_mm / std::max(travel_mm, 1e-12),
+                                  o.max_step_deg / std::max(turn_deg, 1e-12)});
+    it.command = interpolate(it.pose, target, gain);
     result.iterations.push_back(it);
     if (run.on_iteration) run.on_iteration(it);
 

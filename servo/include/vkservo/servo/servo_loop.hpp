@@ -7,7 +7,7 @@
 // Far from the goal the loop takes `gain` of each estimated step. Once the estimated
 // step is within the fine radius it takes `fine_gain` of it: each new image then averages
 // into the pose (a first-order filter), so the final error is well below the error of
-// one estimate. It stops (converged) when, after at least `min_fine_iterations` fine
+// one estimate. Every move is capped at max_step_mm / max_step_deg. It stops (converged) when, after at least `min_fine_iterations` fine
 // steps, the estimated step is below the stop thresholds.
 #include <functional>
 #include <optional>
@@ -24,6 +24,10 @@ struct ServoOptions {
   double fine_translation_mm = 2.0, fine_rotation_deg = 1.0;
   double stop_translation_mm = 1.0, stop_rotation_deg = 0.6;
   int min_fine_iterations = 8;
+  // Trust region: a network is accurate only within the pose differences it was trained
+  // on (the paper's: up to 10 mm and 20 degrees), so far from the goal, where its estimate
+  // is a direction more than a distance, each move is at most this long.
+  double max_step_mm = 10, max_step_deg = 10;
   int max_iterations = 60;
   // Diverged: the estimated step grew this many iterations in a row (outside the fine
   // radius), or the pose left this box around the default pose.

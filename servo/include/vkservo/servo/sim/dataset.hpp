@@ -37,6 +37,14 @@ Pose sample_pose(std::mt19937& rng, const SampleRanges& ranges = {});
 // [min_fraction, 1] of the maxima. Apply as offset x reference.
 Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, double min_fraction = 0.0);
 
+// The paper's hard cases: a start pose from which only `fraction` (0, 1] of the connector
+// is in view. The end-effector is turned by `rotation` (offset x reference) and then moved
+// horizontally along `direction_rad` (in the default frame) as far as keeps `fraction` of
+// the connector body inside the image (1: the farthest pose that still sees all of it).
+// InputError when even the turned reference sees less than that.
+Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference, double fraction, double direction_rad,
+                                 const Pose& rotation = Pose::Identity());
+
 struct Sample {
   std::string file;
   std::string split;  // train, val or test

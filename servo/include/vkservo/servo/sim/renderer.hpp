@@ -6,6 +6,7 @@
 // as the paper tested against them.
 #include <opencv2/core/mat.hpp>
 
+#include <optional>
 #include <random>
 
 #include "vkservo/servo/pose.hpp"
@@ -34,11 +35,15 @@ class Renderer {
   explicit Renderer(SceneTexture scene, CameraModel camera = {});
 
   // 8-bit BGR, camera.width x camera.height. InputError when the camera looks away from
-  // the scene (the connector is behind it or outside the image) or the pose is not finite.
+  // the scene (the connector is behind it or wholly outside the image) or the pose is not
+  // finite; a connector partly in view is rendered (the paper's hard cases).
   cv::Mat render(const Pose& t_d2e, const RenderOptions& options = {}) const;
 
   // Where a point of the scene plane (mm) appears in the image (pixel centres at integers).
   cv::Point2d project_mm(const Pose& t_d2e, cv::Point2d plane_mm) const;
+  // Fraction of the connector body's area inside the image (0 ... 1); none when part of
+  // it lies behind the camera.
+  std::optional<double> visible_fraction(const Pose& t_d2e) const;
   // Texel coordinates to image pixels.
   cv::Matx33d homography(const Pose& t_d2e) const;
 
