@@ -84,10 +84,8 @@ void run_hard_cases(const EvalOptions& o, servo::PoseEstimator& estimator, std::
     int inserted_count = 0;
     for (int k = 0; k < o.hard_tests; ++k) {
       std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
-      std::uniform_real_distribution<double> angle(0, 2 * M_PI);
       const servo::Pose reference = test[pick(rng)].t_d2e;
-      const servo::Pose turn = servo::sim::random_start_offset(rng, 0, 10, 0.5);
-      const servo::Pose start = servo::sim::start_with_visible_fraction(renderer, reference, fraction, angle(rng), turn);
+      const servo::Pose start = servo::sim::random_partly_visible_start(rng, renderer, reference, fraction);
       const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
       servo::sim::SimulatedRobot robot(start);
       servo::sim::SimulatedCamera camera(renderer, robot, look);

@@ -29,6 +29,7 @@ struct ServoCommandOptions {
   std::string model, estimator = "network";
   std::string reference = "0,0,0,0,0,0", start;
   double offset_mm = 30, offset_deg = 20;
+  double start_visible = 0;  // > 0: a hard-case start with this fraction of the connector in view
   double noise_mm = 0.6, noise_deg = 0.4;
   std::string out = "servo-run";
   servo::ServoOptions loop;
@@ -49,12 +50,17 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
   command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation");
   command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation");
+  command->add_option("--start-visible", o->start_visible,
+                      "a hard case: start sideways from the reference where only this fraction (0-1] of the connector is in "
+                      "view (random direction, turned 5-10 deg)");
   command->add_option("--seed", o->look.seed, "seed of the random start, lighting and oracle noise");
   command->add_option("--noise-mm", o->noise_mm, "oracle noise per axis (uniform in +-)");
   command->add_option("--noise-deg", o->noise_deg, "oracle noise per axis (uniform in +-)");
   command->add_option("--gain", o->loop.gain, "fraction of each step taken far from the goal");
   command->add_option("--fine-gain", o->loop.fine_gain, "fraction taken near the goal (averages noise)");
   command->add_option("--max-iterations", o->loop.max_iterations, "give up after this many images");
+  command->add_option("--max-step-mm", o->loop.max_step_mm, "longest move per image (trust region)");
+  command->add_option("--max-step-deg", o->loop.max_step_deg, "largest turn per image (trust region)");
   command->add_option("--out", o->out, "directory for strip.png, errors.png and iterations.csv");
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
@@ -63,7 +69,13 @@ void add_servo_command(CLI::App& app) {
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
     const servo::Pose reference = parse_pose(o->reference);
-    const servo::Pose start = (o->start.empty() ? servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.5) : parse_pose(o->start)) * reference;
+    if (o->start_visible > 0 && !o->start.empty()) throw InputError("--start and --start-visible exclude each other");
+    servo::Pose start;
+    if (o->start_visible > 0) {
+      start = servo::sim::random_partly_visible_start(rng, renderer, reference, o->start_visible);
+    } else {
+      start = (o->start.empty() ? servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.5) : parse_pose(o->start)) * reference;
+    }
     const cv::Mat reference_image = renderer.render(reference, look);
 
     servo::sim::SimulatedRobot robot(start);

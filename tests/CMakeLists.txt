@@ -66,6 +66,11 @@ if(TARGET vkservo_cli)
   set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "cannot read the image")
   add_test(NAME cli.servo_oracle COMMAND vkservo_cli servo --sim --estimator oracle --connector B2 --seed 3 --out ${sim_out}-servo)
   set_tests_properties(cli.servo_oracle PROPERTIES PASS_REGULAR_EXPRESSION "converged:.*insertion .*SUCCEEDS")
+  # A hard case: 30% of the connector in the first image, ~70 mm away; the trust region
+  # takes it back in steps.
+  add_test(NAME cli.servo_hard_start COMMAND vkservo_cli servo --sim --estimator oracle --connector A1 --start-visible 0.3
+    --seed 2 --out ${sim_out}-servo-hard)
+  set_tests_properties(cli.servo_hard_start PROPERTIES PASS_REGULAR_EXPRESSION "converged:.*insertion .*SUCCEEDS")
   # The dataset test writes a fresh directory, then refuses to write over it.
   add_test(NAME cli.dataset COMMAND sh -c "rm -rf '${sim_out}-dataset' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${sim_out}-dataset' --connector A3 --count 30 --seed 2")
   set_tests_properties(cli.dataset PROPERTIES PASS_REGULAR_EXPRESSION "wrote 30 samples")

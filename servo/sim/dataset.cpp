@@ -53,6 +53,11 @@ Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference
   return moved(inside);
 }
 
+Pose random_partly_visible_start(std::mt19937& rng, const Renderer& renderer, const Pose& reference, double fraction) {
+  const double direction = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
+  return start_with_visible_fraction(renderer, reference, fraction, direction, random_start_offset(rng, 0, 10, 0.5));
+}
+
 std::string split_of(int index, int count) {
   const int held = count >= 500 ? 50 : count / 10;
   if (index >= count - held) return "test";

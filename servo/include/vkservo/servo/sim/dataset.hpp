@@ -44,6 +44,8 @@ Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, doubl
 // InputError when even the turned reference sees less than that.
 Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference, double fraction, double direction_rad,
                                  const Pose& rotation = Pose::Identity());
+// The same in a random direction, turned 5-10 degrees (as random_start_offset turns).
+Pose random_partly_visible_start(std::mt19937& rng, const Renderer& renderer, const Pose& reference, double fraction);
 
 struct Sample {
   std::string file;
