@@ -17,6 +17,7 @@
 #include <random>
 
 #include "commands.hpp"
+#include "eval_hard_cases.hpp"
 #include "network_estimator.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
@@ -56,58 +57,6 @@ struct Mean {
 void print_row(const std::string& name, const Mean& m, const char* note = "") {
   std::printf("%-10s %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f  %7ld%s\n", name.c_str(), m[0], m[1], m[2], m[3], m[4], m[5],
               m.count, note);
-}
-
-// The paper's iterative table: starts from which only 100%, 50% or 30% of the connector
-// is visible (moved sideways from a test pose, turned up to 10 degrees), iterations to
-// converge and whether the insertion succeeds.
-void run_hard_cases(const EvalOptions& o, servo::PoseEstimator& estimator, std::mt19937& rng) {
-  const std::filesystem::path dir = std::filesystem::path(o.data) / o.hard_connector;
-  if (!std::filesystem::exists(dir / "labels.csv")) {
-    std::cout << "\nhard cases: no dataset at " << dir.string() << " (--hard-connector), skipped\n";
-    return;
-  }
-  std::vector<servo::sim::Sample> test;
-  for (const auto& s : servo::sim::read_labels(dir))
-    if (s.split == "test") test.push_back(s);
-  if (test.empty()) throw InputError(dir.string() + ": no test samples for the hard cases");
-  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.hard_connector)));
-  std::ofstream csv(std::filesystem::path(o.out) / "hard_cases.csv");
-  csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
-  std::cout << "\nhard cases (" << o.hard_connector << "; iterative from starts with part of the connector visible): "
-            << "images to converge, * = inserted\n";
-  std::printf("%-8s %8s", "visible", "");
-  for (int k = 0; k < o.hard_tests; ++k) std::printf("  test %-3d", k + 1);
-  std::printf("  inserted\n");
-  for (const double fraction : {1.0, 0.5, 0.3}) {
-    std::printf("%6.0f%% %9s", fraction * 100, "");
-    int inserted_count = 0;
-    for (int k = 0; k < o.hard_tests; ++k) {
-      std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
-      const servo::Pose reference = test[pick(rng)].t_d2e;
-      const servo::Pose start = servo::sim::random_partly_visible_start(rng, renderer, reference, fraction);
-      const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
-      servo::sim::SimulatedRobot robot(start);
-      servo::sim::SimulatedCamera camera(renderer, robot, look);
-      servo::ServoRun run;
-      run.true_reference = reference;
-      run.options.max_iterations = 100;
-      const servo::ServoResult r = servo::run_servo(renderer.render(reference, look), estimator, camera, robot, run);
-      const servo::AxisErrors& e = *r.final_error;
-      const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
-      inserted_count += inserted;
-      const servo::Pose offset = start * reference.inverse();
-      csv << o.hard_connector << "," << fraction << "," << k + 1 << "," << servo::translation_mm(offset) << ","
-          << servo::rotation_deg(offset) << "," << servo::status_name(r.status) << "," << r.iterations.size() << ","
-          << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << ","
-          << inserted << ",\"" << r.reason << "\"\n";
-      const std::string cell = r.status == servo::ServoStatus::converged ? std::to_string(r.iterations.size()) + (inserted ? "*" : "")
-                                                                          : servo::status_name(r.status);
-      std::printf("  %-8s", cell.c_str());
-      std::fflush(stdout);
-    }
-    std::printf("  %d/%d\n", inserted_count, o.hard_tests);
-  }
 }
 
 }  // namespace
@@ -243,7 +192,7 @@ void add_eval_command(CLI::App& app) {
       std::printf("%-10s %8d %9.1f%% %9.1f%% %14d\n", label, total->count, 100.0 * total->one_shot / total->count,
                   100.0 * total->iterative / total->count, total->images.empty() ? 0 : total->images[total->images.size() / 2]);
     }
-    if (o->hard_tests > 0) run_hard_cases(*o, estimator, rng);
+    if (o->hard_tests > 0) run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out}, estimator, rng);
     std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
               << " (plots: tools/plot_eval.py " << o->out << ")\n";
   });

@@ -28,7 +28,14 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   };
   const servo::LabelConvention convention = desc.convention;
   network::SiameseProgram program(context(), desc);
-  double sum_mm = 0, sum_roll_pitch = 0, sum_yaw = 0;
+  struct Sums {
+    double mm = 0, roll_pitch = 0, yaw = 0;
+    void add(const servo::AxisErrors& e) {
+      mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
+      roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
+      yaw += e.yaw_deg;
+    }
+  } model, identity;  // identity: the error of predicting no motion, the floor of a useless model
   int pairs = 0;
   for (const char* name : {"A1", "B3", "C2", "A2"}) {
     const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
@@ -37,19 +44,18 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
       const servo::Pose a = servo::sim::sample_pose(rng), b = servo::sim::sample_pose(rng);
       const servo::Pose estimate =
           network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), convention).delta;
-      const servo::AxisErrors e = servo::axis_errors(estimate, servo::pair_label(a, b, convention));
-      sum_mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
-      sum_roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
-      sum_yaw += e.yaw_deg;
+      const servo::Pose truth = servo::pair_label(a, b, convention);
+      model.add(servo::axis_errors(estimate, truth));
+      identity.add(servo::axis_errors(servo::Pose::Identity(), truth));
       ++pairs;
     }
   }
-  const double mm = sum_mm / pairs, roll_pitch = sum_roll_pitch / pairs, yaw = sum_yaw / pairs;
-  std::cout << "shipped model on " << pairs << " fixed pairs: mean error " << mm << " mm, roll/pitch " << roll_pitch
-            << " deg, yaw " << yaw << " deg\n";
-  EXPECT_LT(mm, kBoundMm);
-  EXPECT_LT(roll_pitch, kBoundRollPitchDeg);
-  EXPECT_LT(yaw, kBoundYawDeg);
+  std::cout << "shipped model on " << pairs << " fixed pairs: mean error " << model.mm / pairs << " mm, roll/pitch "
+            << model.roll_pitch / pairs << " deg, yaw " << model.yaw / pairs << " deg (predicting no motion: "
+            << identity.mm / pairs << " mm, " << identity.roll_pitch / pairs << " deg, " << identity.yaw / pairs << " deg)\n";
+  EXPECT_LT(model.mm / pairs, kBoundMm);
+  EXPECT_LT(model.roll_pitch / pairs, kBoundRollPitchDeg);
+  EXPECT_LT(model.yaw / pairs, kBoundYawDeg);
 }
 
 }  // namespace
