@@ -11,7 +11,10 @@
 namespace vkservo::network {
 namespace {
 
-constexpr uint32_t kPixelsPerWorkgroup = 64;
+// Each invocation computes a register tile of channels x neighbouring pixels of one row
+// (conv2d.comp); 4 x 4 keeps the 16 sums in registers on an 8-wide CPU driver and quarters
+// the loads per multiply-add of a one-pixel, four-channel invocation.
+constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesPerWorkgroup = 64;
 
 struct ConvPush {  // matches conv2d.comp
   uint32_t batch, in_channels, in_height, in_width;
@@ -63,16 +66,18 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const auto [in, out] = check_tensors(input, output);
   const Conv2dParams& p = params_;
   const uint32_t out_per_group = p.out_channels / p.groups;
-  const uint32_t per_invocation = std::min(4u, out_per_group);
-  const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kPixelsPerWorkgroup, 1, 1}, {per_invocation, p.relu ? 1u : 0u}});
+  const uint32_t per_invocation = std::min(kChannelsPerInvocation, out_per_group);
+  const runtime::ComputePipeline& pipeline =
+      context_.pipeline({shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
+                         {per_invocation, p.relu ? 1u : 0u, kPixelsPerInvocation}});
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,
                       p.kernel_w, p.stride_h, p.stride_w, p.pad_top, p.pad_left, p.dilation_h, p.dilation_w, p.groups};
-  const std::array<uint32_t, 3> groups{runtime::ceil_div(uint64_t{o.h} * o.w, kPixelsPerWorkgroup),
+  const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, kPixelsPerInvocation);
+  const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
                                        p.groups * runtime::ceil_div(out_per_group, per_invocation), o.n};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
 }
