@@ -54,6 +54,18 @@ struct Mean {
   double operator[](int i) const { return count ? sum[i] / count : 0; }
 };
 
+struct Trials {
+  int one_shot = 0, iterative = 0, count = 0;
+  std::vector<int> images;  // of the converged iterative runs
+};
+
+void print_trials(const std::string& name, Trials& t, const char* note = "") {
+  std::sort(t.images.begin(), t.images.end());
+  const std::string median = t.images.empty() ? "-" : std::to_string(t.images[t.images.size() / 2]);
+  std::printf("%-10s %8d %9.1f%% %9.1f%% %14s%s\n", name.c_str(), t.count, 100.0 * t.one_shot / std::max(t.count, 1),
+              100.0 * t.iterative / std::max(t.count, 1), median.c_str(), note);
+}
+
 void print_row(const std::string& name, const Mean& m, const char* note = "") {
   std::printf("%-10s %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f  %7ld%s\n", name.c_str(), m[0], m[1], m[2], m[3], m[4], m[5],
               m.count, note);
@@ -95,10 +107,6 @@ void add_eval_command(CLI::App& app) {
     NetworkEstimator estimator(context, desc);
     network::SiameseProgram& program = estimator.program();
     Mean training_mean, held_mean;
-    struct Trials {
-      int one_shot = 0, iterative = 0, count = 0;
-      std::vector<int> images;
-    };
     std::map<std::string, Trials> trials;
     std::mt19937 rng(o->seed);
     for (const std::string& name : o->connectors) {
@@ -178,20 +186,13 @@ void add_eval_command(CLI::App& app) {
     std::printf("%-10s %8s %10s %10s %14s\n", "connector", "trials", "one shot", "iterative", "median images");
     Trials train_total, held_total;
     for (auto& [name, t] : trials) {
-      std::sort(t.images.begin(), t.images.end());
-      const int median = t.images.empty() ? 0 : t.images[t.images.size() / 2];
-      std::printf("%-10s %8d %9.1f%% %9.1f%% %14d%s\n", name.c_str(), t.count, 100.0 * t.one_shot / std::max(t.count, 1),
-                  100.0 * t.iterative / std::max(t.count, 1), median, name == o->held_out ? "  (held out)" : "");
+      print_trials(name, t, name == o->held_out ? "  (held out)" : "");
       Trials& total = name == o->held_out ? held_total : train_total;
       total.one_shot += t.one_shot, total.iterative += t.iterative, total.count += t.count;
       total.images.insert(total.images.end(), t.images.begin(), t.images.end());
     }
-    for (const auto& [label, total] : {std::pair<const char*, Trials*>{"training", &train_total}, std::pair<const char*, Trials*>{"held out", &held_total}}) {
-      if (!total->count) continue;
-      std::sort(total->images.begin(), total->images.end());
-      std::printf("%-10s %8d %9.1f%% %9.1f%% %14d\n", label, total->count, 100.0 * total->one_shot / total->count,
-                  100.0 * total->iterative / total->count, total->images.empty() ? 0 : total->images[total->images.size() / 2]);
-    }
+    if (train_total.count) print_trials("training", train_total);
+    if (held_total.count) print_trials("held out", held_total);
     if (o->hard_tests > 0) run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out}, estimator, rng);
     std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
               << " (plots: tools/plot_eval.py " << o->out << ")\n";
