@@ -15,9 +15,9 @@
 namespace vkservo::testing {
 namespace {
 
-// Measured on these pairs when the model was shipped (2.16 mm, 1.26 deg, 7.63 deg),
-// plus about 30%. Yaw is at chance level for this model (see docs/evaluation.md).
-constexpr double kBoundMm = 2.8, kBoundRollPitchDeg = 1.65, kBoundYawDeg = 10.0;
+// Measured on these pairs when the model was shipped (1.18 mm, 0.67 deg, 1.92 deg; the
+// identity, predicting no motion, scores 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
+constexpr double kBoundMm = 1.55, kBoundRollPitchDeg = 0.9, kBoundYawDeg = 2.5;
 
 class ShippedModel : public VulkanTest {};
 
