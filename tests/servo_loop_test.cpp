@@ -126,6 +126,28 @@ TEST(ServoLoop, FarStartsMoveInStepsNoLongerThanTheTrustRegion) {
   }
 }
 
+// Always the same small step: what a network reports along a direction it cannot see.
+class StuckEstimator : public PoseEstimator {
+ public:
+  void set_reference(const cv::Mat&) override {}
+  Pose estimate(const cv::Mat&) override { return make_pose({0, 1.5e-3, 0}, Eigen::Quaterniond::Identity()); }
+  LabelConvention convention() const override { return LabelConvention::paper; }
+};
+
+TEST(ServoLoop, AnEstimateThatDoesNotShrinkAsTheRobotMovesEndsTheRunBeforeItWandersOff) {
+  sim::SimulatedRobot robot(Pose::Identity());
+  StuckEstimator stuck;
+  BlankCamera camera;
+  ServoRun run;
+  const ServoResult result = run_servo({}, stuck, camera, robot, run);
+  EXPECT_EQ(result.status, ServoStatus::diverged) << result.reason;
+  EXPECT_NE(result.reason.find("drifted"), std::string::npos) << result.reason;
+  // Stopped just past the drift limit (one fine step is 0.45 mm), not after 60 images.
+  const double travelled = result.final_pose.translation().norm() * 1000;
+  EXPECT_GT(travelled, run.options.max_fine_drift_mm);
+  EXPECT_LT(travelled, run.options.max_fine_drift_mm + 1.0);
+}
+
 TEST(ServoLoop, AnEstimatorPointingAwayDiverges) {
   const Pose reference = Pose::Identity();
   sim::SimulatedRobot robot(pose_from_rpy({0.01, 0, 0}, 0, 0, 0));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "vkservo/runtime/error.hpp"
 
@@ -17,6 +18,7 @@ void ServoOptions::validate() const {
     throw InputError("servo iteration limits must be positive");
   if (!(stop_translation_mm > 0) || !(stop_rotation_deg > 0)) throw InputError("servo stop thresholds must be positive");
   if (!(max_step_mm > 0) || !(max_step_deg > 0)) throw InputError("servo step limits must be positive");
+  if (!(max_fine_drift_mm > 0) || !(max_fine_drift_deg > 0)) throw InputError("servo drift limits must be positive");
 }
 
 std::string status_name(ServoStatus status) {
@@ -47,6 +49,7 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
 
   int fine_iterations = 0, growing = 0;
   double last_step = INFINITY;
+  std::optional<Pose> fine_anchor;  // where the current run of fine steps began
   for (int i = 0; i < o.max_iterations; ++i) {
     ServoIteration it;
     it.index = i;
@@ -75,6 +78,20 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
                                                 std::to_string(i + 1) + " images");
     }
     fine_iterations += it.fine ? 1 : 0;
+    if (!it.fine) fine_anchor.reset();
+    else if (!fine_anchor) fine_anchor = it.pose;
+    if (fine_anchor) {
+      const double drift_mm = (it.pose.translation() - fine_anchor->translation()).norm() * 1000.0;
+      const double drift_deg = rotation_deg(Pose(it.pose.linear() * fine_anchor->linear().transpose()));
+      if (drift_mm > o.max_fine_drift_mm || drift_deg > o.max_fine_drift_deg) {
+        result.iterations.push_back(it);
+        if (run.on_iteration) run.on_iteration(it);
+        return finish(ServoStatus::diverged,
+                      "drifted " + std::to_string(drift_mm).substr(0, 4) + " mm, " + std::to_string(drift_deg).substr(0, 4) +
+                          " deg since the estimate came within the fine radius, and it still does not shrink: the "
+                          "estimator does not see this motion");
+      }
+    }
     const Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
     // How far the tool itself would travel and turn to reach the target, for the cap.
     const double travel_mm = (target.translation() - it.pose.translation()).norm() * 1000.0;

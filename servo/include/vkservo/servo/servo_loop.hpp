@@ -28,6 +28,11 @@ struct ServoOptions {
   // on (the paper's: up to 10 mm and 20 degrees), so far from the goal, where its estimate
   // is a direction more than a distance, each move is at most this long.
   double max_step_mm = 10, max_step_deg = 10;
+  // Drift: once the estimate says the goal is within the fine radius, a consistent
+  // estimator keeps the robot near there; if the robot has since moved farther than this
+  // (the estimate does not shrink as it moves, e.g. along a direction the camera cannot
+  // tell apart), the run ends as diverged instead of wandering off.
+  double max_fine_drift_mm = 5, max_fine_drift_deg = 2.5;
   int max_iterations = 60;
   // Diverged: the estimated step grew this many iterations in a row (outside the fine
   // radius), or the pose left this box around the default pose.
