@@ -62,5 +62,4 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
   }
 }
 
-
 }  // namespace vkservo::apps

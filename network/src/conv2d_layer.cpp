@@ -12,8 +12,8 @@ namespace vkservo::network {
 namespace {
 
 // Each invocation computes a register tile of channels x neighbouring pixels of one row
-// (conv2d.comp); 4 x 4 keeps the 16 sums in registers on an 8-wide CPU driver and quarters
-// the loads per multiply-add of a one-pixel, four-channel invocation.
+// (conv2d.comp); 4 x 4 keeps the 16 sums in registers on an 8-wide CPU driver and needs
+// 8 loads per 16 multiply-adds, where one pixel x 4 channels needed 5 per 4.
 constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesPerWorkgroup = 64;
 
 struct ConvPush {  // matches conv2d.comp

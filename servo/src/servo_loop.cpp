@@ -11,6 +11,19 @@ namespace vkservo::servo {
 double translation_mm(const Pose& pose) { return pose.translation().norm() * 1000.0; }
 double rotation_deg(const Pose& pose) { return Eigen::AngleAxisd(pose.linear()).angle() * 180.0 / M_PI; }
 
+namespace {
+
+// How far the tool itself travels (mm) and turns (degrees) going from one pose to another
+// (poses are of the tool in the default frame).
+struct ToolMotion {
+  double mm, deg;
+};
+ToolMotion tool_motion(const Pose& from, const Pose& to) {
+  return {(to.translation() - from.translation()).norm() * 1000.0, rotation_deg(Pose(to.linear() * from.linear().transpose()))};
+}
+
+}  // namespace
+
 void ServoOptions::validate() const {
   auto in_unit = [](double g) { return g > 0 && g <= 1; };
   if (!in_unit(gain) || !in_unit(fine_gain)) throw InputError("servo gains must lie in (0, 1]");
@@ -81,23 +94,20 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
     if (!it.fine) fine_anchor.reset();
     else if (!fine_anchor) fine_anchor = it.pose;
     if (fine_anchor) {
-      const double drift_mm = (it.pose.translation() - fine_anchor->translation()).norm() * 1000.0;
-      const double drift_deg = rotation_deg(Pose(it.pose.linear() * fine_anchor->linear().transpose()));
-      if (drift_mm > o.max_fine_drift_mm || drift_deg > o.max_fine_drift_deg) {
+      const ToolMotion drift = tool_motion(*fine_anchor, it.pose);
+      if (drift.mm > o.max_fine_drift_mm || drift.deg > o.max_fine_drift_deg) {
         result.iterations.push_back(it);
         if (run.on_iteration) run.on_iteration(it);
         return finish(ServoStatus::diverged,
-                      "drifted " + std::to_string(drift_mm).substr(0, 4) + " mm, " + std::to_string(drift_deg).substr(0, 4) +
+                      "drifted " + std::to_string(drift.mm).substr(0, 4) + " mm, " + std::to_string(drift.deg).substr(0, 4) +
                           " deg since the estimate came within the fine radius, and it still does not shrink: the "
                           "estimator does not see this motion");
       }
     }
     const Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
-    // How far the tool itself would travel and turn to reach the target, for the cap.
-    const double travel_mm = (target.translation() - it.pose.translation()).norm() * 1000.0;
-    const double turn_deg = rotation_deg(Pose(target.linear() * it.pose.linear().transpose()));
-    const double gain = std::min({it.fine ? o.fine_gain : o.gain, o.max_step_mm / std::max(travel_mm, 1e-12),
-                                  o.max_step_deg / std::max(turn_deg, 1e-12)});
+    const ToolMotion full = tool_motion(it.pose, target);  // interpolate scales both linearly: cap by them
+    const double gain = std::min({it.fine ? o.fine_gain : o.gain, o.max_step_mm / std::max(full.mm, 1e-12),
+                                  o.max_step_deg / std::max(full.deg, 1e-12)});
     it.command = interpolate(it.pose, target, gain);
     result.iterations.push_back(it);
     if (run.on_iteration) run.on_iteration(it);
