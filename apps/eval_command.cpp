@@ -1,9 +1,11 @@
 // `vkservo eval`: the paper's evaluation on the simulator's held-out test samples.
 //   1. Single shot: every ordered pair of a connector's test samples (n^2 pairs, as the
-//      paper forms them), per-axis mean absolute error per connector.
+//      paper forms them), per-axis mean absolute error per connector; for the totals also
+//      with both orders of each pair averaged, and with the reference's tilt known.
 //   2. Insertion: trials from random start poses, one-shot (one estimate, one move) and
-//      iterative (the servo loop from up to --offset-mm / --offset-deg), judged by the
-//      paper's insertion tolerance table; the median number of images per converged run.
+//      iterative (the servo loop from up to --offset-mm / --offset-deg), and with
+//      --known-tilt iterative again with the tilt prior, judged by the paper's insertion
+//      tolerance table; the median number of images per converged run.
 //   3. Hard cases: iterative runs from starts where only 100%, 50% or 30% of the
 //      connector is visible, as the paper's iterative table.
 // Per-pair and per-trial CSVs go to --out for tools/plot_eval.py.
@@ -25,6 +27,7 @@
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
+#include "vkservo/servo/known_tilt.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 #include "vkservo/servo/sim/simulated_arm.hpp"
@@ -41,6 +44,7 @@ struct EvalOptions {
   std::string hard_connector = "A1";
   double offset_mm = 30, offset_deg = 20;
   uint32_t seed = 1;
+  bool one_order = false, known_tilt = false;
 };
 
 struct Mean {
@@ -54,16 +58,32 @@ struct Mean {
   double operator[](int i) const { return count ? sum[i] / count : 0; }
 };
 
+// The single-shot methods: the network as the paper runs it, both orders of the pair
+// averaged (servo::average_with_swapped), and that with the reference's tilt known.
+enum Method { one_order, both_orders, known_tilt, method_count };
+const char* const method_names[method_count] = {"one_order", "both_orders", "known_tilt"};
+
 struct Trials {
-  int one_shot = 0, iterative = 0, count = 0;
-  std::vector<int> images;  // of the converged iterative runs
+  int one_shot = 0, iterative = 0, tilt = 0, count = 0;
+  std::vector<int> images, tilt_images;  // of the converged iterative runs
+  void add(const Trials& t) {
+    one_shot += t.one_shot, iterative += t.iterative, tilt += t.tilt, count += t.count;
+    images.insert(images.end(), t.images.begin(), t.images.end());
+    tilt_images.insert(tilt_images.end(), t.tilt_images.begin(), t.tilt_images.end());
+  }
 };
 
-void print_trials(const std::string& name, Trials& t, const char* note = "") {
-  std::sort(t.images.begin(), t.images.end());
-  const std::string median = t.images.empty() ? "-" : std::to_string(t.images[t.images.size() / 2]);
-  std::printf("%-10s %8d %9.1f%% %9.1f%% %14s%s\n", name.c_str(), t.count, 100.0 * t.one_shot / std::max(t.count, 1),
-              100.0 * t.iterative / std::max(t.count, 1), median.c_str(), note);
+std::string median(std::vector<int> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? "-" : std::to_string(values[values.size() / 2]);
+}
+
+void print_trials(const std::string& name, const Trials& t, bool with_tilt, const char* note = "") {
+  const double n = std::max(t.count, 1);
+  std::printf("%-10s %8d %9.1f%% %9.1f%% %14s", name.c_str(), t.count, 100.0 * t.one_shot / n, 100.0 * t.iterative / n,
+              median(t.images).c_str());
+  if (with_tilt) std::printf(" %11.1f%% %14s", 100.0 * t.tilt / n, median(t.tilt_images).c_str());
+  std::printf("%s\n", note);
 }
 
 void print_row(const std::string& name, const Mean& m, const char* note = "") {
@@ -89,13 +109,16 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--hard-tests", o->hard_tests, "tests per difficulty of the hard cases (0: none)");
   command->add_option("--hard-connector", o->hard_connector, "connector of the hard cases");
   command->add_option("--seed", o->seed, "seed of the trials");
+  command->add_flag("--one-order", o->one_order,
+                    "servo trials estimate from (reference, current) only, not both orders averaged");
+  command->add_flag("--known-tilt", o->known_tilt, "also run the iterative trials with the reference's tilt known");
   command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
   command->callback([o] {
     runtime::Context context;
     const network::NetworkDesc desc = network::import_onnx(o->model);
     std::filesystem::create_directories(o->out);
     std::ofstream pairs_csv(std::filesystem::path(o->out) / "single_shot.csv");
-    pairs_csv << "connector,held_out,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
+    pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
     std::ofstream trials_csv(std::filesystem::path(o->out) / "insertion.csv");
     trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
     std::cout << "model " << o->model << " (" << desc.architecture << ", " << desc.height << "x" << desc.width << ") on "
@@ -104,9 +127,9 @@ void add_eval_command(CLI::App& app) {
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
-    NetworkEstimator estimator(context, desc);
+    NetworkEstimator estimator(context, desc, !o->one_order);
     network::SiameseProgram& program = estimator.program();
-    Mean training_mean, held_mean;
+    Mean training_mean[method_count], held_mean[method_count];
     std::map<std::string, Trials> trials;
     std::mt19937 rng(o->seed);
     for (const std::string& name : o->connectors) {
@@ -124,24 +147,39 @@ void add_eval_command(CLI::App& app) {
       for (int i = 0; i < n; ++i)
         features.push_back(program.encode_features(network::preprocess(
             network::read_image((dir / test[i].file).string()), desc.preprocess, desc.channels, desc.height, desc.width)));
-      Mean mean;
+      const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
+      std::vector<servo::Pose> estimates(size_t(n) * n);  // [i * n + j]: reference i, current j
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          estimates[i * n + j] = network::decode_pose(program.run_head(features[i], features[j]), desc.convention).delta;
+      Mean mean[method_count];
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          const servo::Pose estimate = network::decode_pose(program.run_head(features[i], features[j]), desc.convention).delta;
-          const servo::Pose truth = servo::pair_label(test[i].t_d2e, test[j].t_d2e, desc.convention);
-          const servo::AxisErrors e = servo::axis_errors(estimate, truth);
-          mean.add(e);
-          pairs_csv << name << "," << held << "," << i << "," << j << "," << e.x_mm << "," << e.y_mm << "," << e.z_mm << ","
-                    << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << "\n";
+          const servo::Pose& current = test[j].t_d2e;
+          const servo::Pose truth = servo::pair_label(test[i].t_d2e, current, desc.convention);
+          servo::Pose estimate[method_count];
+          estimate[one_order] = estimates[i * n + j];
+          estimate[both_orders] = servo::average_with_swapped(estimates[i * n + j], estimates[j * n + i]);
+          const servo::Pose target = servo::with_known_tilt(
+              servo::reference_from_label(estimate[both_orders], current, desc.convention),
+              servo::KnownTilt::of_reference(test[i].t_d2e, renderer.camera()));
+          estimate[known_tilt] = servo::pair_label(target, current, desc.convention);
+          for (int m = 0; m < method_count; ++m) {
+            const servo::AxisErrors e = servo::axis_errors(estimate[m], truth);
+            mean[m].add(e);
+            pairs_csv << name << "," << held << "," << method_names[m] << "," << i << "," << j << "," << e.x_mm << ","
+                      << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << "\n";
+          }
         }
-      print_row(name, mean, held ? "  (held out)" : "");
-      Mean& group = held ? held_mean : training_mean;
-      for (int k = 0; k < 6; ++k) group.sum[k] += mean.sum[k];
-      group.count += mean.count;
+      print_row(name, mean[one_order], held ? "  (held out)" : "");
+      for (int m = 0; m < method_count; ++m) {
+        Mean& group = held ? held_mean[m] : training_mean[m];
+        for (int k = 0; k < 6; ++k) group.sum[k] += mean[m].sum[k];
+        group.count += mean[m].count;
+      }
 
       // Insertion trials: the reference at a random test pose; one shot starts at another
       // test pose, the servo loop from up to the given offsets.
-      const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
       Trials& t = trials[name];
       for (int trial = 0; trial < o->trials; ++trial) {
         std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
@@ -166,33 +204,44 @@ void add_eval_command(CLI::App& app) {
           r.status = servo::ServoStatus::converged;  // one shot is judged by where it ends
           t.one_shot += record("one_shot", r);
         }
-        {
-          servo::sim::SimulatedRobot robot(servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.0) * reference);
+        const servo::Pose start = servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.0) * reference;
+        for (const bool tilt : {false, true}) {  // the same start with and without the tilt prior
+          if (tilt && !o->known_tilt) continue;
+          servo::sim::SimulatedRobot robot(start);
           servo::sim::SimulatedCamera camera(renderer, robot, look);
           servo::ServoRun run;
           run.true_reference = reference;
+          if (tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
           const servo::ServoResult r = servo::run_servo(reference_image, estimator, camera, robot, run);
-          t.iterative += record("iterative", r);
-          if (r.status == servo::ServoStatus::converged) t.images.push_back(static_cast<int>(r.iterations.size()));
+          (tilt ? t.tilt : t.iterative) += record(tilt ? "iterative_known_tilt" : "iterative", r);
+          if (r.status == servo::ServoStatus::converged)
+            (tilt ? t.tilt_images : t.images).push_back(static_cast<int>(r.iterations.size()));
         }
         ++t.count;
       }
     }
-    print_row("training", training_mean);
-    if (held_mean.count) print_row("held out", held_mean);
+    print_row("training", training_mean[one_order]);
+    if (held_mean[one_order].count) print_row("held out", held_mean[one_order]);
+    std::cout << "both orders of each pair averaged:\n";
+    print_row("training", training_mean[both_orders]);
+    if (held_mean[both_orders].count) print_row("held out", held_mean[both_orders]);
+    std::cout << "both orders, and the reference's tilt known (roll and pitch from the kinematics, known_tilt.hpp):\n";
+    print_row("training", training_mean[known_tilt]);
+    if (held_mean[known_tilt].count) print_row("held out", held_mean[known_tilt]);
 
-    std::cout << "\ninsertion trials (paper's tolerance table): one shot from a random test pose; iterative from up to "
-              << o->offset_mm << " mm / " << o->offset_deg << " deg\n";
-    std::printf("%-10s %8s %10s %10s %14s\n", "connector", "trials", "one shot", "iterative", "median images");
+    std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o->one_order ? "one order" : "both orders")
+              << ": one shot from a random test pose; iterative from up to " << o->offset_mm << " mm / " << o->offset_deg
+              << " deg" << (o->known_tilt ? ", without and with the tilt known" : "") << "\n";
+    std::printf("%-10s %8s %10s %10s %14s", "connector", "trials", "one shot", "iterative", "median images");
+    if (o->known_tilt) std::printf(" %12s %14s", "known tilt", "median images");
+    std::printf("\n");
     Trials train_total, held_total;
     for (auto& [name, t] : trials) {
-      print_trials(name, t, name == o->held_out ? "  (held out)" : "");
-      Trials& total = name == o->held_out ? held_total : train_total;
-      total.one_shot += t.one_shot, total.iterative += t.iterative, total.count += t.count;
-      total.images.insert(total.images.end(), t.images.begin(), t.images.end());
+      print_trials(name, t, o->known_tilt, name == o->held_out ? "  (held out)" : "");
+      (name == o->held_out ? held_total : train_total).add(t);
     }
-    if (train_total.count) print_trials("training", train_total);
-    if (held_total.count) print_trials("held out", held_total);
+    if (train_total.count) print_trials("training", train_total, o->known_tilt);
+    if (held_total.count) print_trials("held out", held_total, o->known_tilt);
     if (o->hard_tests > 0) run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out}, estimator, rng);
     std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
               << " (plots: tools/plot_eval.py " << o->out << ")\n";

@@ -2,25 +2,34 @@
 
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
+#include "vkservo/runtime/error.hpp"
 
 namespace vkservo::apps {
 
-NetworkEstimator::NetworkEstimator(runtime::Context& context, network::NetworkDesc desc)
+NetworkEstimator::NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders)
     : preprocess_(desc.preprocess),
       channels_(desc.channels),
       height_(desc.height),
       width_(desc.width),
       convention_(desc.convention),
+      both_orders_(both_orders),
       program_(context, std::move(desc)) {}
 
 std::vector<float> NetworkEstimator::prepare(const cv::Mat& image) const {
   return network::preprocess(image, preprocess_, channels_, height_, width_);
 }
 
-void NetworkEstimator::set_reference(const cv::Mat& reference_image) { program_.encode_reference(prepare(reference_image)); }
+void NetworkEstimator::set_reference(const cv::Mat& reference_image) {
+  if (both_orders_) reference_features_ = program_.encode_features(prepare(reference_image));
+  else program_.encode_reference(prepare(reference_image));
+}
 
 servo::Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
-  return network::decode_pose(program_.estimate(prepare(current_image)), convention_).delta;
+  if (!both_orders_) return network::decode_pose(program_.estimate(prepare(current_image)), convention_).delta;
+  if (reference_features_.empty()) throw InputError("estimate() before set_reference()");
+  const std::vector<float> current = program_.encode_features(prepare(current_image));
+  return servo::average_with_swapped(network::decode_pose(program_.run_head(reference_features_, current), convention_).delta,
+                                     network::decode_pose(program_.run_head(current, reference_features_), convention_).delta);
 }
 
 }  // namespace vkservo::apps

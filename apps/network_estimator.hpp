@@ -1,6 +1,8 @@
 #pragma once
 // The Siamese network as the servo loop's PoseEstimator: the reference image encoded
-// once, one arm plus the head per iteration.
+// once, one arm plus the head per iteration. With `both_orders` the head also runs on
+// the swapped pair and the two are averaged (servo::average_with_swapped): a second head
+// run, a few percent of an iteration.
 #include <memory>
 
 #include "vkservo/network/siamese_program.hpp"
@@ -10,7 +12,7 @@ namespace vkservo::apps {
 
 class NetworkEstimator : public servo::PoseEstimator {
  public:
-  NetworkEstimator(runtime::Context& context, network::NetworkDesc desc);
+  NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders = true);
   void set_reference(const cv::Mat& reference_image) override;
   servo::Pose estimate(const cv::Mat& current_image) override;
   servo::LabelConvention convention() const override { return convention_; }
@@ -21,6 +23,8 @@ class NetworkEstimator : public servo::PoseEstimator {
   network::PreprocessSpec preprocess_;
   uint32_t channels_, height_, width_;
   servo::LabelConvention convention_;
+  bool both_orders_;
+  std::vector<float> reference_features_;
   network::SiameseProgram program_;
 };
 

@@ -31,6 +31,7 @@ struct ServoCommandOptions {
   double offset_mm = 30, offset_deg = 20;
   double start_visible = 0;  // > 0: a hard-case start with this fraction of the connector in view
   double noise_mm = 0.6, noise_deg = 0.4;
+  bool known_tilt = false, one_order = false;
   std::string out = "servo-run";
   servo::ServoOptions loop;
 };
@@ -61,6 +62,11 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--max-iterations", o->loop.max_iterations, "give up after this many images");
   command->add_option("--max-step-mm", o->loop.max_step_mm, "longest move per image (trust region)");
   command->add_option("--max-step-deg", o->loop.max_step_deg, "largest turn per image (trust region)");
+  command->add_flag("--one-order", o->one_order,
+                   "estimate from (reference, current) only, not both orders of the pair averaged");
+  command->add_flag("--known-tilt", o->known_tilt,
+                   "the base is level: take the reference's tilt from the arm's kinematics and leave x, y, z and yaw to "
+                   "the image (servo/known_tilt.hpp)");
   command->add_option("--out", o->out, "directory for strip.png, errors.png and iterations.csv");
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
@@ -86,7 +92,7 @@ void add_servo_command(CLI::App& app) {
     if (o->estimator == "network") {
       context = std::make_unique<runtime::Context>();
       device = context->info().name;
-      estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model));
+      estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model), !o->one_order);
     } else {
       estimator = std::make_unique<servo::OracleEstimator>(
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
@@ -100,6 +106,7 @@ void add_servo_command(CLI::App& app) {
     run.options = o->loop;
     run.true_reference = reference;
     run.keep_images = true;
+    if (o->known_tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
     run.on_iteration = [](const servo::ServoIteration& it) {
       std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f%s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
                   it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), it.fine ? "  (fine)" : "");

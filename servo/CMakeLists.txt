@@ -15,6 +15,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(vkservo_servo
   src/insertion_model.cpp
+  src/known_tilt.cpp
   src/oracle_estimator.cpp
   src/servo_loop.cpp
   sim/camera_model.cpp

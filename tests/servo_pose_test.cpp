@@ -89,6 +89,22 @@ TEST(Pose, InterpolationOnSe3) {
   EXPECT_NEAR(to_a, to_b, 1e-9);
 }
 
+TEST(Pose, BothOrdersKeepAConsistentEstimateAndCancelAnErrorBlindToTheOrder) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> mm(-0.01, 0.01), rad(-0.1, 0.1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose delta = pose_from_rpy({mm(rng), mm(rng), mm(rng)}, rad(rng), rad(rng), rad(rng));
+    // Swapping the images inverts the label: a consistent pair of estimates is kept.
+    EXPECT_LT((average_with_swapped(delta, delta.inverse()).matrix() - delta.matrix()).norm(), 1e-12);
+    // The same answer for both orders (a bias, as on identical images) cancels: the
+    // rotation exactly, the translation but for the part the rotation turns (|t| angle / 2).
+    const Pose bias = pose_from_rpy({mm(rng), mm(rng), mm(rng)}, rad(rng), rad(rng), rad(rng));
+    const Pose left = average_with_swapped(bias, bias);
+    EXPECT_LT(Eigen::AngleAxisd(left.linear()).angle(), 1e-11);
+    EXPECT_LE(left.translation().norm(), 0.5 * bias.translation().norm() * Eigen::AngleAxisd(bias.linear()).angle() + 1e-12);
+  }
+}
+
 TEST(Pose, CheckPoseRefusesNanAndNonRotations) {
   Pose p = Pose::Identity();
   EXPECT_NO_THROW(check_pose(p, "start"));

@@ -2,7 +2,10 @@
 """Plots of a `vkservo eval` run: the fraction of test pairs whose error is below a
 threshold (per axis, per connector) and box plots of the per-axis errors.
 
-    /usr/bin/python3 tools/plot_eval.py EVAL_DIR     # writes EVAL_DIR/thresholds.png, boxplots.png
+    /usr/bin/python3 tools/plot_eval.py EVAL_DIR [METHOD]   # writes EVAL_DIR/thresholds.png, boxplots.png
+
+METHOD picks the estimates of single_shot.csv: one_order (default: the network as the
+paper runs it), both_orders or known_tilt (see `vkservo eval --help`).
 """
 import csv
 import sys
@@ -18,11 +21,13 @@ import numpy as np  # noqa: E402
 AXES = ["x_mm", "y_mm", "z_mm", "roll_deg", "pitch_deg", "yaw_deg"]
 
 
-def main(directory: Path) -> None:
+def main(directory: Path, method: str = "one_order") -> None:
     errors = defaultdict(list)
     held = set()
     with open(directory / "single_shot.csv") as f:
         for row in csv.DictReader(f):
+            if row.get("method", method) != method:
+                continue
             errors[row["connector"]].append([float(row[a]) for a in AXES])
             if row["held_out"] == "1":
                 held.add(row["connector"])
@@ -60,4 +65,4 @@ def main(directory: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]))
+    main(Path(sys.argv[1]), *sys.argv[2:3])

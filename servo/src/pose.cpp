@@ -75,6 +75,8 @@ Pose interpolate(const Pose& from, const Pose& to, double fraction) {
   return make_pose(from.translation() + fraction * (to.translation() - from.translation()), a.slerp(fraction, b));
 }
 
+Pose average_with_swapped(const Pose& forward, const Pose& swapped) { return interpolate(forward, swapped.inverse(), 0.5); }
+
 void check_pose(const Pose& pose, const std::string& what) {
   if (!pose.matrix().allFinite()) throw InputError(what + " has a value that is not finite (NaN or infinity)");
   const Eigen::Matrix3d r = pose.linear();

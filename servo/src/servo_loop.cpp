@@ -77,6 +77,11 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
       return finish(ServoStatus::diverged, std::string("iteration ") + std::to_string(i) + ": " + error.what());
     }
     if (run.keep_images) result.images.push_back(image);
+    Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
+    if (run.known_tilt) {  // the estimate as the loop reads it: logged, sized and stopped on
+      target = with_known_tilt(target, *run.known_tilt);
+      it.estimate = pair_label(target, it.pose, estimator.convention());
+    }
     it.step_mm = translation_mm(it.estimate);
     it.step_deg = rotation_deg(it.estimate);
     it.fine = it.step_mm <= o.fine_translation_mm && it.step_deg <= o.fine_rotation_deg;
@@ -104,7 +109,6 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
                           "estimator does not see this motion");
       }
     }
-    const Pose target = reference_from_label(it.estimate, it.pose, estimator.convention());
     const ToolMotion full = tool_motion(it.pose, target);  // interpolate scales both linearly: cap by them
     const double gain = std::min({it.fine ? o.fine_gain : o.gain, o.max_step_mm / std::max(full.mm, 1e-12),
                                   o.max_step_deg / std::max(full.deg, 1e-12)});

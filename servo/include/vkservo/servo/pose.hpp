@@ -50,6 +50,12 @@ AxisErrors axis_errors(const Pose& estimate, const Pose& truth);
 // line of the translation (fraction 1 gives `to`).
 Pose interpolate(const Pose& from, const Pose& to, double fraction);
 
+// Both orders of a pair: swapping the images inverts the label (either convention), so
+// the midpoint of `forward` and the inverse of `swapped` keeps what the two estimates
+// agree on and cancels an error that does not turn with the order — e.g. a network's
+// bias on two identical images, which would otherwise be where a servo loop settles.
+Pose average_with_swapped(const Pose& forward, const Pose& swapped);
+
 // InputError naming `what` when any entry is NaN or infinite, or the rotation is not one.
 void check_pose(const Pose& pose, const std::string& what);
 

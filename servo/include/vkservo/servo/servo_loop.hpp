@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "vkservo/servo/interfaces.hpp"
+#include "vkservo/servo/known_tilt.hpp"
 
 namespace vkservo::servo {
 
@@ -68,6 +69,9 @@ struct ServoRun {
   ServoOptions options;
   std::optional<Pose> true_reference;  // the simulator knows it: errors get logged
   bool keep_images = false;
+  // The reference's tilt, when the base is level (known_tilt.hpp): every estimate's tilt is
+  // replaced by it and the image's evidence goes into x and y.
+  std::optional<KnownTilt> known_tilt;
   std::function<void(const ServoIteration&)> on_iteration;  // e.g. print each one
 };
 

@@ -1,0 +1,77 @@
+#include "vkservo/servo/known_tilt.hpp"
+
+#include <Eigen/Dense>
+#include <vector>
+
+namespace vkservo::servo {
+namespace {
+
+// Image points (pixels) of world points seen from a camera pose; false when one lies
+// behind the camera.
+bool project(const sim::CameraModel& camera, const Pose& t_d2e, const std::vector<Eigen::Vector3d>& points,
+             Eigen::VectorXd& pixels) {
+  const Pose camera_from_world = camera.world_from_camera(t_d2e).inverse();
+  const double f = camera.focal_px();
+  pixels.resize(2 * static_cast<Eigen::Index>(points.size()));
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector3d c = camera_from_world * points[k];
+    if (c.z() <= 1e-4) return false;
+    pixels(2 * k) = f * c.x() / c.z();
+    pixels(2 * k + 1) = f * c.y() / c.z();
+  }
+  return true;
+}
+
+// Where a 5x5 grid over the image meets the base plane, seen from `t_d2e`.
+std::vector<Eigen::Vector3d> plane_points(const sim::CameraModel& camera, const Pose& t_d2e) {
+  const Pose world_from_camera = camera.world_from_camera(t_d2e);
+  const double f = camera.focal_px();
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) {
+      const double u = (0.1 + 0.2 * i - 0.5) * camera.width, v = (0.1 + 0.2 * j - 0.5) * camera.height;
+      const Eigen::Vector3d ray = world_from_camera.linear() * Eigen::Vector3d(u / f, v / f, 1.0);
+      const Eigen::Vector3d origin = world_from_camera.translation();
+      if (ray.z() >= -1e-9) continue;  // parallel to the plane or looking up
+      points.push_back(origin + ray * (-origin.z() / ray.z()));
+    }
+  return points;
+}
+
+}  // namespace
+
+KnownTilt KnownTilt::of_reference(const Pose& reference, const sim::CameraModel& camera) {
+  return {reference.linear() * Eigen::Vector3d::UnitZ(), camera};
+}
+
+Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
+  check_pose(estimated_target, "the estimated target");
+  Pose target = estimated_target;
+  const Eigen::Vector3d axis = estimated_target.linear() * Eigen::Vector3d::UnitZ();
+  target.linear() = Eigen::Quaterniond::FromTwoVectors(axis, tilt.reference_axis.normalized()).toRotationMatrix() *
+                    estimated_target.linear();
+
+  const std::vector<Eigen::Vector3d> points = plane_points(tilt.camera, estimated_target);
+  Eigen::VectorXd wanted, seen;
+  if (points.size() < 3 || !project(tilt.camera, estimated_target, points, wanted)) return target;
+  // Gauss-Newton on the translation (3 unknowns, numeric Jacobian): the residual is
+  // nearly linear over the millimetres involved, so a few steps settle it.
+  const double h = 1e-6;  // metres
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    if (!project(tilt.camera, target, points, seen)) return target;
+    Eigen::MatrixXd jacobian(seen.size(), 3);
+    for (int a = 0; a < 3; ++a) {
+      Pose moved = target;
+      moved.translation()[a] += h;
+      Eigen::VectorXd shifted;
+      if (!project(tilt.camera, moved, points, shifted)) return target;
+      jacobian.col(a) = (shifted - seen) / h;
+    }
+    const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(wanted - seen);
+    target.translation() += step;
+    if (step.norm() < 1e-8) break;
+  }
+  return target;
+}
+
+}  // namespace vkservo::servo
