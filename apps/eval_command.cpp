@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -36,7 +37,7 @@ namespace vkservo::apps {
 namespace {
 
 struct EvalOptions {
-  std::string model, data, out = "eval";
+  std::string model, fine_model, data, out = "eval";
   std::vector<std::string> connectors{"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
   std::string held_out = "A2";
   int pairs = 2500, trials = 25;
@@ -112,6 +113,9 @@ void add_eval_command(CLI::App& app) {
   command->add_flag("--one-order", o->one_order,
                     "servo trials estimate from (reference, current) only, not both orders averaged");
   command->add_flag("--known-tilt", o->known_tilt, "also run the iterative trials with the reference's tilt known");
+  command->add_option("--fine-model", o->fine_model,
+                      "a second model for the last steps of the known-tilt trials (servo --fine-model)")
+      ->check(CLI::ExistingFile);
   command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
   command->callback([o] {
     runtime::Context context;
@@ -127,8 +131,13 @@ void add_eval_command(CLI::App& app) {
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
+    if (!o->fine_model.empty() && !o->known_tilt) throw InputError("--fine-model needs --known-tilt (see servo --help)");
     NetworkEstimator estimator(context, desc, !o->one_order);
     network::SiameseProgram& program = estimator.program();
+    std::unique_ptr<CascadeEstimator> cascade;
+    if (!o->fine_model.empty())
+      cascade = std::make_unique<CascadeEstimator>(context, desc, network::import_onnx(o->fine_model), !o->one_order);
+    servo::PoseEstimator& tilt_estimator = cascade ? static_cast<servo::PoseEstimator&>(*cascade) : estimator;
     Mean training_mean[method_count], held_mean[method_count];
     std::map<std::string, Trials> trials;
     std::mt19937 rng(o->seed);
@@ -212,7 +221,7 @@ void add_eval_command(CLI::App& app) {
           servo::ServoRun run;
           run.true_reference = reference;
           if (tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
-          const servo::ServoResult r = servo::run_servo(reference_image, estimator, camera, robot, run);
+          const servo::ServoResult r = servo::run_servo(reference_image, tilt ? tilt_estimator : estimator, camera, robot, run);
           (tilt ? t.tilt : t.iterative) += record(tilt ? "iterative_known_tilt" : "iterative", r);
           if (r.status == servo::ServoStatus::converged)
             (tilt ? t.tilt_images : t.images).push_back(static_cast<int>(r.iterations.size()));
@@ -231,7 +240,8 @@ void add_eval_command(CLI::App& app) {
 
     std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o->one_order ? "one order" : "both orders")
               << ": one shot from a random test pose; iterative from up to " << o->offset_mm << " mm / " << o->offset_deg
-              << " deg" << (o->known_tilt ? ", without and with the tilt known" : "") << "\n";
+              << " deg" << (o->known_tilt ? ", without and with the tilt known" : "")
+              << (cascade ? " (with the tilt known, the fine model " + o->fine_model + " for the last steps)" : "") << "\n";
     std::printf("%-10s %8s %10s %10s %14s", "connector", "trials", "one shot", "iterative", "median images");
     if (o->known_tilt) std::printf(" %12s %14s", "known tilt", "median images");
     std::printf("\n");

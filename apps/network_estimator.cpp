@@ -3,6 +3,7 @@
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/runtime/error.hpp"
+#include "vkservo/servo/servo_loop.hpp"
 
 namespace vkservo::apps {
 
@@ -30,6 +31,28 @@ servo::Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
   const std::vector<float> current = program_.encode_features(prepare(current_image));
   return servo::average_with_swapped(network::decode_pose(program_.run_head(reference_features_, current), convention_).delta,
                                      network::decode_pose(program_.run_head(current, reference_features_), convention_).delta);
+}
+
+CascadeEstimator::CascadeEstimator(runtime::Context& context, network::NetworkDesc coarse, network::NetworkDesc fine,
+                                   bool both_orders, double reach_mm, double reach_deg)
+    : coarse_(context, std::move(coarse), both_orders),
+      fine_(context, std::move(fine), both_orders),
+      reach_mm_(reach_mm),
+      reach_deg_(reach_deg) {
+  if (coarse_.convention() != fine_.convention())
+    throw InputError("the fine model's label convention (" + servo::convention_name(fine_.convention()) +
+                     ") differs from the coarse model's (" + servo::convention_name(coarse_.convention()) + ")");
+}
+
+void CascadeEstimator::set_reference(const cv::Mat& reference_image) {
+  coarse_.set_reference(reference_image);
+  fine_.set_reference(reference_image);
+}
+
+servo::Pose CascadeEstimator::estimate(const cv::Mat& current_image) {
+  const servo::Pose coarse = coarse_.estimate(current_image);
+  last_was_fine_ = servo::translation_mm(coarse) <= reach_mm_ && servo::rotation_deg(coarse) <= reach_deg_;
+  return last_was_fine_ ? fine_.estimate(current_image) : coarse;
 }
 
 }  // namespace vkservo::apps

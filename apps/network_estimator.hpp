@@ -28,4 +28,23 @@ class NetworkEstimator : public servo::PoseEstimator {
   network::SiameseProgram program_;
 };
 
+// Two networks: a coarse one for the paper's range and a fine one for the last steps
+// (trained on `vkservo dataset --group` pairs: small moves and yaw, no tilt between the
+// images, so it is meant for runs with the tilt known). The fine one answers when the
+// coarse estimate puts the goal within reach_mm and reach_deg.
+class CascadeEstimator : public servo::PoseEstimator {
+ public:
+  CascadeEstimator(runtime::Context& context, network::NetworkDesc coarse, network::NetworkDesc fine,
+                   bool both_orders = true, double reach_mm = 3.0, double reach_deg = 2.5);
+  void set_reference(const cv::Mat& reference_image) override;
+  servo::Pose estimate(const cv::Mat& current_image) override;
+  servo::LabelConvention convention() const override { return coarse_.convention(); }
+  bool last_was_fine() const { return last_was_fine_; }
+
+ private:
+  NetworkEstimator coarse_, fine_;
+  double reach_mm_, reach_deg_;
+  bool last_was_fine_ = false;
+};
+
 }  // namespace vkservo::apps

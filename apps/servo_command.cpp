@@ -26,7 +26,7 @@ struct ServoCommandOptions {
   bool sim = false;
   SceneOptions scene;
   LookOptions look;
-  std::string model, estimator = "network";
+  std::string model, fine_model, estimator = "network";
   std::string reference = "0,0,0,0,0,0", start;
   double offset_mm = 30, offset_deg = 20;
   double start_visible = 0;  // > 0: a hard-case start with this fraction of the connector in view
@@ -47,6 +47,9 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
   command->add_option("--model", o->model, "ONNX model for the network estimator")->check(CLI::ExistingFile);
+  command->add_option("--fine-model", o->fine_model,
+                      "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
+      ->check(CLI::ExistingFile);
   command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
   command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
   command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation");
@@ -71,6 +74,8 @@ void add_servo_command(CLI::App& app) {
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
     if (o->estimator == "network" && o->model.empty()) throw InputError("--estimator network needs --model M.onnx");
+    if (!o->fine_model.empty() && !o->known_tilt)
+      throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
     const servo::sim::Renderer renderer(o->scene.build());
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
@@ -92,13 +97,21 @@ void add_servo_command(CLI::App& app) {
     if (o->estimator == "network") {
       context = std::make_unique<runtime::Context>();
       device = context->info().name;
-      estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model), !o->one_order);
+      if (o->fine_model.empty())
+        estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model), !o->one_order);
+      else
+        estimator = std::make_unique<CascadeEstimator>(*context, network::import_onnx(o->model),
+                                                       network::import_onnx(o->fine_model), !o->one_order);
     } else {
       estimator = std::make_unique<servo::OracleEstimator>(
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
     }
     std::cout << "servo in the simulator: " << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture)
-              << ", estimator " << o->estimator << (o->estimator == "network" ? " (" + o->model + " on " + device + ")" : "")
+              << ", estimator " << o->estimator
+              << (o->estimator == "network" ? " (" + o->model + (o->fine_model.empty() ? "" : ", fine " + o->fine_model) +
+                                                  " on " + device + ")"
+                                            : "")
+              << (o->known_tilt ? ", tilt known" : "")
               << "\nreference " << format_pose(reference) << "\nstart     " << format_pose(start) << "\n";
     std::printf("%4s  %-44s  %9s %9s  %s\n", "iter", "pose (relative to the default pose)", "step mm", "step deg",
                 "true error: max mm, max deg");

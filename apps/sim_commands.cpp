@@ -40,6 +40,11 @@ void add_dataset_command(CLI::App& app) {
   command->add_option("--count", options->count, "samples")->check(CLI::PositiveNumber);
   command->add_option("--seed", options->seed, "seed of the poses and lighting");
   command->add_flag("--no-augment", *plain, "plain lighting, no noise or blur");
+  command->add_option("--group", options->group,
+                      "fine-model data: groups of this many samples sharing a tilt, moved by up to --group-mm per axis "
+                      "and turned about the tool axis by up to --group-deg (1: the paper's sampling)");
+  command->add_option("--group-mm", options->group_mm, "largest move of a group member per axis");
+  command->add_option("--group-deg", options->group_deg, "largest turn of a group member about the tool axis");
   command->callback([options, connector, plain, out] {
     options->directory = *out;
     options->connector = servo::sim::ConnectorSpec::parse(*connector);

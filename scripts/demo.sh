@@ -11,7 +11,9 @@ build_dir=${BUILD_DIR:-build}
 model=${MODEL:-models/paper-w025.onnx}
 "$build_dir/apps/vkservo" devices
 "$build_dir/apps/vkservo" smoke
+# The base is level (as in the paper's rig), so the tilt of the goal comes from the arm's
+# kinematics and the network's image evidence goes into x, y, z and yaw (--known-tilt).
 "$build_dir/apps/vkservo" servo --sim --model "$model" --connector "${CONNECTOR:-A2}" --seed "${SEED:-1}" \
-    --offset-mm 30 --offset-deg 20 --out "$build_dir/servo-demo" ||
+    --offset-mm 30 --offset-deg 20 --known-tilt --out "$build_dir/servo-demo" ||
   echo "demo: the servo run did not converge (see above); the shipped model's limits are in docs/evaluation.md"
 echo "demo: images in $build_dir/servo-demo/strip.png and errors.png"

@@ -91,10 +91,21 @@ if(TARGET vkservo_cli)
     PASS_REGULAR_EXPRESSION "estimator network.*(converged|diverged): " FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 endif()
 
+# The shipped model in the loop with the tilt known (the demo's setting): it must insert.
+if(TARGET vkservo_cli)
+  add_test(NAME cli.servo_shipped_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
+    --connector A2 --seed 1 --known-tilt --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped)
+  set_tests_properties(cli.servo_shipped_known_tilt PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.servo_fine_model_needs_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
+    --fine-model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-fine)
+  set_tests_properties(cli.servo_fine_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "--fine-model needs --known-tilt")
+endif()
+
 # The evaluation end to end on a tiny dataset with the fixture model (random weights).
 if(TARGET vkservo_cli)
   set(eval_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli)
-  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
+  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --known-tilt --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
   set_tests_properties(cli.eval PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*insertion trials.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*insertion trials.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 endif()

@@ -257,5 +257,38 @@ TEST(Dataset, WritesImagesAndLabelsAndRefusesToOverwrite) {
   EXPECT_EQ(pair_of(7, 3), (std::pair<int, int>{2, 1}));
 }
 
+TEST(Dataset, GroupsForAFineModelShareATiltAndDifferByLittle) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-dataset-group-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  DatasetOptions options;
+  options.directory = dir;
+  options.count = 20;
+  options.group = 2;
+  options.group_mm = 2.0;
+  options.group_deg = 1.0;
+  options.augment = false;
+  const std::vector<Sample> samples = write_dataset(options);
+  std::filesystem::remove_all(dir);
+  double largest_tilt_between_groups = 0;
+  for (int i = 0; i < 20; i += 2) {
+    const Pose &a = samples[i].t_d2e, &b = samples[i + 1].t_d2e;
+    const Eigen::Vector3d axis_a = a.linear().col(2), axis_b = b.linear().col(2);
+    EXPECT_LT(std::acos(std::min(1.0, axis_a.dot(axis_b))), 1e-7) << "group " << i / 2 << " changes the tilt";
+    const Eigen::Vector3d move = (a.translation() - b.translation()) * 1e3;
+    EXPECT_LE(move.cwiseAbs().maxCoeff(), 2 * options.group_mm + 1e-9);
+    EXPECT_LE(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() / kDeg, 2 * options.group_deg + 1e-9);
+    EXPECT_EQ(samples[i].split, samples[i + 1].split);
+    if (i > 0) {
+      const Eigen::Vector3d previous = samples[i - 1].t_d2e.linear().col(2);
+      largest_tilt_between_groups = std::max(largest_tilt_between_groups, std::acos(std::min(1.0, previous.dot(axis_a))) / kDeg);
+    }
+  }
+  EXPECT_GT(largest_tilt_between_groups, 1.0);  // groups do start from different drawn poses
+  EXPECT_EQ(samples[16].split, "val");
+  EXPECT_EQ(samples[19].split, "test");
+  options.group = 3;  // does not divide 20
+  EXPECT_THROW(write_dataset(options), InputError);
+}
+
 }  // namespace
 }  // namespace vkservo::servo::sim

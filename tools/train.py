@@ -6,7 +6,8 @@
         [--epochs 10 --pairs-per-epoch 20000 --batch 32 --lr 1e-4 --seed 1] [--resume] [--minutes 60] [--init best.pt]
 
 As the paper trains it: pairs (A, B) of samples of the same connector formed on the fly
-(n samples give n^2 pairs) with label T_delta = T_A x T_B^-1 (translation in metres, unit
+(n samples give n^2 pairs; a dataset written with `vkservo dataset --group K`, data for a
+fine model, pairs only within each group of K) with label T_delta = T_A x T_B^-1 (translation in metres, unit
 quaternion w, x, y, z); loss w * RMS(t) + (1 - w) * RMS(q) with w = 0.99 and quaternions
 normalised; Adam (0.9, 0.999, 1e-8, no weight decay); the learning rate halved after the
 4th, 6th and 8th epoch (scaled to --epochs). Every epoch a checkpoint (model, optimiser,
@@ -24,6 +25,7 @@ import argparse
 import csv
 import json
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -93,11 +95,15 @@ class Dataset:
     """The samples of one split of several dataset directories, images preprocessed once."""
 
     def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int]):
-        self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector: images, poses
+        self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector (or sample group): images, poses
         for directory in directories:
             images, poses = [], []
             with open(directory / "labels.csv") as f:
-                rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:]
+                lines = f.readlines()
+            # `vkservo dataset --group K` (fine-model data): pairs only within each K samples.
+            group = re.search(r"group=(\d+)", lines[0]) if lines and lines[0].startswith("#") else None
+            group = int(group.group(1)) if group else 0
+            rows = [r for r in csv.reader(line for line in lines if not line.startswith("#"))][1:]
             for row in rows:
                 if row[1] != split:
                     continue
@@ -107,8 +113,9 @@ class Dataset:
                 images.append(prepare(image, arch, size))
                 values = np.array([float(v) for v in row[2:9]])
                 poses.append(pose_matrix(values[:3], values[3:]))
-            if images:
-                self.groups.append((np.stack(images), np.stack(poses)))
+            step = group or len(images)
+            for k in range(0, len(images), max(step, 1)):
+                self.groups.append((np.stack(images[k:k + step]), np.stack(poses[k:k + step])))
         if not self.groups:
             raise SystemExit(f"no '{split}' samples in {', '.join(map(str, directories))}")
 

@@ -67,6 +67,10 @@ std::string split_of(int index, int count) {
 
 std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<void(int, int)>& progress) {
   if (o.count <= 0) throw InputError("dataset count must be positive, not " + std::to_string(o.count));
+  if (o.group < 1 || o.count % o.group != 0)
+    throw InputError("dataset group size " + std::to_string(o.group) + " must be positive and divide the count " +
+                     std::to_string(o.count));
+  if (!(o.group_mm >= 0) || !(o.group_deg >= 0)) throw InputError("dataset group offsets must not be negative");
   std::error_code error;
   if (std::filesystem::exists(o.directory)) {
     if (!std::filesystem::is_directory(o.directory))
@@ -84,18 +88,29 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   const CameraModel& camera = renderer.camera();
   labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
          << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
-         << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0) << "\n"
+         << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0);
+  if (o.group > 1) labels << "; group=" << o.group << " group_mm=" << o.group_mm << " group_deg=" << o.group_deg;
+  labels << "\n"
          << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n"
          << std::setprecision(9);
   // Poses and looks are drawn in order (the seed fixes the dataset), images rendered
   // and written in parallel.
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Pose centre = Pose::Identity();
   for (int i = 0; i < o.count; ++i) {
     Sample s;
     std::ostringstream name;
     name << std::setw(6) << std::setfill('0') << i << ".png";
     s.file = name.str();
-    s.split = split_of(i, o.count);
-    s.t_d2e = sample_pose(rng, o.ranges);
+    s.split = split_of(i - i % o.group, o.count);
+    if (o.group == 1) {
+      s.t_d2e = sample_pose(rng, o.ranges);
+    } else {
+      if (i % o.group == 0) centre = sample_pose(rng, o.ranges);
+      const Eigen::Vector3d move = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * o.group_mm * 1e-3;
+      const double yaw = unit(rng) * o.group_deg * kDeg;
+      s.t_d2e = pose_from_rpy(move, 0, 0, 0) * centre * pose_from_rpy({0, 0, 0}, 0, 0, yaw);
+    }
     samples.push_back(s);
   }
   std::vector<RenderOptions> looks(o.count);

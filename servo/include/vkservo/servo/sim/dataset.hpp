@@ -60,13 +60,21 @@ struct DatasetOptions {
   uint32_t seed = 1;
   bool augment = true;  // random lighting, noise and blur per image (RenderOptions::random)
   SampleRanges ranges;
+  // Data for a fine model: groups of `group` consecutive samples around one drawn pose,
+  // each moved from it by up to group_mm per axis and turned about its own tool axis by
+  // up to group_deg, so a group keeps one tilt. Pairs within a group are what the servo
+  // loop sees in its last steps once the tilt is known (known_tilt.hpp): a small move and
+  // yaw, no tilt. A group stays within one split.
+  int group = 1;
+  double group_mm = 3.0, group_deg = 1.5;
 };
 
 // The split of sample i of n.
 std::string split_of(int index, int count);
 
 // Writes the images and labels.csv. InputError, with nothing written, when the
-// directory exists and is not empty or the count is not positive. `progress` is called
+// directory exists and is not empty, the count is not positive, or the group size does
+// not divide the count. `progress` is called
 // after each sample with (done, count).
 std::vector<Sample> write_dataset(const DatasetOptions& options,
                                   const std::function<void(int, int)>& progress = {});
