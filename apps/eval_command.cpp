@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -112,7 +113,7 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--seed", o->seed, "seed of the trials");
   command->add_flag("--one-order", o->one_order,
                     "servo trials estimate from (reference, current) only, not both orders averaged");
-  command->add_flag("--known-tilt", o->known_tilt, "also run the iterative trials with the reference's tilt known");
+  command->add_flag("--known-tilt", o->known_tilt, "also run the iterative trials with the reference's tilt known, and the hard cases only so");
   command->add_option("--fine-model", o->fine_model,
                       "a second model for the last steps of the known-tilt trials (servo --fine-model)")
       ->check(CLI::ExistingFile);
@@ -123,6 +124,7 @@ void add_eval_command(CLI::App& app) {
     std::filesystem::create_directories(o->out);
     std::ofstream pairs_csv(std::filesystem::path(o->out) / "single_shot.csv");
     pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
+    pairs_csv << std::fixed << std::setprecision(4);  // 0.1 um and 0.0001 deg: far below any error here
     std::ofstream trials_csv(std::filesystem::path(o->out) / "insertion.csv");
     trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
     std::cout << "model " << o->model << " (" << desc.architecture << ", " << desc.height << "x" << desc.width << ") on "
@@ -252,7 +254,8 @@ void add_eval_command(CLI::App& app) {
     }
     if (train_total.count) print_trials("training", train_total, o->known_tilt);
     if (held_total.count) print_trials("held out", held_total, o->known_tilt);
-    if (o->hard_tests > 0) run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out}, estimator, rng);
+    if (o->hard_tests > 0)  // with the prior (and fine model) when asked for: the method that inserts
+      run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out, o->known_tilt}, tilt_estimator, rng);
     std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
               << " (plots: tools/plot_eval.py " << o->out << ")\n";
   });

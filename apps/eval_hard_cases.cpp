@@ -27,7 +27,7 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
   std::ofstream csv(std::filesystem::path(o.out) / "hard_cases.csv");
   csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
   std::cout << "\nhard cases (" << o.connector << "; iterative from starts with part of the connector visible): "
-            << "images to converge, * = inserted\n";
+            << (o.known_tilt ? "tilt known; " : "") << "images to converge, * = inserted\n";
   std::printf("%-8s %8s", "visible", "");
   for (int k = 0; k < o.tests; ++k) std::printf("  test %-3d", k + 1);
   std::printf("  inserted\n");
@@ -44,6 +44,7 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
       servo::ServoRun run;
       run.true_reference = reference;
       run.options.max_iterations = 100;
+      if (o.known_tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
       const servo::ServoResult r = servo::run_servo(renderer.render(reference, look), estimator, camera, robot, run);
       const servo::AxisErrors& e = *r.final_error;
       const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);

@@ -15,6 +15,7 @@ struct HardCases {
   std::string connector;  // whose test poses are the references
   int tests = 3;          // per difficulty
   std::string out;        // directory for hard_cases.csv
+  bool known_tilt = false;  // run with the reference's tilt known (servo/known_tilt.hpp)
 };
 
 // Skipped with a note when the connector has no dataset under `data`.

@@ -91,14 +91,20 @@ if(TARGET vkservo_cli)
     PASS_REGULAR_EXPRESSION "estimator network.*(converged|diverged): " FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 endif()
 
-# The shipped model in the loop with the tilt known (the demo's setting): it must insert.
+# The shipped models in the loop with the tilt known (the demo's setting): they must insert,
+# the coarse model alone too (seed 1 on A2 inserted with it when it was shipped).
 if(TARGET vkservo_cli)
   add_test(NAME cli.servo_shipped_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
     --connector A2 --seed 1 --known-tilt --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped)
   set_tests_properties(cli.servo_shipped_known_tilt PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
     PASS_REGULAR_EXPRESSION "tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.servo_shipped_fine COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
+    --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --known-tilt --connector B3 --seed 4
+    --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped-fine)
+  set_tests_properties(cli.servo_shipped_fine PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "fine .*tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME cli.servo_fine_model_needs_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
-    --fine-model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-fine)
+    --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-fine)
   set_tests_properties(cli.servo_fine_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "--fine-model needs --known-tilt")
 endif()
 

@@ -58,5 +58,44 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   EXPECT_LT(model.yaw / pairs, kBoundYawDeg);
 }
 
+// The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to
+// 2.5 mm per axis and a turn of up to 1.5 degrees about the tool axis, as `vkservo dataset
+// --group` draws them. Measured when it was shipped: 0.174 mm, 0.344 deg (predicting no
+// motion: 1.01 mm, 0.80 deg), plus ~30%.
+constexpr double kFineBoundMm = 0.23, kFineBoundYawDeg = 0.45;
+
+TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
+  const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/fine-w025.onnx");
+  network::SiameseProgram program(context(), desc);
+  const auto prepare = [&](const cv::Mat& image) {
+    return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
+  };
+  double model_mm = 0, model_yaw = 0, identity_mm = 0, identity_yaw = 0;
+  int pairs = 0;
+  for (const char* name : {"A1", "B3", "C2", "A2"}) {
+    const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
+    std::mt19937 rng(43);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      const servo::Pose a = servo::sim::sample_pose(rng);
+      const servo::Pose b = servo::pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
+                            servo::pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
+      const servo::Pose estimate =
+          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
+              .delta;
+      const servo::Pose truth = servo::pair_label(a, b, desc.convention);
+      const servo::AxisErrors e = servo::axis_errors(estimate, truth), none = servo::axis_errors(servo::Pose::Identity(), truth);
+      model_mm += (e.x_mm + e.y_mm + e.z_mm) / 3, model_yaw += e.yaw_deg;
+      identity_mm += (none.x_mm + none.y_mm + none.z_mm) / 3, identity_yaw += none.yaw_deg;
+      ++pairs;
+    }
+  }
+  std::cout << "fine model on " << pairs << " fixed nearby pairs: mean error " << model_mm / pairs << " mm, yaw "
+            << model_yaw / pairs << " deg (predicting no motion: " << identity_mm / pairs << " mm, " << identity_yaw / pairs
+            << " deg)\n";
+  EXPECT_LT(model_mm / pairs, kFineBoundMm);
+  EXPECT_LT(model_yaw / pairs, kFineBoundYawDeg);
+}
+
 }  // namespace
 }  // namespace vkservo::testing

@@ -5,9 +5,11 @@ threshold (per axis, per connector) and box plots of the per-axis errors.
     /usr/bin/python3 tools/plot_eval.py EVAL_DIR [METHOD]   # writes EVAL_DIR/thresholds.png, boxplots.png
 
 METHOD picks the estimates of single_shot.csv: one_order (default: the network as the
-paper runs it), both_orders or known_tilt (see `vkservo eval --help`).
+paper runs it), both_orders or known_tilt (see `vkservo eval --help`); other than the
+default, the files are named thresholds-METHOD.png and boxplots-METHOD.png.
 """
 import csv
+import gzip
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -24,7 +26,8 @@ AXES = ["x_mm", "y_mm", "z_mm", "roll_deg", "pitch_deg", "yaw_deg"]
 def main(directory: Path, method: str = "one_order") -> None:
     errors = defaultdict(list)
     held = set()
-    with open(directory / "single_shot.csv") as f:
+    plain = directory / "single_shot.csv"  # docs/eval keeps it gzipped (4 MB of text)
+    with (open(plain) if plain.exists() else gzip.open(directory / "single_shot.csv.gz", "rt")) as f:
         for row in csv.DictReader(f):
             if row.get("method", method) != method:
                 continue
@@ -49,19 +52,20 @@ def main(directory: Path, method: str = "one_order") -> None:
     axes[0][0].set_ylabel("fraction of test pairs below")
     axes[1][0].set_ylabel("fraction of test pairs below")
     axes[0][2].legend(fontsize=7)
-    fig.suptitle("single-shot error: pass rate versus threshold")
+    fig.suptitle(f"single-shot error ({method}): pass rate versus threshold")
     fig.tight_layout()
-    fig.savefig(directory / "thresholds.png", dpi=90)
+    suffix = "" if method == "one_order" else "-" + method
+    fig.savefig(directory / f"thresholds{suffix}.png", dpi=90)
 
     fig, axes = plt.subplots(1, 6, figsize=(16, 4))
     for k, axis in enumerate(AXES):
         axes[k].boxplot([data[n][:, k] for n in names], labels=names, showfliers=False)
         axes[k].set_title(axis.replace("_", " (") + ")")
         axes[k].tick_params(axis="x", labelsize=7, rotation=90)
-    fig.suptitle("single-shot per-axis absolute error per connector (whiskers 1.5 IQR, outliers hidden)")
+    fig.suptitle(f"single-shot per-axis absolute error per connector ({method}; whiskers 1.5 IQR, outliers hidden)")
     fig.tight_layout()
-    fig.savefig(directory / "boxplots.png", dpi=90)
-    print(f"wrote {directory / 'thresholds.png'} and {directory / 'boxplots.png'}")
+    fig.savefig(directory / f"boxplots{suffix}.png", dpi=90)
+    print(f"wrote {directory / f'thresholds{suffix}.png'} and {directory / f'boxplots{suffix}.png'}")
 
 
 if __name__ == "__main__":
