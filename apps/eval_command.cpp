@@ -113,12 +113,14 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--seed", o->seed, "seed of the trials");
   command->add_flag("--one-order", o->one_order,
                     "servo trials estimate from (reference, current) only, not both orders averaged");
-  command->add_flag("--known-tilt", o->known_tilt, "also run the iterative trials with the reference's tilt known, and the hard cases only so");
+  command->add_flag("--known-tilt", o->known_tilt,
+                    "also run the iterative trials with the reference's tilt known, and the hard cases only so");
   command->add_option("--fine-model", o->fine_model,
                       "a second model for the last steps of the known-tilt trials (servo --fine-model)")
       ->check(CLI::ExistingFile);
   command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
   command->callback([o] {
+    if (!o->fine_model.empty() && !o->known_tilt) throw InputError("--fine-model needs --known-tilt (see servo --help)");
     runtime::Context context;
     const network::NetworkDesc desc = network::import_onnx(o->model);
     std::filesystem::create_directories(o->out);
@@ -133,7 +135,6 @@ void add_eval_command(CLI::App& app) {
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
-    if (!o->fine_model.empty() && !o->known_tilt) throw InputError("--fine-model needs --known-tilt (see servo --help)");
     NetworkEstimator estimator(context, desc, !o->one_order);
     network::SiameseProgram& program = estimator.program();
     std::unique_ptr<CascadeEstimator> cascade;
