@@ -135,12 +135,16 @@ void add_eval_command(CLI::App& app) {
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
-    NetworkEstimator estimator(context, desc, !o->one_order);
-    network::SiameseProgram& program = estimator.program();
+    // One coarse network for everything; with a fine model it lives in the cascade.
     std::unique_ptr<CascadeEstimator> cascade;
+    std::unique_ptr<NetworkEstimator> coarse_only;
     if (!o->fine_model.empty())
       cascade = std::make_unique<CascadeEstimator>(context, desc, network::import_onnx(o->fine_model), !o->one_order);
+    else
+      coarse_only = std::make_unique<NetworkEstimator>(context, desc, !o->one_order);
+    NetworkEstimator& estimator = cascade ? cascade->coarse() : *coarse_only;
     servo::PoseEstimator& tilt_estimator = cascade ? static_cast<servo::PoseEstimator&>(*cascade) : estimator;
+    network::SiameseProgram& program = estimator.program();
     Mean training_mean[method_count], held_mean[method_count];
     std::map<std::string, Trials> trials;
     std::mt19937 rng(o->seed);

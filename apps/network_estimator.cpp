@@ -51,8 +51,8 @@ void CascadeEstimator::set_reference(const cv::Mat& reference_image) {
 
 servo::Pose CascadeEstimator::estimate(const cv::Mat& current_image) {
   const servo::Pose coarse = coarse_.estimate(current_image);
-  last_was_fine_ = servo::translation_mm(coarse) <= reach_mm_ && servo::rotation_deg(coarse) <= reach_deg_;
-  return last_was_fine_ ? fine_.estimate(current_image) : coarse;
+  const bool within_reach = servo::translation_mm(coarse) <= reach_mm_ && servo::rotation_deg(coarse) <= reach_deg_;
+  return within_reach ? fine_.estimate(current_image) : coarse;
 }
 
 }  // namespace vkservo::apps

@@ -39,12 +39,11 @@ class CascadeEstimator : public servo::PoseEstimator {
   void set_reference(const cv::Mat& reference_image) override;
   servo::Pose estimate(const cv::Mat& current_image) override;
   servo::LabelConvention convention() const override { return coarse_.convention(); }
-  bool last_was_fine() const { return last_was_fine_; }
+  NetworkEstimator& coarse() { return coarse_; }  // e.g. for runs without the fine model
 
  private:
   NetworkEstimator coarse_, fine_;
   double reach_mm_, reach_deg_;
-  bool last_was_fine_ = false;
 };
 
 }  // namespace vkservo::apps

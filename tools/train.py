@@ -101,8 +101,8 @@ class Dataset:
             with open(directory / "labels.csv") as f:
                 lines = f.readlines()
             # `vkservo dataset --group K` (fine-model data): pairs only within each K samples.
-            group = re.search(r"group=(\d+)", lines[0]) if lines and lines[0].startswith("#") else None
-            group = int(group.group(1)) if group else 0
+            header = re.search(r"group=(\d+)", lines[0]) if lines and lines[0].startswith("#") else None
+            group = int(header.group(1)) if header else 0
             rows = [r for r in csv.reader(line for line in lines if not line.startswith("#"))][1:]
             for row in rows:
                 if row[1] != split:
