@@ -66,6 +66,29 @@ TEST(KnownTilt, ATurnOfTheCameraBecomesTheSidewaysMoveThatShowsTheBaseAlike) {
   }
 }
 
+TEST(KnownTilt, ATiltFarOffMovesOnlyAsFarAsTheCapAllows) {
+  // Far from the goal a coarse estimate's tilt can be degrees off; read as a look-alike,
+  // 6 degrees would be a 16 mm slide. Beyond the cap (2 degrees) the slide is scaled to
+  // what the cap gives, i.e. cap/disagreement of the uncapped one; within it, untouched.
+  const Pose reference = Pose::Identity();
+  const Pose camera0 = kCamera.world_from_camera(reference);
+  for (const double d_deg : {1.5, 4.0, 6.0}) {
+    Pose turned = camera0;
+    turned.linear() = camera0.linear() * Eigen::AngleAxisd(d_deg * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Pose estimate = tool_from_camera_pose(turned);
+    KnownTilt uncapped = KnownTilt::of_reference(reference);
+    uncapped.max_resolved_tilt_deg = 90;
+    const KnownTilt capped = KnownTilt::of_reference(reference);
+    const Eigen::Vector3d full = with_known_tilt(estimate, uncapped).translation() - estimate.translation();
+    const Pose fixed = with_known_tilt(estimate, capped);
+    const Eigen::Vector3d moved = fixed.translation() - estimate.translation();
+    const double kept = std::min(1.0, capped.max_resolved_tilt_deg / d_deg);
+    EXPECT_LT((moved - kept * full).norm() * 1e3, 1e-6) << d_deg << " deg";
+    EXPECT_NEAR(full.norm() * 1e3, 150.0 * std::tan(d_deg * kDeg), 0.15 * 150.0 * std::tan(d_deg * kDeg));
+    EXPECT_LT(rotation_deg(Pose(fixed.linear() * reference.linear().transpose())), 1e-9);
+  }
+}
+
 // Knows the truth, but reports a look-alike of the reference (a fixed turn of the camera
 // and the slide that hides it), as the shipped model does along x-pitch and y-roll.
 class LookAlikeEstimator : public PoseEstimator {

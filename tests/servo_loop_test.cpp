@@ -26,7 +26,9 @@ TEST(InsertionModel, EveryCellOfThePapersTable) {
       const bool expected = kPaperTable[r][t] == '1';
       EXPECT_EQ(insertion_succeeds(0.1 * t, 0.25 * r), expected) << t * 0.1 << " mm, " << r * 0.25 << " deg";
       // Just below a cell's values belongs to that cell too.
-      if (t > 0 && r > 0) EXPECT_EQ(insertion_succeeds(0.1 * t - 0.03, 0.25 * r - 0.1), expected);
+      if (t > 0 && r > 0) {
+        EXPECT_EQ(insertion_succeeds(0.1 * t - 0.03, 0.25 * r - 0.1), expected);
+      }
     }
 }
 

@@ -60,9 +60,9 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 
 // The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to
 // 2.5 mm per axis and a turn of up to 1.5 degrees about the tool axis, as `vkservo dataset
-// --group` draws them. Measured when it was shipped: 0.174 mm, 0.344 deg (predicting no
+// --group` draws them. Measured when it was shipped: 0.167 mm, 0.259 deg (predicting no
 // motion: 1.01 mm, 0.80 deg), plus ~30%.
-constexpr double kFineBoundMm = 0.23, kFineBoundYawDeg = 0.45;
+constexpr double kFineBoundMm = 0.22, kFineBoundYawDeg = 0.34;
 
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
   const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/fine-w025.onnx");

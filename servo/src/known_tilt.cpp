@@ -1,6 +1,7 @@
 #include "vkservo/servo/known_tilt.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <vector>
 
 namespace vkservo::servo {
@@ -48,8 +49,8 @@ Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
   check_pose(estimated_target, "the estimated target");
   Pose target = estimated_target;
   const Eigen::Vector3d axis = estimated_target.linear() * Eigen::Vector3d::UnitZ();
-  target.linear() = Eigen::Quaterniond::FromTwoVectors(axis, tilt.reference_axis.normalized()).toRotationMatrix() *
-                    estimated_target.linear();
+  const Eigen::Quaterniond untilt = Eigen::Quaterniond::FromTwoVectors(axis, tilt.reference_axis.normalized());
+  target.linear() = untilt.toRotationMatrix() * estimated_target.linear();
 
   const std::vector<Eigen::Vector3d> points = plane_points(tilt.camera, estimated_target);
   Eigen::VectorXd wanted, seen;
@@ -70,6 +71,11 @@ Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
     const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(wanted - seen);
     target.translation() += step;
     if (step.norm() < 1e-8) break;
+  }
+  const double disagreement_deg = Eigen::AngleAxisd(untilt).angle() * 180.0 / M_PI;
+  if (disagreement_deg > tilt.max_resolved_tilt_deg) {
+    const double kept = tilt.max_resolved_tilt_deg / disagreement_deg;
+    target.translation() = estimated_target.translation() + kept * (target.translation() - estimated_target.translation());
   }
   return target;
 }

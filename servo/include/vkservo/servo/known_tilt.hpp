@@ -21,6 +21,11 @@ struct KnownTilt {
   Eigen::Vector3d reference_axis = Eigen::Vector3d::UnitZ();
   // Intrinsics, camera mount and where the base plane is (world z = 0).
   sim::CameraModel camera;
+  // Tilt disagreement up to which the estimate's tilt is read as a sideways move. The
+  // look-alike holds for small turns; far from the goal the coarse network's tilt can be
+  // several degrees off, and each degree would become ~2.6 mm of move (from 15 cm). Beyond
+  // this the re-solved shift is scaled down to what this many degrees give.
+  double max_resolved_tilt_deg = 2.0;
 
   static KnownTilt of_reference(const Pose& reference, const sim::CameraModel& camera = {});
 };
@@ -28,7 +33,9 @@ struct KnownTilt {
 // The pose with the known tilt nearest to `estimated_target` (the smallest turn that
 // brings its tool axis onto the reference's), translated so that a grid of image points
 // on the base plane project where they do from `estimated_target` (least squares). When
-// the estimated target does not see the plane, only the tilt is replaced.
+// the estimated target does not see the plane, only the tilt is replaced. When its tilt
+// is more than `max_resolved_tilt_deg` off, the change of translation is scaled by
+// max_resolved_tilt_deg / disagreement.
 Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt);
 
 }  // namespace vkservo::servo
