@@ -12,6 +12,7 @@
 #include "vkservo/runtime/error.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
+#include "vkservo/servo/sim/simulated_arm.hpp"
 
 namespace vkservo::servo::sim {
 namespace {
@@ -110,6 +111,30 @@ TEST(Renderer, OptionsChangeTheImageAndStayInRange) {
   EXPECT_GT(cv::norm(plain, changed, cv::NORM_L1), 1e6);
   o.shadow = 1.5;
   EXPECT_THROW(renderer.render(Pose::Identity(), o), InputError);
+}
+
+TEST(SimulatedCamera, EachFrameHasFreshNoiseButTheReferencesShadowAndSpot) {
+  // The camera rides on the arm and the lights stay put: from frame to frame only the
+  // sensor noise is new (the loop used to see the shadow jump at every frame).
+  const Renderer renderer(connector_scene({'B', 2}));
+  RenderOptions look;
+  look.shadow = 0.4, look.specular = 0.5, look.seed = 9;
+  SimulatedRobot robot(Pose::Identity());
+  const cv::Mat reference = renderer.render(robot.pose(), look);
+  SimulatedCamera quiet(renderer, robot, look);
+  EXPECT_EQ(cv::norm(quiet.capture(), reference, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(quiet.capture(), reference, cv::NORM_INF), 0);
+
+  look.noise_sigma = 3;
+  SimulatedCamera noisy(renderer, robot, look);
+  const cv::Mat a = noisy.capture(), b = noisy.capture();
+  const double pixels = 3.0 * a.total();
+  EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / pixels, 1.0);  // new noise: |N(0, 3) - N(0, 3)| ~ 3.4
+  RenderOptions moved = look;
+  moved.seed = 10, moved.noise_sigma = 0;                 // the shadow and spot somewhere else
+  const double to_reference = cv::norm(a, reference, cv::NORM_L1) / pixels;  // noise only: ~2.4
+  EXPECT_LT(to_reference, 3.0);
+  EXPECT_GT(cv::norm(a, renderer.render(robot.pose(), moved), cv::NORM_L1) / pixels, to_reference + 1.0);
 }
 
 TEST(Renderer, LookingAwayOrANanPoseIsAClearError) {

@@ -156,7 +156,8 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   if (o.blur_sigma > 0) cv::GaussianBlur(value, value, cv::Size(0, 0), o.blur_sigma);
   if (o.noise_sigma > 0) {
     cv::Mat noise(value.size(), value.type());
-    cv::RNG cv_rng(o.seed);
+    // noise_seed 0 gives the noise `seed` alone gave (datasets stay as they were).
+    cv::RNG cv_rng(uint64_t(o.seed) ^ (uint64_t(o.noise_seed) << 32));
     cv_rng.fill(noise, cv::RNG::NORMAL, 0, o.noise_sigma);
     value += noise;
   }

@@ -23,7 +23,8 @@ struct RenderOptions {
   double noise_sigma = 0;         // sensor noise, standard deviation on the 0-255 scale
   double blur_sigma = 0;          // Gaussian blur in pixels (defocus, motion)
   double occlusion = 0;           // 0..1: fraction of the connector's width covered by an occluder
-  uint32_t seed = 0;              // where the shadow, spot and occluder fall; the noise
+  uint32_t seed = 0;              // where the shadow and spot fall
+  uint32_t noise_seed = 0;        // the sensor noise, drawn anew per frame by a camera
 
   // A random mix of all of the above, for training data that is robust to them.
   static RenderOptions random(std::mt19937& rng);

@@ -24,7 +24,9 @@ class SimulatedCamera : public Camera {
   SimulatedCamera(const Renderer& renderer, const Robot& robot, RenderOptions options = {})
       : renderer_(renderer), robot_(robot), options_(options) {}
   cv::Mat capture() override {
-    ++options_.seed;  // fresh sensor noise for every frame
+    // Fresh sensor noise for every frame; the shadow and spot stay where they are (the
+    // camera rides on the arm, the lights do not move), as they were in the reference.
+    ++options_.noise_seed;
     return renderer_.render(robot_.pose(), options_);
   }
 
