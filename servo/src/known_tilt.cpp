@@ -1,6 +1,7 @@
 #include "vkservo/servo/known_tilt.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +40,29 @@ std::vector<Eigen::Vector3d> plane_points(const sim::CameraModel& camera, const 
   return points;
 }
 
+// Gauss-Newton on the translation of `target` (3 unknowns, numeric Jacobian) so that
+// `points` project where `wanted` has them: the residual is nearly linear over the
+// millimetres involved, so a few steps settle it. Stops early where a point would fall
+// behind the camera.
+void fit_translation(const sim::CameraModel& camera, const std::vector<Eigen::Vector3d>& points,
+                     const Eigen::VectorXd& wanted, Pose& target) {
+  const double h = 1e-6;  // metres
+  Eigen::VectorXd seen, shifted;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    if (!project(camera, target, points, seen)) return;
+    Eigen::MatrixXd jacobian(seen.size(), 3);
+    for (int a = 0; a < 3; ++a) {
+      Pose moved = target;
+      moved.translation()[a] += h;
+      if (!project(camera, moved, points, shifted)) return;
+      jacobian.col(a) = (shifted - seen) / h;
+    }
+    const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(wanted - seen);
+    target.translation() += step;
+    if (step.norm() < 1e-8) return;
+  }
+}
+
 }  // namespace
 
 KnownTilt KnownTilt::of_reference(const Pose& reference, const sim::CameraModel& camera) {
@@ -53,28 +77,13 @@ Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
   target.linear() = untilt.toRotationMatrix() * estimated_target.linear();
 
   const std::vector<Eigen::Vector3d> points = plane_points(tilt.camera, estimated_target);
-  Eigen::VectorXd wanted, seen;
+  Eigen::VectorXd wanted;
   if (points.size() < 3 || !project(tilt.camera, estimated_target, points, wanted)) return target;
-  // Gauss-Newton on the translation (3 unknowns, numeric Jacobian): the residual is
-  // nearly linear over the millimetres involved, so a few steps settle it.
-  const double h = 1e-6;  // metres
-  for (int iteration = 0; iteration < 5; ++iteration) {
-    if (!project(tilt.camera, target, points, seen)) return target;
-    Eigen::MatrixXd jacobian(seen.size(), 3);
-    for (int a = 0; a < 3; ++a) {
-      Pose moved = target;
-      moved.translation()[a] += h;
-      Eigen::VectorXd shifted;
-      if (!project(tilt.camera, moved, points, shifted)) return target;
-      jacobian.col(a) = (shifted - seen) / h;
-    }
-    const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(wanted - seen);
-    target.translation() += step;
-    if (step.norm() < 1e-8) break;
-  }
+  fit_translation(tilt.camera, points, wanted, target);
   const double disagreement_deg = Eigen::AngleAxisd(untilt).angle() * 180.0 / M_PI;
-  if (disagreement_deg > tilt.max_resolved_tilt_deg) {
-    const double kept = tilt.max_resolved_tilt_deg / disagreement_deg;
+  const double cap_deg = std::max(0.0, tilt.max_resolved_tilt_deg);
+  if (disagreement_deg > cap_deg) {
+    const double kept = cap_deg / disagreement_deg;
     target.translation() = estimated_target.translation() + kept * (target.translation() - estimated_target.translation());
   }
   return target;
