@@ -3,7 +3,9 @@
 // broken model file or importer gives errors of centimetres and tens of degrees.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
+#include <utility>
 
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
@@ -19,43 +21,63 @@ namespace {
 // identity, predicting no motion, scores 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
 constexpr double kBoundMm = 1.55, kBoundRollPitchDeg = 0.9, kBoundYawDeg = 2.5;
 
-class ShippedModel : public VulkanTest {};
+struct Sums {
+  double mm = 0, roll_pitch = 0, yaw = 0;
+  void add(const servo::AxisErrors& e) {
+    mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
+    roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
+    yaw += e.yaw_deg;
+  }
+};
 
-TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
-  const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/paper-w025.onnx");
+// Summed errors of a shipped model, and of predicting no motion (the floor of a useless
+// model), on 3 fixed pairs of each of four connectors; `make_pair` draws a pair's poses
+// from a generator seeded with `seed` per connector, so every run sees the same pairs.
+struct Scores {
+  Sums model, identity;
+  int pairs = 0;
+};
+using PairMaker = std::function<std::pair<servo::Pose, servo::Pose>(std::mt19937&)>;
+
+Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_file, uint32_t seed,
+                            const PairMaker& make_pair) {
+  const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/" + model_file);
   const auto prepare = [&](const cv::Mat& image) {
     return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
   };
-  const servo::LabelConvention convention = desc.convention;
-  network::SiameseProgram program(context(), desc);
-  struct Sums {
-    double mm = 0, roll_pitch = 0, yaw = 0;
-    void add(const servo::AxisErrors& e) {
-      mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
-      roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
-      yaw += e.yaw_deg;
-    }
-  } model, identity;  // identity: the error of predicting no motion, the floor of a useless model
-  int pairs = 0;
+  network::SiameseProgram program(context, desc);
+  Scores scores;
   for (const char* name : {"A1", "B3", "C2", "A2"}) {
     const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
-    std::mt19937 rng(42);  // fixed poses: the same pairs every run
+    std::mt19937 rng(seed);
     for (int k = 0; k < 3; ++k) {
-      const servo::Pose a = servo::sim::sample_pose(rng), b = servo::sim::sample_pose(rng);
+      const auto [a, b] = make_pair(rng);
       const servo::Pose estimate =
-          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), convention).delta;
-      const servo::Pose truth = servo::pair_label(a, b, convention);
-      model.add(servo::axis_errors(estimate, truth));
-      identity.add(servo::axis_errors(servo::Pose::Identity(), truth));
-      ++pairs;
+          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
+              .delta;
+      const servo::Pose truth = servo::pair_label(a, b, desc.convention);
+      scores.model.add(servo::axis_errors(estimate, truth));
+      scores.identity.add(servo::axis_errors(servo::Pose::Identity(), truth));
+      ++scores.pairs;
     }
   }
-  std::cout << "shipped model on " << pairs << " fixed pairs: mean error " << model.mm / pairs << " mm, roll/pitch "
-            << model.roll_pitch / pairs << " deg, yaw " << model.yaw / pairs << " deg (predicting no motion: "
-            << identity.mm / pairs << " mm, " << identity.roll_pitch / pairs << " deg, " << identity.yaw / pairs << " deg)\n";
-  EXPECT_LT(model.mm / pairs, kBoundMm);
-  EXPECT_LT(model.roll_pitch / pairs, kBoundRollPitchDeg);
-  EXPECT_LT(model.yaw / pairs, kBoundYawDeg);
+  return scores;
+}
+
+class ShippedModel : public VulkanTest {};
+
+TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
+  const Scores s = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng) {
+    const servo::Pose a = servo::sim::sample_pose(rng);
+    return std::pair(a, servo::sim::sample_pose(rng));
+  });
+  const int n = s.pairs;
+  std::cout << "shipped model on " << n << " fixed pairs: mean error " << s.model.mm / n << " mm, roll/pitch "
+            << s.model.roll_pitch / n << " deg, yaw " << s.model.yaw / n << " deg (predicting no motion: "
+            << s.identity.mm / n << " mm, " << s.identity.roll_pitch / n << " deg, " << s.identity.yaw / n << " deg)\n";
+  EXPECT_LT(s.model.mm / n, kBoundMm);
+  EXPECT_LT(s.model.roll_pitch / n, kBoundRollPitchDeg);
+  EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
 }
 
 // The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to
@@ -65,36 +87,19 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 constexpr double kFineBoundMm = 0.22, kFineBoundYawDeg = 0.34;
 
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
-  const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/fine-w025.onnx");
-  network::SiameseProgram program(context(), desc);
-  const auto prepare = [&](const cv::Mat& image) {
-    return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
-  };
-  double model_mm = 0, model_yaw = 0, identity_mm = 0, identity_yaw = 0;
-  int pairs = 0;
-  for (const char* name : {"A1", "B3", "C2", "A2"}) {
-    const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
-    std::mt19937 rng(43);
+  const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    for (int k = 0; k < 3; ++k) {
-      const servo::Pose a = servo::sim::sample_pose(rng);
-      const servo::Pose b = servo::pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
-                            servo::pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
-      const servo::Pose estimate =
-          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
-              .delta;
-      const servo::Pose truth = servo::pair_label(a, b, desc.convention);
-      const servo::AxisErrors e = servo::axis_errors(estimate, truth), none = servo::axis_errors(servo::Pose::Identity(), truth);
-      model_mm += (e.x_mm + e.y_mm + e.z_mm) / 3, model_yaw += e.yaw_deg;
-      identity_mm += (none.x_mm + none.y_mm + none.z_mm) / 3, identity_yaw += none.yaw_deg;
-      ++pairs;
-    }
-  }
-  std::cout << "fine model on " << pairs << " fixed nearby pairs: mean error " << model_mm / pairs << " mm, yaw "
-            << model_yaw / pairs << " deg (predicting no motion: " << identity_mm / pairs << " mm, " << identity_yaw / pairs
+    const servo::Pose a = servo::sim::sample_pose(rng);
+    const servo::Pose b = servo::pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
+                          servo::pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
+    return std::pair(a, b);
+  });
+  const int n = s.pairs;
+  std::cout << "fine model on " << n << " fixed nearby pairs: mean error " << s.model.mm / n << " mm, yaw "
+            << s.model.yaw / n << " deg (predicting no motion: " << s.identity.mm / n << " mm, " << s.identity.yaw / n
             << " deg)\n";
-  EXPECT_LT(model_mm / pairs, kFineBoundMm);
-  EXPECT_LT(model_yaw / pairs, kFineBoundYawDeg);
+  EXPECT_LT(s.model.mm / n, kFineBoundMm);
+  EXPECT_LT(s.model.yaw / n, kFineBoundYawDeg);
 }
 
 }  // namespace
