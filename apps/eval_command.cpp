@@ -38,7 +38,8 @@ namespace vkservo::apps {
 namespace {
 
 struct EvalOptions {
-  std::string model, fine_model, data, out = "eval";
+  ModelFiles models;
+  std::string data, out = "eval";
   std::vector<std::string> connectors{"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
   std::string held_out = "A2";
   int pairs = 2500, trials = 25;
@@ -98,7 +99,7 @@ void print_row(const std::string& name, const Mean& m, const char* note = "") {
 void add_eval_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("eval", "The paper's evaluation of a model on the simulator's test samples");
   auto o = std::make_shared<EvalOptions>();
-  command->add_option("--model", o->model, "ONNX model")->required()->check(CLI::ExistingFile);
+  command->add_option("--model", o->models.coarse, "ONNX model")->required()->check(CLI::ExistingFile);
   command->add_option("--data", o->data, "directory holding one `vkservo dataset` directory per connector (A1 ... C3)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -115,35 +116,35 @@ void add_eval_command(CLI::App& app) {
                     "servo trials estimate from (reference, current) only, not both orders averaged");
   command->add_flag("--known-tilt", o->known_tilt,
                     "also run the iterative trials with the reference's tilt known, and the hard cases only so");
-  command->add_option("--fine-model", o->fine_model,
+  command->add_option("--fine-model", o->models.fine,
                       "a second model for the last steps of the known-tilt trials (servo --fine-model)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--wide-model", o->models.wide,
+                      "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
       ->check(CLI::ExistingFile);
   command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
   command->callback([o] {
-    if (!o->fine_model.empty() && !o->known_tilt) throw InputError("--fine-model needs --known-tilt (see servo --help)");
+    if ((!o->models.fine.empty() || !o->models.wide.empty()) && !o->known_tilt)
+      throw InputError("--fine-model and --wide-model take part in the known-tilt trials: add --known-tilt (see servo --help)");
     runtime::Context context;
-    const network::NetworkDesc desc = network::import_onnx(o->model);
+    const network::NetworkDesc desc = network::import_onnx(o->models.coarse);
     std::filesystem::create_directories(o->out);
     std::ofstream pairs_csv(std::filesystem::path(o->out) / "single_shot.csv");
     pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
     pairs_csv << std::fixed << std::setprecision(4);  // 0.1 um and 0.0001 deg: far below any error here
     std::ofstream trials_csv(std::filesystem::path(o->out) / "insertion.csv");
     trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
-    std::cout << "model " << o->model << " (" << desc.architecture << ", " << desc.height << "x" << desc.width << ") on "
+    std::cout << "model " << o->models.coarse << " (" << desc.architecture << ", " << desc.height << "x" << desc.width << ") on "
               << context.info().name << "\n\nsingle shot, test pairs (mean absolute error per axis):\n";
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s  %7s\n", "connector", "e_x", "e_y", "e_z", "e_roll", "e_pitch", "e_yaw",
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
-    // One coarse network for everything; with a fine model it lives in the cascade.
-    std::unique_ptr<CascadeEstimator> cascade;
-    std::unique_ptr<NetworkEstimator> coarse_only;
-    if (!o->fine_model.empty())
-      cascade = std::make_unique<CascadeEstimator>(context, desc, network::import_onnx(o->fine_model), !o->one_order);
-    else
-      coarse_only = std::make_unique<NetworkEstimator>(context, desc, !o->one_order);
-    NetworkEstimator& estimator = cascade ? cascade->coarse() : *coarse_only;
-    servo::PoseEstimator& tilt_estimator = cascade ? static_cast<servo::PoseEstimator&>(*cascade) : estimator;
+    // The coarse network alone is the paper's way; the known-tilt trials and hard cases
+    // run the whole cascade (the coarse network alone when no other model is given).
+    const NetworkCascade cascade = make_network_cascade(context, o->models, !o->one_order);
+    NetworkEstimator& estimator = *cascade.coarse;
+    servo::PoseEstimator& tilt_estimator = *cascade.estimator;
     network::SiameseProgram& program = estimator.program();
     Mean training_mean[method_count], held_mean[method_count];
     std::map<std::string, Trials> trials;
@@ -248,7 +249,9 @@ void add_eval_command(CLI::App& app) {
     std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o->one_order ? "one order" : "both orders")
               << ": one shot from a random test pose; iterative from up to " << o->offset_mm << " mm / " << o->offset_deg
               << " deg" << (o->known_tilt ? ", without and with the tilt known" : "")
-              << (cascade ? " (with the tilt known, the fine model " + o->fine_model + " for the last steps)" : "") << "\n";
+              << (o->models.wide.empty() ? "" : " (with the tilt known, the wide model " + o->models.wide + " for far starts)")
+              << (o->models.fine.empty() ? "" : " (with the tilt known, the fine model " + o->models.fine + " for the last steps)")
+              << "\n";
     std::printf("%-10s %8s %10s %10s %14s", "connector", "trials", "one shot", "iterative", "median images");
     if (o->known_tilt) std::printf(" %12s %14s", "known tilt", "median images");
     std::printf("\n");

@@ -1,5 +1,6 @@
 #include "network_estimator.hpp"
 
+#include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/runtime/error.hpp"
@@ -33,26 +34,18 @@ servo::Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
                                      network::decode_pose(program_.run_head(current, reference_features_), convention_).delta);
 }
 
-CascadeEstimator::CascadeEstimator(runtime::Context& context, network::NetworkDesc coarse, network::NetworkDesc fine,
-                                   bool both_orders, double reach_mm, double reach_deg)
-    : coarse_(context, std::move(coarse), both_orders),
-      fine_(context, std::move(fine), both_orders),
-      reach_mm_(reach_mm),
-      reach_deg_(reach_deg) {
-  if (coarse_.convention() != fine_.convention())
-    throw InputError("the fine model's label convention (" + servo::convention_name(fine_.convention()) +
-                     ") differs from the coarse model's (" + servo::convention_name(coarse_.convention()) + ")");
-}
-
-void CascadeEstimator::set_reference(const cv::Mat& reference_image) {
-  coarse_.set_reference(reference_image);
-  fine_.set_reference(reference_image);
-}
-
-servo::Pose CascadeEstimator::estimate(const cv::Mat& current_image) {
-  const servo::Pose coarse = coarse_.estimate(current_image);
-  const bool within_reach = servo::translation_mm(coarse) <= reach_mm_ && servo::rotation_deg(coarse) <= reach_deg_;
-  return within_reach ? fine_.estimate(current_image) : coarse;
+NetworkCascade make_network_cascade(runtime::Context& context, const ModelFiles& files, bool both_orders) {
+  if (files.coarse.empty()) throw InputError("the model cascade needs the coarse model (--model)");
+  auto load = [&](const std::string& path) { return std::make_unique<NetworkEstimator>(context, network::import_onnx(path), both_orders); };
+  std::vector<servo::CascadeStage> stages;
+  if (!files.wide.empty()) stages.push_back({load(files.wide)});
+  auto coarse = load(files.coarse);
+  NetworkCascade cascade;
+  cascade.coarse = coarse.get();
+  stages.push_back({std::move(coarse), kCoarseReachMm, kCoarseReachDeg});
+  if (!files.fine.empty()) stages.push_back({load(files.fine), kFineReachMm, kFineReachDeg});
+  cascade.estimator = std::make_unique<servo::CascadeEstimator>(std::move(stages));
+  return cascade;
 }
 
 }  // namespace vkservo::apps

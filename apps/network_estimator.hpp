@@ -4,8 +4,10 @@
 // the swapped pair and the two are averaged (servo::average_with_swapped): a second head
 // run, a few percent of an iteration.
 #include <memory>
+#include <string>
 
 #include "vkservo/network/siamese_program.hpp"
+#include "vkservo/servo/cascade_estimator.hpp"
 #include "vkservo/servo/interfaces.hpp"
 
 namespace vkservo::apps {
@@ -28,22 +30,22 @@ class NetworkEstimator : public servo::PoseEstimator {
   network::SiameseProgram program_;
 };
 
-// Two networks: a coarse one for the paper's range and a fine one for the last steps
-// (trained on `vkservo dataset --group` pairs: small moves and yaw, no tilt between the
-// images, so it is meant for runs with the tilt known). The fine one answers when the
-// coarse estimate puts the goal within reach_mm and reach_deg.
-class CascadeEstimator : public servo::PoseEstimator {
- public:
-  CascadeEstimator(runtime::Context& context, network::NetworkDesc coarse, network::NetworkDesc fine,
-                   bool both_orders = true, double reach_mm = 3.0, double reach_deg = 2.5);
-  void set_reference(const cv::Mat& reference_image) override;
-  servo::Pose estimate(const cv::Mat& current_image) override;
-  servo::LabelConvention convention() const override { return coarse_.convention(); }
-  NetworkEstimator& coarse() { return coarse_; }  // e.g. for runs without the fine model
-
- private:
-  NetworkEstimator coarse_, fine_;
-  double reach_mm_, reach_deg_;
+// The models as one estimator (servo::CascadeEstimator), widest first:
+//  - wide (optional): trained on far pose differences (`vkservo dataset --radius-mm ...`),
+//    answers while the goal is beyond the coarse model's reach; for the hard cases;
+//  - coarse: the paper's model and range;
+//  - fine (optional): trained on `vkservo dataset --group` pairs (small moves and yaw, no
+//    tilt between the images), so meant for runs with the tilt known; answers when the
+//    coarse estimate puts the goal within its reach.
+struct ModelFiles {
+  std::string wide, coarse, fine;  // ONNX paths; empty: no such stage
 };
+constexpr double kCoarseReachMm = 20, kCoarseReachDeg = 15;  // about twice the paper's pose differences
+constexpr double kFineReachMm = 3, kFineReachDeg = 2.5;
+struct NetworkCascade {
+  std::unique_ptr<servo::CascadeEstimator> estimator;
+  NetworkEstimator* coarse = nullptr;  // owned by estimator: the paper's one network on its own
+};
+NetworkCascade make_network_cascade(runtime::Context& context, const ModelFiles& files, bool both_orders = true);
 
 }  // namespace vkservo::apps

@@ -26,7 +26,8 @@ struct ServoCommandOptions {
   bool sim = false;
   SceneOptions scene;
   LookOptions look;
-  std::string model, fine_model, estimator = "network";
+  ModelFiles models;
+  std::string estimator = "network";
   std::string reference = "0,0,0,0,0,0", start;
   double offset_mm = 30, offset_deg = 20;
   double start_visible = 0;  // > 0: a hard-case start with this fraction of the connector in view
@@ -46,8 +47,12 @@ void add_servo_command(CLI::App& app) {
   o->look.add_to(command);
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
-  command->add_option("--model", o->model, "ONNX model for the network estimator")->check(CLI::ExistingFile);
-  command->add_option("--fine-model", o->fine_model,
+  command->add_option("--model", o->models.coarse, "ONNX model for the network estimator")->check(CLI::ExistingFile);
+  command->add_option("--wide-model", o->models.wide,
+                      "a model for far starts, answering while the goal is beyond the coarse model's reach (trained on "
+                      "`vkservo dataset --radius-mm ...` data)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--fine-model", o->models.fine,
                       "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
       ->check(CLI::ExistingFile);
   command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
@@ -73,8 +78,8 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--out", o->out, "directory for strip.png, errors.png and iterations.csv");
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
-    if (o->estimator == "network" && o->model.empty()) throw InputError("--estimator network needs --model M.onnx");
-    if (!o->fine_model.empty() && !o->known_tilt)
+    if (o->estimator == "network" && o->models.coarse.empty()) throw InputError("--estimator network needs --model M.onnx");
+    if (!o->models.fine.empty() && !o->known_tilt)
       throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
     const servo::sim::Renderer renderer(o->scene.build());
     const servo::sim::RenderOptions look = o->look.build();
@@ -97,18 +102,15 @@ void add_servo_command(CLI::App& app) {
     if (o->estimator == "network") {
       context = std::make_unique<runtime::Context>();
       device = context->info().name;
-      if (o->fine_model.empty())
-        estimator = std::make_unique<NetworkEstimator>(*context, network::import_onnx(o->model), !o->one_order);
-      else
-        estimator = std::make_unique<CascadeEstimator>(*context, network::import_onnx(o->model),
-                                                       network::import_onnx(o->fine_model), !o->one_order);
+      estimator = make_network_cascade(*context, o->models, !o->one_order).estimator;
     } else {
       estimator = std::make_unique<servo::OracleEstimator>(
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
     }
     std::cout << "servo in the simulator: " << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture)
               << ", estimator " << o->estimator
-              << (o->estimator == "network" ? " (" + o->model + (o->fine_model.empty() ? "" : ", fine " + o->fine_model) +
+              << (o->estimator == "network" ? " (" + (o->models.wide.empty() ? "" : "wide " + o->models.wide + ", ") + o->models.coarse +
+                                                  (o->models.fine.empty() ? "" : ", fine " + o->models.fine) +
                                                   " on " + device + ")"
                                             : "")
               << (o->known_tilt ? ", tilt known" : "")

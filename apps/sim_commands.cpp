@@ -45,6 +45,12 @@ void add_dataset_command(CLI::App& app) {
                       "and turned about the tool axis by up to --group-deg (1: the paper's sampling)");
   command->add_option("--group-mm", options->group_mm, "largest move of a group member per axis");
   command->add_option("--group-deg", options->group_deg, "largest turn of a group member about the tool axis");
+  command->add_option("--radius-mm", options->ranges.radius_mm, "sideways range: a disc of this radius (paper: 5)");
+  command->add_option("--height-mm", options->ranges.height_mm, "upwards range (paper: 10)");
+  command->add_option("--tilt-deg", options->ranges.roll_pitch_deg, "roll and pitch range, +- (paper: 5)");
+  command->add_option("--yaw-deg", options->ranges.yaw_deg, "yaw range, +- (paper: 10)");
+  command->add_option("--min-visible", options->min_visible,
+                      "redraw poses that see less than this fraction of the connector (0 ... 1; for wide ranges)");
   command->callback([options, connector, plain, out] {
     options->directory = *out;
     options->connector = servo::sim::ConnectorSpec::parse(*connector);

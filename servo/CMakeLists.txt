@@ -14,6 +14,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The servo loop, the insertion model and the simulator (OpenCV + Eigen, no Vulkan).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(vkservo_servo
+  src/cascade_estimator.cpp
   src/insertion_model.cpp
   src/known_tilt.cpp
   src/oracle_estimator.cpp

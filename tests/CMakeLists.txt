@@ -26,7 +26,8 @@ function(vkservo_servo_test name)
   target_link_libraries(${name} PRIVATE vkservo_servo GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
-vkservo_servo_test(servo_tests servo_pose_test.cpp servo_loop_test.cpp servo_sim_test.cpp known_tilt_test.cpp)
+vkservo_servo_test(servo_tests servo_pose_test.cpp servo_loop_test.cpp servo_sim_test.cpp known_tilt_test.cpp
+  cascade_estimator_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS calib3d imgcodecs imgproc)
 target_link_libraries(servo_tests PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc)
 find_package(Protobuf REQUIRED)
@@ -74,6 +75,8 @@ if(TARGET vkservo_cli)
   # The dataset test writes a fresh directory, then refuses to write over it.
   add_test(NAME cli.dataset COMMAND sh -c "rm -rf '${sim_out}-dataset' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${sim_out}-dataset' --connector A3 --count 30 --seed 2")
   set_tests_properties(cli.dataset PROPERTIES PASS_REGULAR_EXPRESSION "wrote 30 samples")
+  add_test(NAME cli.dataset_bad_min_visible COMMAND vkservo_cli dataset --out ${sim_out}-dataset-bad --min-visible 1.5 --count 5)
+  set_tests_properties(cli.dataset_bad_min_visible PROPERTIES PASS_REGULAR_EXPRESSION "visible fraction .*must lie in \\[0, 1\\], not 1.5")
   add_test(NAME cli.dataset_existing_dir COMMAND vkservo_cli dataset --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --count 5)
   set_tests_properties(cli.dataset_existing_dir PROPERTIES PASS_REGULAR_EXPRESSION "not empty.*nothing was overwritten")
 endif()
@@ -106,6 +109,12 @@ if(TARGET vkservo_cli)
     --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped-fine)
   set_tests_properties(cli.servo_shipped_fine PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
     PASS_REGULAR_EXPRESSION "fine .*tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  # A hard case (30% of the connector in view, 84 mm away): the wide model brings it in.
+  add_test(NAME cli.servo_shipped_wide_hard_case COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
+    --wide-model ${CMAKE_SOURCE_DIR}/models/wide-w025.onnx --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --known-tilt
+    --connector A1 --start-visible 0.3 --seed 2 --max-iterations 100 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped-wide)
+  set_tests_properties(cli.servo_shipped_wide_hard_case PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "wide .*tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME cli.servo_fine_model_needs_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
     --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-fine)
   set_tests_properties(cli.servo_fine_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "--fine-model needs --known-tilt")
@@ -114,7 +123,10 @@ endif()
 # The evaluation end to end on a tiny dataset with the fixture model (random weights).
 if(TARGET vkservo_cli)
   set(eval_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli)
-  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --known-tilt --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
+  add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --known-tilt --wide-model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
   set_tests_properties(cli.eval PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*insertion trials.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*insertion trials.*the wide model .*paper_small.onnx for far starts.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.eval_wide_model_needs_known_tilt COMMAND vkservo_cli eval --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx
+    --wide-model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+  set_tests_properties(cli.eval_wide_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "take part in the known-tilt trials: add --known-tilt")
 endif()

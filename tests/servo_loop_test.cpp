@@ -159,6 +159,28 @@ TEST(ServoLoop, AnEstimatorPointingAwayDiverges) {
   EXPECT_EQ(result.status, ServoStatus::diverged) << result.reason;
 }
 
+TEST(ServoLoop, AStartOutsideTheWorkspaceComesBackButNoMoveGoesFartherOut) {
+  BlankCamera camera;
+  {  // 180 mm out, beyond the 150 mm box: the moves towards the reference are allowed
+    const Pose reference = Pose::Identity();
+    sim::SimulatedRobot robot(pose_from_rpy({0.18, 0.02, 0}, 0, 0, 0.1));
+    OracleEstimator oracle(robot, reference, {0.2, 0.1, 1.0, 3});
+    ServoRun run;
+    run.true_reference = reference;
+    run.options.max_iterations = 100;
+    const ServoResult result = run_servo({}, oracle, camera, robot, run);
+    EXPECT_EQ(result.status, ServoStatus::converged) << result.reason;
+  }
+  {  // 145 mm out, inside it: an estimate pointing away is stopped at the edge
+    sim::SimulatedRobot robot(pose_from_rpy({0.145, 0, 0}, 0, 0, 0));
+    OracleEstimator away(robot, Pose::Identity(), {0.0, 0.0, -0.8, 1});
+    const ServoResult result = run_servo({}, away, camera, robot, {});
+    EXPECT_EQ(result.status, ServoStatus::diverged);
+    EXPECT_NE(result.reason.find("leaves the workspace"), std::string::npos) << result.reason;
+    EXPECT_LE(translation_mm(result.final_pose), 150.0);  // the move out was not made
+  }
+}
+
 TEST(ServoLoop, ACameraThatSeesNothingEndsTheRunAsDiverged) {
   sim::SimulatedRobot robot(Pose::Identity());
   OracleEstimator oracle(robot, Pose::Identity(), {});

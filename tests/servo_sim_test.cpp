@@ -2,6 +2,7 @@
 // datasets on disk, and bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <Eigen/Core>  // before OpenCV's Eigen bridge
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -313,6 +314,41 @@ TEST(Dataset, GroupsForAFineModelShareATiltAndDifferByLittle) {
   EXPECT_EQ(samples[19].split, "test");
   options.group = 3;  // does not divide 20
   EXPECT_THROW(write_dataset(options), InputError);
+}
+
+TEST(Dataset, WideRangesForFarStartsKeepPartOfTheConnectorInView) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-dataset-wide-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  DatasetOptions options;
+  options.directory = dir;
+  options.count = 20;
+  options.seed = 11;
+  options.augment = false;
+  options.ranges = {130, 20, 5, 15};
+  options.min_visible = 0.3;
+  const std::vector<Sample> samples = write_dataset(options);
+  std::ifstream labels(dir / "labels.csv");
+  std::string header;
+  std::getline(labels, header);
+  EXPECT_NE(header.find("ranges=130mm,20mm,5deg,15deg min_visible=0.3"), std::string::npos) << header;
+  std::filesystem::remove_all(dir);
+  const Renderer renderer(connector_scene(options.connector));
+  double farthest_mm = 0;
+  for (const Sample& s : samples) {
+    const Eigen::Vector3d t = s.t_d2e.translation() * 1e3;
+    EXPECT_LE(t.head<2>().norm(), 130 + 1e-9);
+    EXPECT_TRUE(t.z() <= 1e-9 && t.z() >= -20 - 1e-9) << t.transpose();
+    // The rasterised count (independent of visible_fraction) agrees to its 2% accuracy.
+    EXPECT_GE(rasterised_visible_fraction(renderer, s.t_d2e), 0.3 - 0.02) << s.file;
+    farthest_mm = std::max(farthest_mm, t.head<2>().norm());
+  }
+  EXPECT_GT(farthest_mm, 40);  // the wide range is used, not only poses near the default
+  options.min_visible = 1.5;
+  EXPECT_THROW(write_dataset(options), InputError);
+  options.min_visible = 0;
+  options.ranges.radius_mm = -1;
+  EXPECT_THROW(write_dataset(options), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir));  // bad options write nothing
 }
 
 }  // namespace

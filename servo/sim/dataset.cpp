@@ -71,6 +71,11 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
     throw InputError("dataset group size " + std::to_string(o.group) + " must be positive and divide the count " +
                      std::to_string(o.count));
   if (!(o.group_mm >= 0) || !(o.group_deg >= 0)) throw InputError("dataset group offsets must not be negative");
+  const SampleRanges& r = o.ranges;
+  if (!(r.radius_mm >= 0) || !(r.height_mm >= 0) || !(r.roll_pitch_deg >= 0) || !(r.yaw_deg >= 0))
+    throw InputError("dataset sampling ranges must not be negative");
+  if (!(o.min_visible >= 0 && o.min_visible <= 1))
+    throw InputError("dataset: the smallest visible fraction (min_visible) must lie in [0, 1], not " + std::to_string(o.min_visible));
   std::error_code error;
   if (std::filesystem::exists(o.directory)) {
     if (!std::filesystem::is_directory(o.directory))
@@ -89,6 +94,10 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
          << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
          << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0);
+  if (r.radius_mm != SampleRanges{}.radius_mm || r.height_mm != SampleRanges{}.height_mm ||
+      r.roll_pitch_deg != SampleRanges{}.roll_pitch_deg || r.yaw_deg != SampleRanges{}.yaw_deg || o.min_visible > 0)
+    labels << "; ranges=" << r.radius_mm << "mm," << r.height_mm << "mm," << r.roll_pitch_deg << "deg," << r.yaw_deg
+           << "deg min_visible=" << o.min_visible;
   if (o.group > 1) labels << "; group=" << o.group << " group_mm=" << o.group_mm << " group_deg=" << o.group_deg;
   labels << "\n"
          << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n"
@@ -96,6 +105,15 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   // Poses and looks are drawn in order (the seed fixes the dataset), images rendered
   // and written in parallel.
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto draw = [&] {
+    constexpr int kTries = 1000;
+    for (int attempt = 0; attempt < kTries; ++attempt) {
+      const Pose pose = sample_pose(rng, o.ranges);
+      if (o.min_visible <= 0 || renderer.visible_fraction(pose).value_or(0.0) >= o.min_visible) return pose;
+    }
+    throw InputError("dataset: no pose in " + std::to_string(kTries) + " draws sees " + std::to_string(o.min_visible * 100) +
+                     "% of the connector; widen the view or narrow the ranges");
+  };
   Pose centre = Pose::Identity();
   for (int i = 0; i < o.count; ++i) {
     Sample s;
@@ -104,9 +122,9 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
     s.file = name.str();
     s.split = split_of(i - i % o.group, o.count);
     if (o.group == 1) {
-      s.t_d2e = sample_pose(rng, o.ranges);
+      s.t_d2e = draw();
     } else {
-      if (i % o.group == 0) centre = sample_pose(rng, o.ranges);
+      if (i % o.group == 0) centre = draw();
       const Eigen::Vector3d move = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * o.group_mm * 1e-3;
       const double yaw = unit(rng) * o.group_deg * kDeg;
       s.t_d2e = pose_from_rpy(move, 0, 0, 0) * centre * pose_from_rpy({0, 0, 0}, 0, 0, yaw);

@@ -120,7 +120,10 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
     last_step = it.step_mm;
     if (growing >= o.growth_limit)
       return finish(ServoStatus::diverged, "the estimated step grew " + std::to_string(growing) + " times in a row");
-    if (translation_mm(it.command) > o.workspace_mm || rotation_deg(it.command) > o.workspace_deg)
+    // A start outside the box (a far hard case) may come back, but no move goes farther out.
+    const bool farther_out = (translation_mm(it.command) > o.workspace_mm && translation_mm(it.command) > translation_mm(it.pose)) ||
+                             (rotation_deg(it.command) > o.workspace_deg && rotation_deg(it.command) > rotation_deg(it.pose));
+    if (farther_out)
       return finish(ServoStatus::diverged, "the commanded pose leaves the workspace (" +
                                                std::to_string(static_cast<int>(o.workspace_mm)) + " mm, " +
                                                std::to_string(static_cast<int>(o.workspace_deg)) + " deg)");

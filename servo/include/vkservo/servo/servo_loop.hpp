@@ -36,7 +36,8 @@ struct ServoOptions {
   double max_fine_drift_mm = 5, max_fine_drift_deg = 2.5;
   int max_iterations = 60;
   // Diverged: the estimated step grew this many iterations in a row (outside the fine
-  // radius), or the pose left this box around the default pose.
+  // radius), or a command would leave this box around the default pose (or, from a start
+  // outside it, move farther out).
   int growth_limit = 4;
   double workspace_mm = 150, workspace_deg = 60;
 

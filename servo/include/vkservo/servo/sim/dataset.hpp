@@ -60,6 +60,10 @@ struct DatasetOptions {
   uint32_t seed = 1;
   bool augment = true;  // random lighting, noise and blur per image (RenderOptions::random)
   SampleRanges ranges;
+  // Redraw a pose until at least this fraction of the connector body is in view: with
+  // ranges wider than the paper's (data for a model that brings far starts in, the
+  // paper's hard cases) many draws would show little or nothing of it.
+  double min_visible = 0.0;
   // Data for a fine model: groups of `group` consecutive samples around one drawn pose,
   // each moved from it by up to group_mm per axis and turned about its own tool axis by
   // up to group_deg, so a group keeps one tilt. Pairs within a group are what the servo
@@ -74,7 +78,7 @@ std::string split_of(int index, int count);
 
 // Writes the images and labels.csv. InputError, with nothing written, when the
 // directory exists and is not empty, the count is not positive, or the group size does
-// not divide the count. `progress` is called
+// not divide the count, or min_visible is outside [0, 1]. `progress` is called
 // after each sample with (done, count).
 std::vector<Sample> write_dataset(const DatasetOptions& options,
                                   const std::function<void(int, int)>& progress = {});
