@@ -249,8 +249,8 @@ void add_eval_command(CLI::App& app) {
     std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o->one_order ? "one order" : "both orders")
               << ": one shot from a random test pose; iterative from up to " << o->offset_mm << " mm / " << o->offset_deg
               << " deg" << (o->known_tilt ? ", without and with the tilt known" : "")
-              << (o->models.wide.empty() ? "" : " (with the tilt known, the wide model " + o->models.wide + " for far starts)")
-              << (o->models.fine.empty() ? "" : " (with the tilt known, the fine model " + o->models.fine + " for the last steps)")
+              << (o->models.wide.empty() ? "" : "; with the tilt known, the wide model " + o->models.wide + " for far starts")
+              << (o->models.fine.empty() ? "" : "; with the tilt known, the fine model " + o->models.fine + " for the last steps")
               << "\n";
     std::printf("%-10s %8s %10s %10s %14s", "connector", "trials", "one shot", "iterative", "median images");
     if (o->known_tilt) std::printf(" %12s %14s", "known tilt", "median images");

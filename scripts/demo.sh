@@ -11,12 +11,13 @@ bash scripts/build.sh
 build_dir=${BUILD_DIR:-build}
 model=${MODEL:-models/paper-w025.onnx}
 fine_model=${FINE_MODEL:-models/fine-w025.onnx}
+wide_model=${WIDE_MODEL:-models/wide-w025.onnx}
 "$build_dir/apps/vkservo" devices
 "$build_dir/apps/vkservo" smoke
 # The base is level (as in the paper's rig), so the tilt of the goal comes from the arm's
 # kinematics and the network's image evidence goes into x, y, z and yaw (--known-tilt);
-# the fine model takes over for the last steps.
-"$build_dir/apps/vkservo" servo --sim --model "$model" --fine-model "$fine_model" --known-tilt \
+# the wide model answers while the goal is far, the fine model takes over for the last steps.
+"$build_dir/apps/vkservo" servo --sim --model "$model" --wide-model "$wide_model" --fine-model "$fine_model" --known-tilt \
     --connector "${CONNECTOR:-A2}" --seed "${SEED:-1}" --offset-mm 30 --offset-deg 20 --out "$build_dir/servo-demo" ||
   echo "demo: the servo run did not converge (see above); the shipped model's limits are in docs/evaluation.md"
 echo "demo: images in $build_dir/servo-demo/strip.png and errors.png"
