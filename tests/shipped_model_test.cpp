@@ -1,10 +1,11 @@
-// The shipped model (models/) on fixed simulated pairs: its error must stay under a
+// The shipped models (models/) on fixed simulated pairs: its error must stay under a
 // bound a little above what it measured when it was trained (docs/evaluation.md). A
 // broken model file or importer gives errors of centimetres and tens of degrees.
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <random>
+#include <stdexcept>
 #include <utility>
 
 #include "vkservo/network/onnx_import.hpp"
@@ -32,12 +33,13 @@ struct Sums {
 
 // Summed errors of a shipped model, and of predicting no motion (the floor of a useless
 // model), on 3 fixed pairs of each of four connectors; `make_pair` draws a pair's poses
-// from a generator seeded with `seed` per connector, so every run sees the same pairs.
+// from a generator seeded with `seed` per connector (and may ask the connector's renderer
+// what is in view), so every run sees the same pairs.
 struct Scores {
   Sums model, identity;
   int pairs = 0;
 };
-using PairMaker = std::function<std::pair<servo::Pose, servo::Pose>(std::mt19937&)>;
+using PairMaker = std::function<std::pair<servo::Pose, servo::Pose>(std::mt19937&, const servo::sim::Renderer&)>;
 
 Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_file, uint32_t seed,
                             const PairMaker& make_pair) {
@@ -51,7 +53,7 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
     const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
     std::mt19937 rng(seed);
     for (int k = 0; k < 3; ++k) {
-      const auto [a, b] = make_pair(rng);
+      const auto [a, b] = make_pair(rng, renderer);
       const servo::Pose estimate =
           network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
               .delta;
@@ -67,7 +69,7 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
 class ShippedModel : public VulkanTest {};
 
 TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
-  const Scores s = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng) {
+  const Scores s = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng, const servo::sim::Renderer&) {
     const servo::Pose a = servo::sim::sample_pose(rng);
     return std::pair(a, servo::sim::sample_pose(rng));
   });
@@ -87,7 +89,7 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 constexpr double kFineBoundMm = 0.22, kFineBoundYawDeg = 0.34;
 
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
-  const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng) {
+  const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     const servo::Pose a = servo::sim::sample_pose(rng);
     const servo::Pose b = servo::pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
@@ -100,6 +102,32 @@ TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
             << " deg)\n";
   EXPECT_LT(s.model.mm / n, kFineBoundMm);
   EXPECT_LT(s.model.yaw / n, kFineBoundYawDeg);
+}
+
+// The wide model (models/wide-w025.onnx) on the pairs it is for: both poses drawn from its
+// training ranges (130 mm sideways, 20 mm up, +-5 deg tilt, +-15 deg yaw), each seeing at
+// least 30% of the connector, as `vkservo dataset --radius-mm 130 ... --min-visible 0.3`
+// draws them. It is meant to bring far starts in, so only its translation is held to a
+// bound. Measured when it was shipped: 6.69 mm (predicting no motion: 19.0 mm), plus ~30%.
+constexpr double kWideBoundMm = 8.7;
+
+TEST_F(ShippedModel, WideModelOnFixedFarPairsStaysUnderItsBound) {
+  const Scores s = score_on_fixed_pairs(context(), "wide-w025.onnx", 44, [](std::mt19937& rng, const servo::sim::Renderer& renderer) {
+    const servo::sim::SampleRanges wide{130, 20, 5, 15};
+    auto draw = [&] {
+      for (int attempt = 0; attempt < 1000; ++attempt) {  // about half of the draws see enough of it
+        const servo::Pose pose = servo::sim::sample_pose(rng, wide);
+        if (renderer.visible_fraction(pose).value_or(0.0) >= 0.3) return pose;
+      }
+      throw std::runtime_error("no wide pose in 1000 draws sees 30% of the connector");
+    };
+    const servo::Pose a = draw();
+    return std::pair(a, draw());
+  });
+  const int n = s.pairs;
+  std::cout << "wide model on " << n << " fixed far pairs: mean error " << s.model.mm / n << " mm (predicting no motion: "
+            << s.identity.mm / n << " mm)\n";
+  EXPECT_LT(s.model.mm / n, kWideBoundMm);
 }
 
 }  // namespace
