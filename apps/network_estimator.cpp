@@ -38,12 +38,19 @@ NetworkCascade make_network_cascade(runtime::Context& context, const ModelFiles&
   if (files.coarse.empty()) throw InputError("the model cascade needs the coarse model (--model)");
   auto load = [&](const std::string& path) { return std::make_unique<NetworkEstimator>(context, network::import_onnx(path), both_orders); };
   std::vector<servo::CascadeStage> stages;
-  if (!files.wide.empty()) stages.push_back({load(files.wide)});
-  auto coarse = load(files.coarse);
   NetworkCascade cascade;
+  if (!files.wide.empty()) {
+    stages.push_back({load(files.wide)});
+    cascade.stage_names.push_back("wide");
+  }
+  auto coarse = load(files.coarse);
   cascade.coarse = coarse.get();
   stages.push_back({std::move(coarse), kCoarseReachMm, kCoarseReachDeg});
-  if (!files.fine.empty()) stages.push_back({load(files.fine), kFineReachMm, kFineReachDeg});
+  cascade.stage_names.push_back("coarse");
+  if (!files.fine.empty()) {
+    stages.push_back({load(files.fine), kFineReachMm, kFineReachDeg});
+    cascade.stage_names.push_back("fine");
+  }
   cascade.estimator = std::make_unique<servo::CascadeEstimator>(std::move(stages));
   return cascade;
 }

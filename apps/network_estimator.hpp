@@ -5,6 +5,7 @@
 // run, a few percent of an iteration.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vkservo/network/siamese_program.hpp"
 #include "vkservo/servo/cascade_estimator.hpp"
@@ -45,6 +46,7 @@ constexpr double kFineReachMm = 3, kFineReachDeg = 2.5;
 struct NetworkCascade {
   std::unique_ptr<servo::CascadeEstimator> estimator;
   NetworkEstimator* coarse = nullptr;  // owned by estimator: the paper's one network on its own
+  std::vector<std::string> stage_names;  // per stage: "wide", "coarse", "fine"
 };
 NetworkCascade make_network_cascade(runtime::Context& context, const ModelFiles& files, bool both_orders = true);
 

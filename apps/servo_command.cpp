@@ -2,6 +2,7 @@
 // oracle) as the estimator.
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
@@ -99,10 +100,14 @@ void add_servo_command(CLI::App& app) {
     std::unique_ptr<runtime::Context> context;
     std::unique_ptr<servo::PoseEstimator> estimator;
     std::string device = "none";
+    // Which model answered each image ("oracle" without a network).
+    std::function<std::string()> answered_by = [] { return std::string("oracle"); };
     if (o->estimator == "network") {
       context = std::make_unique<runtime::Context>();
       device = context->info().name;
-      estimator = make_network_cascade(*context, o->models, !o->one_order).estimator;
+      NetworkCascade cascade = make_network_cascade(*context, o->models, !o->one_order);
+      answered_by = [chain = cascade.estimator.get(), names = cascade.stage_names] { return names[chain->last_stage()]; };
+      estimator = std::move(cascade.estimator);
     } else {
       estimator = std::make_unique<servo::OracleEstimator>(
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
@@ -116,15 +121,19 @@ void add_servo_command(CLI::App& app) {
               << (o->known_tilt ? ", tilt known" : "")
               << "\nreference " << format_pose(reference) << "\nstart     " << format_pose(start) << "\n";
     std::printf("%4s  %-44s  %9s %9s  %s\n", "iter", "pose (relative to the default pose)", "step mm", "step deg",
-                "true error: max mm, max deg");
+                "true error: max mm, max deg; model");
     servo::ServoRun run;
     run.options = o->loop;
     run.true_reference = reference;
     run.keep_images = true;
     if (o->known_tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
-    run.on_iteration = [](const servo::ServoIteration& it) {
-      std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f%s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
-                  it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), it.fine ? "  (fine)" : "");
+    std::vector<std::string> models;  // per iteration
+    run.on_iteration = [&](const servo::ServoIteration& it) {
+      models.push_back(answered_by());
+      const std::string label = it.fine ? models.back() + std::string(7 - std::min<size_t>(models.back().size(), 6), ' ') + "(fine gain)"
+                                        : models.back();
+      std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f  %s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
+                  it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), label.c_str());
     };
     const servo::ServoResult result = servo::run_servo(reference_image, *estimator, camera, robot, run);
     const servo::AxisErrors& e = *result.final_error;
@@ -139,11 +148,13 @@ void add_servo_command(CLI::App& app) {
     write_error_plot(result, (std::filesystem::path(o->out) / "errors.png").string());
     FILE* csv = std::fopen((std::filesystem::path(o->out) / "iterations.csv").c_str(), "w");
     if (!csv) throw InputError("cannot write " + o->out + "/iterations.csv");
-    std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg\n");
-    for (const auto& it : result.iterations) {
+    std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg,model\n");
+    for (size_t k = 0; k < result.iterations.size(); ++k) {
+      const servo::ServoIteration& it = result.iterations[k];
       const Eigen::Vector3d t = it.pose.translation() * 1e3, r = servo::roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
-      std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", it.index, t.x(), t.y(), t.z(), r.x(), r.y(),
-                   r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg());
+      std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s\n", it.index, t.x(), t.y(), t.z(), r.x(),
+                   r.y(), r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(),
+                   k < models.size() ? models[k].c_str() : "");
     }
     std::fclose(csv);
     std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";

@@ -114,7 +114,7 @@ if(TARGET vkservo_cli)
     --wide-model ${CMAKE_SOURCE_DIR}/models/wide-w025.onnx --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --known-tilt
     --connector A1 --start-visible 0.3 --seed 2 --max-iterations 100 --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped-wide)
   set_tests_properties(cli.servo_shipped_wide_hard_case PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "wide .*tilt known.*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    PASS_REGULAR_EXPRESSION "wide .*tilt known.*  wide\n.*  coarse\n.*  fine .*converged:.*insertion .*SUCCEEDS" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME cli.servo_fine_model_needs_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
     --fine-model ${CMAKE_SOURCE_DIR}/models/fine-w025.onnx --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-fine)
   set_tests_properties(cli.servo_fine_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "--fine-model needs --known-tilt")
