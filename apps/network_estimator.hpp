@@ -41,7 +41,10 @@ class NetworkEstimator : public servo::PoseEstimator {
 struct ModelFiles {
   std::string wide, coarse, fine;  // ONNX paths; empty: no such stage
 };
-constexpr double kCoarseReachMm = 20, kCoarseReachDeg = 15;  // about twice the paper's pose differences
+// The coarse model's pairs differ by up to ~14 mm and 20 deg of yaw; it still steers from
+// 30 mm (the iterative trials), so it takes over a little beyond its training range.
+constexpr double kCoarseReachMm = 20, kCoarseReachDeg = 15;
+// The fine model's pairs differ by up to 5 mm per axis and 3 deg: inside that, with margin.
 constexpr double kFineReachMm = 3, kFineReachDeg = 2.5;
 struct NetworkCascade {
   std::unique_ptr<servo::CascadeEstimator> estimator;
