@@ -23,7 +23,6 @@
 #include "commands.hpp"
 #include "eval_hard_cases.hpp"
 #include "network_estimator.hpp"
-#include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -127,7 +126,14 @@ void add_eval_command(CLI::App& app) {
     if ((!o->models.fine.empty() || !o->models.wide.empty()) && !o->known_tilt)
       throw InputError("--fine-model and --wide-model take part in the known-tilt trials: add --known-tilt (see servo --help)");
     runtime::Context context;
-    const network::NetworkDesc desc = network::import_onnx(o->models.coarse);
+    // The coarse network alone is the paper's way; the known-tilt trials and hard cases
+    // run the whole cascade (the coarse network alone when no other model is given).
+    // Every model is loaded before anything is written.
+    const NetworkCascade cascade = make_network_cascade(context, o->models, !o->one_order);
+    NetworkEstimator& estimator = *cascade.coarse;
+    servo::PoseEstimator& tilt_estimator = *cascade.estimator;
+    network::SiameseProgram& program = estimator.program();
+    const network::NetworkDesc& desc = program.desc();
     std::filesystem::create_directories(o->out);
     std::ofstream pairs_csv(std::filesystem::path(o->out) / "single_shot.csv");
     pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
@@ -140,12 +146,6 @@ void add_eval_command(CLI::App& app) {
                 "pairs");
     std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
 
-    // The coarse network alone is the paper's way; the known-tilt trials and hard cases
-    // run the whole cascade (the coarse network alone when no other model is given).
-    const NetworkCascade cascade = make_network_cascade(context, o->models, !o->one_order);
-    NetworkEstimator& estimator = *cascade.coarse;
-    servo::PoseEstimator& tilt_estimator = *cascade.estimator;
-    network::SiameseProgram& program = estimator.program();
     Mean training_mean[method_count], held_mean[method_count];
     std::map<std::string, Trials> trials;
     std::mt19937 rng(o->seed);

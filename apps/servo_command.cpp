@@ -12,7 +12,6 @@
 #include "network_estimator.hpp"
 #include "servo_report.hpp"
 #include "sim_options.hpp"
-#include "vkservo/network/onnx_import.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
@@ -130,10 +129,9 @@ void add_servo_command(CLI::App& app) {
     std::vector<std::string> models;  // per iteration
     run.on_iteration = [&](const servo::ServoIteration& it) {
       models.push_back(answered_by());
-      const std::string label = it.fine ? models.back() + std::string(7 - std::min<size_t>(models.back().size(), 6), ' ') + "(fine gain)"
-                                        : models.back();
-      std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f  %s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
-                  it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), label.c_str());
+      std::printf("%4d  %-44s  %9.3f %9.3f  %7.3f %7.3f  %s%s\n", it.index, format_pose(it.pose).c_str(), it.step_mm,
+                  it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(), models.back().c_str(),
+                  it.fine ? "  (fine gain)" : "");
     };
     const servo::ServoResult result = servo::run_servo(reference_image, *estimator, camera, robot, run);
     const servo::AxisErrors& e = *result.final_error;
@@ -149,12 +147,12 @@ void add_servo_command(CLI::App& app) {
     FILE* csv = std::fopen((std::filesystem::path(o->out) / "iterations.csv").c_str(), "w");
     if (!csv) throw InputError("cannot write " + o->out + "/iterations.csv");
     std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg,model\n");
-    for (size_t k = 0; k < result.iterations.size(); ++k) {
+    for (size_t k = 0; k < result.iterations.size(); ++k) {  // models[k]: on_iteration ran once per iteration
       const servo::ServoIteration& it = result.iterations[k];
       const Eigen::Vector3d t = it.pose.translation() * 1e3, r = servo::roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
       std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s\n", it.index, t.x(), t.y(), t.z(), r.x(),
                    r.y(), r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(),
-                   k < models.size() ? models[k].c_str() : "");
+                   models[k].c_str());
     }
     std::fclose(csv);
     std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";

@@ -94,8 +94,7 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
          << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
          << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0);
-  if (r.radius_mm != SampleRanges{}.radius_mm || r.height_mm != SampleRanges{}.height_mm ||
-      r.roll_pitch_deg != SampleRanges{}.roll_pitch_deg || r.yaw_deg != SampleRanges{}.yaw_deg || o.min_visible > 0)
+  if (r != SampleRanges{} || o.min_visible > 0)
     labels << "; ranges=" << r.radius_mm << "mm," << r.height_mm << "mm," << r.roll_pitch_deg << "deg," << r.yaw_deg
            << "deg min_visible=" << o.min_visible;
   if (o.group > 1) labels << "; group=" << o.group << " group_mm=" << o.group_mm << " group_deg=" << o.group_deg;

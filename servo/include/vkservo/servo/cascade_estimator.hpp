@@ -29,8 +29,6 @@ class CascadeEstimator : public PoseEstimator {
   Pose estimate(const cv::Mat& current_image) override;
   LabelConvention convention() const override { return stages_.front().estimator->convention(); }
 
-  size_t stage_count() const { return stages_.size(); }
-  PoseEstimator& stage(size_t index) { return *stages_.at(index).estimator; }
   // Which stage gave the last estimate (0: the widest).
   size_t last_stage() const { return last_stage_; }
 

@@ -26,6 +26,7 @@ namespace vkservo::servo::sim {
 struct SampleRanges {
   double radius_mm = 5.0, height_mm = 10.0;
   double roll_pitch_deg = 5.0, yaw_deg = 10.0;
+  bool operator==(const SampleRanges&) const = default;
 };
 
 // One T_d2e drawn from the ranges.
