@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // 2-D convolution, NCHW fp32, weights [C_out][C_in / groups][KH][KW], with bias and an
 // optional fused ReLU. Covers strided, padded (asymmetric), dilated and grouped
 // convolutions, and 1x1 channel reductions.
@@ -16,17 +18,7 @@ layout(constant_id = 3) const uint OC_PER_INVOCATION = 4;     // output channels
 layout(constant_id = 4) const bool RELU = false;              // fused max(0, y)
 layout(constant_id = 5) const uint PIXELS_PER_INVOCATION = 4;  // neighbouring output pixels of a row
 
-layout(push_constant) uniform Params {
-  uint batch, in_channels, in_height, in_width;
-  uint out_channels, out_height, out_width;
-  uint kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
-  uint groups;
-} p;
-
-layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
-layout(set = 0, binding = 1) readonly restrict buffer Weight { float w[]; };
-layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+#include "include/conv2d_interface.glsl"
 
 void main() {
   const uint tiles_per_row = (p.out_width + PIXELS_PER_INVOCATION - 1) / PIXELS_PER_INVOCATION;
@@ -48,7 +40,7 @@ void main() {
   const uint kernel_size = p.kernel_h * p.kernel_w;
 
   float acc[OC_PER_INVOCATION * PIXELS_PER_INVOCATION];
-  for (uint j = 0; j < OC_PER_INVOCATION * PIXELS_PER_INVOCATION; ++j) acc[j] = 0.0;
+  [[unroll]] for (uint j = 0; j < OC_PER_INVOCATION * PIXELS_PER_INVOCATION; ++j) acc[j] = 0.0;
 
   for (uint ic = 0; ic < in_per_group; ++ic) {
     const uint in_base = (n * p.in_channels + group * in_per_group + ic) * p.in_height * p.in_width;
@@ -59,27 +51,27 @@ void main() {
       const uint row = in_base + uint(ih) * p.in_width;
       for (uint kw = 0; kw < p.kernel_w; ++kw) {
         float v[PIXELS_PER_INVOCATION];
-        for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) {
+        [[unroll]] for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) {
           // Padding reads a clamped (valid) address and counts as zero: no divergent branch.
           const int iw = iw0 + int(q * p.stride_w + kw * p.dilation_w);
           const bool inside = iw >= 0 && iw < int(p.in_width);
           v[q] = inside ? x[row + uint(clamp(iw, 0, int(p.in_width) - 1))] : 0.0;
         }
         const uint k = kh * p.kernel_w + kw;
-        for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
+        [[unroll]] for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
           // Channels past `count` re-read the last valid row; their sums are dropped.
           const float weight = w[w_base + min(j, count - 1) * in_per_group * kernel_size + k];
-          for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) acc[j * PIXELS_PER_INVOCATION + q] += v[q] * weight;
+          [[unroll]] for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) acc[j * PIXELS_PER_INVOCATION + q] += v[q] * weight;
         }
       }
     }
   }
 
   const uint out_pixels = p.out_height * p.out_width;
-  for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
+  [[unroll]] for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
     if (j >= count) break;
     const uint out_base = (n * p.out_channels + oc0 + j) * out_pixels + uint(oh) * p.out_width;
-    for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) {
+    [[unroll]] for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) {
       if (uint(ow0) + q >= p.out_width) break;
       float value = acc[j * PIXELS_PER_INVOCATION + q] + b[oc0 + j];
       if (RELU) value = max(value, 0.0);

@@ -95,9 +95,9 @@ if(TARGET vkservo_cli)
 endif()
 
 # The shipped models in the loop with the tilt known (the demo's setting). With the fine
-# model they must insert. The coarse model alone inserts in about half of the runs
-# (docs/evaluation.md), so one seed is held to converging within 0.6 mm and 0.6 deg of the
-# goal (it ended 0.43 mm, 0.26 deg off, a near miss, once the tilt read as a move was capped).
+# model they must insert. The coarse model alone does not always insert (docs/evaluation.md),
+# so one seed is held to converging within 0.6 mm and 0.6 deg of the goal (the shipped
+# coarse model ends 0.25 mm, 0.04 deg off and inserts; the one before it, 0.43 mm, 0.26 deg).
 if(TARGET vkservo_cli)
   add_test(NAME cli.servo_shipped_known_tilt COMMAND vkservo_cli servo --sim --model ${CMAKE_SOURCE_DIR}/models/paper-w025.onnx
     --connector A2 --seed 1 --known-tilt --out ${CMAKE_CURRENT_BINARY_DIR}/sim-cli-servo-shipped)

@@ -47,23 +47,49 @@ INSTANTIATE_TEST_SUITE_P(Batch1, PaperConv, ::testing::ValuesIn(paper_convs(1)),
 INSTANTIATE_TEST_SUITE_P(Batch2, PaperConv, ::testing::ValuesIn(paper_convs(2)), case_name);
 
 // Odd sizes, pixel counts and channel counts that are not multiples of the workgroup
-// (64 pixels) or of the 4 channels an invocation computes, asymmetric padding, every
+// (64 tiles) or of the 4 or 8 channels an invocation computes, asymmetric padding, every
 // stride and group count the paper uses and some it does not.
+std::vector<OpCase> odd_convs() {
+  return {OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 3, 1, {1, 1, 1, 1})},
+          OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(6, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
+          OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(12, 5, 5, 3, {2, 2, 2, 2}, 3, true)},
+          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(7, 11, 11, 4, {0, 0, 0, 0})},
+          OpCase{"k1_s2_reduction", {2, 10, 9, 11}, conv(3, 1, 1, 2, {0, 0, 0, 0}, 1, true)},
+          OpCase{"k2x4_rectangular", {1, 5, 8, 15}, conv(9, 2, 4, 1, {0, 1, 1, 2})},
+          OpCase{"dilation2", {1, 4, 16, 16}, conv(8, 3, 3, 1, {2, 2, 2, 2}, 2, false, 2)},
+          OpCase{"depthwise", {2, 6, 7, 9}, conv(6, 3, 3, 1, {1, 1, 1, 1}, 6)},
+          OpCase{"one_pixel_output", {1, 8, 5, 5}, conv(130, 5, 5, 1, {0, 0, 0, 0})},
+          OpCase{"batch3_groups2", {3, 8, 11, 10}, conv(10, 3, 3, 1, {1, 1, 1, 1}, 2, true)},
+          OpCase{"groups2_17_channels_each", {1, 6, 9, 30}, conv(34, 3, 3, 1, {1, 1, 1, 1}, 2, true)}};
+}
+
 class OddConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
 TEST_P(OddConv, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
-INSTANTIATE_TEST_SUITE_P(
-    Shapes, OddConv,
-    ::testing::Values(OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 3, 1, {1, 1, 1, 1})},
-                      OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(6, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
-                      OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(12, 5, 5, 3, {2, 2, 2, 2}, 3, true)},
-                      OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(7, 11, 11, 4, {0, 0, 0, 0})},
-                      OpCase{"k1_s2_reduction", {2, 10, 9, 11}, conv(3, 1, 1, 2, {0, 0, 0, 0}, 1, true)},
-                      OpCase{"k2x4_rectangular", {1, 5, 8, 15}, conv(9, 2, 4, 1, {0, 1, 1, 2})},
-                      OpCase{"dilation2", {1, 4, 16, 16}, conv(8, 3, 3, 1, {2, 2, 2, 2}, 2, false, 2)},
-                      OpCase{"depthwise", {2, 6, 7, 9}, conv(6, 3, 3, 1, {1, 1, 1, 1}, 6)},
-                      OpCase{"one_pixel_output", {1, 8, 5, 5}, conv(130, 5, 5, 1, {0, 0, 0, 0})},
-                      OpCase{"batch3_groups2", {3, 8, 11, 10}, conv(10, 3, 3, 1, {1, 1, 1, 1}, 2, true)}),
-    case_name);
+INSTANTIATE_TEST_SUITE_P(Shapes, OddConv, ::testing::ValuesIn(odd_convs()), case_name);
+
+// The portable kernel (conv2d.comp), which devices without subgroup broadcast run, on the
+// same cases: a second context with the subgroup kernels turned off. (On such a device
+// both suites test conv2d.comp.)
+class PortableConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {
+ protected:
+  static void SetUpTestSuite() {
+    VulkanTest::SetUpTestSuite();
+    if (!context_ || portable_) return;
+    runtime::ContextOptions options = validated_options(&messages_);
+    options.subgroup_kernels = false;
+    portable_ = std::make_unique<runtime::Context>(options);
+  }
+  // Destroyed with the suite: left to static destruction at exit, it outlives parts of the
+  // driver and crashes there.
+  static void TearDownTestSuite() { portable_.reset(); }
+  static inline std::unique_ptr<runtime::Context> portable_;
+};
+TEST_P(PortableConv, MatchesReference) {
+  ASSERT_FALSE(portable_->info().subgroup_broadcast);
+  expect_matches_reference(*portable_, GetParam(), seed());
+}
+INSTANTIATE_TEST_SUITE_P(Shapes, PortableConv, ::testing::ValuesIn(odd_convs()), case_name);
+INSTANTIATE_TEST_SUITE_P(Paper, PortableConv, ::testing::ValuesIn(paper_convs(2)), case_name);
 
 class ConvErrors : public VulkanTest {};
 

@@ -18,9 +18,9 @@
 namespace vkservo::testing {
 namespace {
 
-// Measured on these pairs when the model was shipped (1.18 mm, 0.67 deg, 1.92 deg; the
+// Measured on these pairs when the model was shipped (1.10 mm, 0.53 deg, 0.78 deg; the
 // identity, predicting no motion, scores 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 1.55, kBoundRollPitchDeg = 0.9, kBoundYawDeg = 2.5;
+constexpr double kBoundMm = 1.45, kBoundRollPitchDeg = 0.7, kBoundYawDeg = 1.05;
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;

@@ -11,10 +11,13 @@
 namespace vkservo::network {
 namespace {
 
-// Each invocation computes a register tile of channels x neighbouring pixels of one row
-// (conv2d.comp); 4 x 4 keeps the 16 sums in registers on an 8-wide CPU driver and needs
-// 8 loads per 16 multiply-adds, where one pixel x 4 channels needed 5 per 4.
+// conv2d.comp (portable): each invocation computes a register tile of channels x
+// neighbouring pixels of one row; 4 x 4 keeps the 16 sums in registers on an 8-wide CPU
+// driver and needs 8 loads per 16 multiply-adds, where one pixel x 4 channels needed 5 per 4.
 constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesPerWorkgroup = 64;
+// conv2d_subgroup.comp: 8 channels (one per subgroup lane, then broadcast) x 8 pixels;
+// 8 pixels ran the paper's convolutions ~8% faster than 4 on lavapipe (docs/benchmarks.md).
+constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
 
 struct ConvPush {  // matches conv2d.comp
   uint32_t batch, in_channels, in_height, in_width;
@@ -66,19 +69,29 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const auto [in, out] = check_tensors(input, output);
   const Conv2dParams& p = params_;
   const uint32_t out_per_group = p.out_channels / p.groups;
-  const uint32_t per_invocation = std::min(kChannelsPerInvocation, out_per_group);
-  const runtime::ComputePipeline& pipeline =
-      context_.pipeline({shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
-                         {per_invocation, p.relu ? 1u : 0u, kPixelsPerInvocation}});
-  const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
-  const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
+  const runtime::DeviceInfo& device = context_.info();
+  const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
+  const uint32_t pixels = subgroup ? kSubgroupPixels : kPixelsPerInvocation;
+  const uint32_t channels = subgroup ? kSubgroupChannels : std::min(kChannelsPerInvocation, out_per_group);
+  const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
+  // Every lane of conv2d_subgroup.comp runs (lanes past the end repeat the last tile), so a
+  // small map gets a smaller workgroup, whole groups of 8 lanes.
+  const uint32_t local = subgroup ? static_cast<uint32_t>(std::min<uint64_t>(
+                                        kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
+                                  : kTilesPerWorkgroup;
+  const runtime::ComputePipeline& pipeline =
+      subgroup ? context_.pipeline({shaders::ShaderId::conv2d_subgroup, 4, sizeof(ConvPush), {local, 1, 1},
+                                    {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
+               : context_.pipeline({shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
+                                    {channels, p.relu ? 1u : 0u, pixels}});
+  const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
+  const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,
                       p.kernel_w, p.stride_h, p.stride_w, p.pad_top, p.pad_left, p.dilation_h, p.dilation_w, p.groups};
-  const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, kPixelsPerInvocation);
-  const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
-                                       p.groups * runtime::ceil_div(out_per_group, per_invocation), o.n};
+  const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, local),
+                                       p.groups * runtime::ceil_div(out_per_group, channels), o.n};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
 }
 

@@ -53,6 +53,7 @@ ContextOptions ContextOptions::from_environment() {
   ContextOptions options;
   options.validation = env("VKSERVO_VALIDATION").value_or("0") != "0";
   options.device = env("VKSERVO_DEVICE");
+  options.subgroup_kernels = env("VKSERVO_SUBGROUP_KERNELS").value_or("1") != "0";
   options.pipeline_cache_dir = default_cache_dir();
   return options;
 }
@@ -68,6 +69,7 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
                         "; vkservo needs 1.1");
     if (options_.max_storage_buffer_range)
       info_.max_storage_buffer_range = std::min(info_.max_storage_buffer_range, *options_.max_storage_buffer_range);
+    if (!options_.subgroup_kernels) info_.subgroup_broadcast = false;
     create_device();
     pipeline_cache_ = std::make_unique<PipelineCache>(device_, info_, options_.pipeline_cache_dir);
   } catch (...) {

@@ -87,6 +87,9 @@ DeviceInfo query_device(VkPhysicalDevice handle, uint32_t index) {
     info.max_compute_workgroup_count[i] = limits.maxComputeWorkGroupCount[i];
   }
   info.subgroup_size = subgroup.subgroupSize;
+  constexpr VkSubgroupFeatureFlags kBroadcast = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+  info.subgroup_broadcast = (subgroup.supportedOperations & kBroadcast) == kBroadcast &&
+                            (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) != 0;
   info.timestamp_period_ns = limits.timestampPeriod;
 
   VkPhysicalDevice16BitStorageFeatures storage16{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
@@ -189,7 +192,8 @@ std::string describe(const DeviceInfo& d) {
       << "    maxComputeWorkGroupInvocations " << d.max_compute_workgroup_invocations << "\n"
       << "    maxComputeWorkGroupSize       " << d.max_compute_workgroup_size[0] << " x " << d.max_compute_workgroup_size[1]
       << " x " << d.max_compute_workgroup_size[2] << "\n"
-      << "    subgroupSize                  " << d.subgroup_size << "\n"
+      << "    subgroupSize                  " << d.subgroup_size
+      << (d.subgroup_broadcast ? " (broadcast in compute)" : "") << "\n"
       << "    shaderFloat16                 " << (d.shader_float16 ? "yes" : "no") << "\n"
       << "    storageBuffer16BitAccess      " << (d.storage_buffer_16bit ? "yes" : "no") << "\n"
       << "    timestamps                    "

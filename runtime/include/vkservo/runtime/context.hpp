@@ -36,6 +36,9 @@ struct ContextOptions {
   std::filesystem::path pipeline_cache_dir;
   // Use a lower maxStorageBufferRange than the device's (tests of weight splitting).
   std::optional<uint64_t> max_storage_buffer_range;
+  // Use the kernels that need subgroup broadcast (conv2d_subgroup.comp) where the device
+  // has it. Off: the portable kernels everywhere. Defaults to VKSERVO_SUBGROUP_KERNELS=1.
+  bool subgroup_kernels = true;
   // Map device-local memory that is also host-visible (unified memory, lavapipe) so
   // uploads and downloads skip the staging copy. Off: always stage (as discrete GPUs do).
   bool map_device_memory = true;
@@ -61,7 +64,8 @@ class Context {
   VkCommandPool command_pool() const { return command_pool_; }
   const ContextOptions& options() const { return options_; }
 
-  // The chosen device; max_storage_buffer_range already lowered if the options say so.
+  // The chosen device; max_storage_buffer_range already lowered and subgroup_broadcast
+  // cleared if the options say so.
   const DeviceInfo& info() const { return info_; }
   const std::vector<DeviceInfo>& all_devices() const { return devices_; }
 

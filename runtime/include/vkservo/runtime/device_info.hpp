@@ -32,6 +32,7 @@ struct DeviceInfo {
   std::array<uint32_t, 3> max_compute_workgroup_size{};
   std::array<uint32_t, 3> max_compute_workgroup_count{};
   uint32_t subgroup_size = 0;
+  bool subgroup_broadcast = false;  // basic and ballot subgroup operations in compute shaders
   bool shader_float16 = false;
   bool storage_buffer_16bit = false;
   bool timestamps = false;  // timestampComputeAndGraphics and valid bits on the compute queue
