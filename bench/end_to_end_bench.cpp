@@ -3,8 +3,8 @@
 // model; OpenCV DNN on the same ONNX file in the same process as the peer.
 //
 //   /usr/bin/python3 tools/export_onnx.py --arch paper --out build/paper_random.onnx
-//   VKSERVO_BENCH_MODEL=build/paper_random.onnx build/bench/vkservo_bench_end_to_end \
-//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   VKSERVO_BENCH_MODEL=build/paper_random.onnx build/bench/vkservo_bench_end_to_end
+//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true   (one command)
 // Without VKSERVO_BENCH_MODEL the built-in paper network (random weights) is used and the
 // OpenCV rows are skipped.
 #include <benchmark/benchmark.h>
