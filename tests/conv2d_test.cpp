@@ -91,6 +91,40 @@ TEST_P(PortableConv, MatchesReference) {
 INSTANTIATE_TEST_SUITE_P(Shapes, PortableConv, ::testing::ValuesIn(odd_convs()), case_name);
 INSTANTIATE_TEST_SUITE_P(Paper, PortableConv, ::testing::ValuesIn(paper_convs(2)), case_name);
 
+// Which kernel a convolution records: the subgroup one where the device broadcasts across
+// at least 8 lanes (lavapipe does), the portable one elsewhere and when the options say so.
+std::string recorded_conv_shader(runtime::Context& context) {
+  network::WeightArena weights(context);
+  network::Conv2dLayer layer(context, weights, "conv", conv(8, 3, 3, 1, {1, 1, 1, 1}), std::vector<float>(8 * 2 * 9, 0.1f),
+                             {});
+  const Shape4 in{1, 2, 6, 6};
+  const Shape4 out = layer.output_shape(in);
+  weights.upload();
+  runtime::Buffer input(context, in.bytes(), runtime::MemoryUse::device, "in");
+  runtime::Buffer output(context, out.bytes(), runtime::MemoryUse::device, "out");
+  runtime::DescriptorArena arena(context, 1, 4);
+  runtime::Sequence sequence(context);
+  layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out});
+  const std::vector<std::string_view> shaders = sequence.dispatched_shaders();
+  return shaders.size() == 1 ? std::string(shaders[0]) : "(" + std::to_string(shaders.size()) + " dispatches)";
+}
+
+class ConvKernelChoice : public VulkanTest {};
+
+TEST_F(ConvKernelChoice, SubgroupKernelWhereTheDeviceBroadcastsPortableOtherwise) {
+  const runtime::DeviceInfo& device = context().info();  // subgroup_broadcast cleared if the options say so
+  if (device.name.find("llvmpipe") != std::string::npos) {
+    EXPECT_TRUE(context().all_devices().at(device.index).subgroup_broadcast) << device.name;
+  }
+  const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= 8;
+  EXPECT_EQ(recorded_conv_shader(context()), subgroup ? "conv2d_subgroup" : "conv2d");
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.subgroup_kernels = false;
+  runtime::Context portable(options);
+  EXPECT_FALSE(portable.info().subgroup_broadcast);
+  EXPECT_EQ(recorded_conv_shader(portable), "conv2d");
+}
+
 class ConvErrors : public VulkanTest {};
 
 TEST_F(ConvErrors, InputChannelsThatDoNotMatchTheWeightsAreRefused) {

@@ -195,6 +195,13 @@ std::vector<uint64_t> Sequence::read_queries() const {
   return ticks;
 }
 
+std::vector<std::string_view> Sequence::dispatched_shaders() const {
+  std::vector<std::string_view> names;
+  for (const Step& step : steps_)
+    if (step.pipeline) names.push_back(step.pipeline->name());
+  return names;
+}
+
 std::vector<CommandTiming> Sequence::timings() const {
   const std::vector<uint64_t> ticks = read_queries();
   std::vector<CommandTiming> result;

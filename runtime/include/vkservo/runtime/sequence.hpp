@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
@@ -62,6 +63,8 @@ class Sequence {
   bool finished() const { return commands_ != VK_NULL_HANDLE; }
   size_t command_count() const { return steps_.size(); }
   size_t barrier_count() const { return barriers_; }
+  // The shader of each dispatch, in order (copies are left out): which kernel a layer chose.
+  std::vector<std::string_view> dispatched_shaders() const;
   // Per-command device times of the last run; empty without timestamps.
   std::vector<CommandTiming> timings() const;
   // Device time from the first command's start to the last one's end; 0 without timestamps.
