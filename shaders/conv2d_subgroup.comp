@@ -18,7 +18,8 @@
 // Grid: x = blocks of output tiles (a tile: PIXELS neighbouring pixels of one output row),
 // y = blocks of 8 output channels (never straddling a group), z = batch. No invocation
 // returns early: a broadcast needs its source lane active, so lanes past the last tile
-// compute the last tile again and do not store it.
+// compute the last tile again and do not store it. Assumed, as drivers do, that a
+// workgroup of 8..64 invocations fills subgroups from invocation 0, so lanes 0..7 exist.
 
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;
 layout(constant_id = 3) const bool RELU = false;  // fused max(0, y)

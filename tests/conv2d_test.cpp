@@ -72,21 +72,27 @@ INSTANTIATE_TEST_SUITE_P(Shapes, OddConv, ::testing::ValuesIn(odd_convs()), case
 // both suites test conv2d.comp.)
 class PortableConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {
  protected:
-  static void SetUpTestSuite() {
-    VulkanTest::SetUpTestSuite();
-    if (!context_ || portable_) return;
-    runtime::ContextOptions options = validated_options(&messages_);
-    options.subgroup_kernels = false;
-    portable_ = std::make_unique<runtime::Context>(options);
+  // Made inside the first test, so its validation messages fail that test.
+  runtime::Context& portable() {
+    if (!portable_) {
+      runtime::ContextOptions options = validated_options(&messages_);
+      options.subgroup_kernels = false;
+      portable_ = std::make_unique<runtime::Context>(options);
+    }
+    return *portable_;
   }
-  // Destroyed with the suite: left to static destruction at exit, it outlives parts of the
-  // driver and crashes there.
-  static void TearDownTestSuite() { portable_.reset(); }
+  // Destroyed with the suite (left to static destruction at exit, it outlives parts of the
+  // driver and crashes there); a validation message on the way fails the program.
+  static void TearDownTestSuite() {
+    portable_.reset();
+    for (const std::string& message : messages_) ADD_FAILURE() << "destroying the portable context: " << message;
+    messages_.clear();
+  }
   static inline std::unique_ptr<runtime::Context> portable_;
 };
 TEST_P(PortableConv, MatchesReference) {
-  ASSERT_FALSE(portable_->info().subgroup_broadcast);
-  expect_matches_reference(*portable_, GetParam(), seed());
+  ASSERT_FALSE(portable().info().subgroup_broadcast);
+  expect_matches_reference(portable(), GetParam(), seed());
 }
 INSTANTIATE_TEST_SUITE_P(Shapes, PortableConv, ::testing::ValuesIn(odd_convs()), case_name);
 INSTANTIATE_TEST_SUITE_P(Paper, PortableConv, ::testing::ValuesIn(paper_convs(2)), case_name);
@@ -113,9 +119,6 @@ class ConvKernelChoice : public VulkanTest {};
 
 TEST_F(ConvKernelChoice, SubgroupKernelWhereTheDeviceBroadcastsPortableOtherwise) {
   const runtime::DeviceInfo& device = context().info();  // subgroup_broadcast cleared if the options say so
-  if (device.name.find("llvmpipe") != std::string::npos) {
-    EXPECT_TRUE(context().all_devices().at(device.index).subgroup_broadcast) << device.name;
-  }
   const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= 8;
   EXPECT_EQ(recorded_conv_shader(context()), subgroup ? "conv2d_subgroup" : "conv2d");
   runtime::ContextOptions options = validated_options(&messages_);
@@ -123,6 +126,13 @@ TEST_F(ConvKernelChoice, SubgroupKernelWhereTheDeviceBroadcastsPortableOtherwise
   runtime::Context portable(options);
   EXPECT_FALSE(portable.info().subgroup_broadcast);
   EXPECT_EQ(recorded_conv_shader(portable), "conv2d");
+  if (device.name.find("llvmpipe") != std::string::npos) {
+    // lavapipe has broadcast; at 128-bit vectors (LP_NATIVE_VECTOR_WIDTH=128) its subgroups
+    // are 4 wide and every test here runs the portable kernel only: say so.
+    EXPECT_TRUE(context().all_devices().at(device.index).subgroup_broadcast) << device.name;
+    if (device.subgroup_size < 8) GTEST_SKIP() << device.name << ": subgroups of " << device.subgroup_size
+                                               << ", so conv2d_subgroup.comp is not tested on this device";
+  }
 }
 
 class ConvErrors : public VulkanTest {};

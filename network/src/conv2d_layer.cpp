@@ -19,7 +19,7 @@ constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesP
 // 8 pixels ran the paper's convolutions ~8% faster than 4 on lavapipe (docs/benchmarks.md).
 constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
 
-struct ConvPush {  // matches conv2d.comp
+struct ConvPush {  // matches shaders/include/conv2d_interface.glsl
   uint32_t batch, in_channels, in_height, in_width;
   uint32_t out_channels, out_height, out_width;
   uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
@@ -72,7 +72,10 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const runtime::DeviceInfo& device = context_.info();
-  const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
+  // With fewer than 8 channels per group (depthwise) most of the subgroup kernel's lanes
+  // would compute channels that are dropped.
+  const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels &&
+                        out_per_group >= kSubgroupChannels;
   const uint32_t pixels = subgroup ? kSubgroupPixels : kPixelsPerInvocation;
   const uint32_t channels = subgroup ? kSubgroupChannels : std::min(kChannelsPerInvocation, out_per_group);
   const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
