@@ -48,15 +48,18 @@ INSTANTIATE_TEST_SUITE_P(Batch2, PaperConv, ::testing::ValuesIn(paper_convs(2)),
 
 // Odd sizes, pixel counts and channel counts that are not multiples of the workgroup
 // (64 tiles) or of the 4 or 8 channels an invocation computes, asymmetric padding, every
-// stride and group count the paper uses and some it does not.
+// stride and group count the paper uses and some it does not. The geometry cases have at
+// least 8 channels per group, so on a device with subgroup broadcast they run
+// conv2d_subgroup.comp; k3_s1_pad1, depthwise and batch3_groups2 (fewer) run the
+// portable kernel there.
 std::vector<OpCase> odd_convs() {
   return {OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 3, 1, {1, 1, 1, 1})},
-          OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(6, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
-          OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(12, 5, 5, 3, {2, 2, 2, 2}, 3, true)},
-          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(7, 11, 11, 4, {0, 0, 0, 0})},
-          OpCase{"k1_s2_reduction", {2, 10, 9, 11}, conv(3, 1, 1, 2, {0, 0, 0, 0}, 1, true)},
+          OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(10, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
+          OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(27, 5, 5, 3, {2, 2, 2, 2}, 3, true)},
+          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(11, 11, 11, 4, {0, 0, 0, 0})},
+          OpCase{"k1_s2_reduction", {2, 10, 9, 11}, conv(11, 1, 1, 2, {0, 0, 0, 0}, 1, true)},
           OpCase{"k2x4_rectangular", {1, 5, 8, 15}, conv(9, 2, 4, 1, {0, 1, 1, 2})},
-          OpCase{"dilation2", {1, 4, 16, 16}, conv(8, 3, 3, 1, {2, 2, 2, 2}, 2, false, 2)},
+          OpCase{"dilation2", {1, 4, 16, 16}, conv(18, 3, 3, 1, {2, 2, 2, 2}, 2, false, 2)},
           OpCase{"depthwise", {2, 6, 7, 9}, conv(6, 3, 3, 1, {1, 1, 1, 1}, 6)},
           OpCase{"one_pixel_output", {1, 8, 5, 5}, conv(130, 5, 5, 1, {0, 0, 0, 0})},
           OpCase{"batch3_groups2", {3, 8, 11, 10}, conv(10, 3, 3, 1, {1, 1, 1, 1}, 2, true)},
