@@ -164,7 +164,9 @@ void add_eval_command(CLI::App& app) {
       for (int i = 0; i < n; ++i)
         features.push_back(program.encode_features(network::preprocess(
             network::read_image((dir / test[i].file).string()), desc.preprocess, desc.channels, desc.height, desc.width)));
-      const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
+      // Trials are rendered with the camera the test images were taken with.
+      const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)),
+                                          servo::sim::read_dataset_camera(dir));
       std::vector<servo::Pose> estimates(size_t(n) * n);  // [i * n + j]: reference i, current j
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)

@@ -23,7 +23,8 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
   for (const auto& s : servo::sim::read_labels(dir))
     if (s.split == "test") test.push_back(s);
   if (test.empty()) throw InputError(dir.string() + ": no test samples for the hard cases");
-  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.connector)));
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.connector)),
+                                      servo::sim::read_dataset_camera(dir));
   std::ofstream csv(std::filesystem::path(o.out) / "hard_cases.csv");
   csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
   std::cout << "\nhard cases (" << o.connector << "; iterative from starts with part of the connector visible): "

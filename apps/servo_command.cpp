@@ -26,6 +26,7 @@ struct ServoCommandOptions {
   bool sim = false;
   SceneOptions scene;
   LookOptions look;
+  CameraLightOptions light;
   ModelFiles models;
   std::string estimator = "network";
   std::string reference = "0,0,0,0,0,0", start;
@@ -44,6 +45,7 @@ void add_servo_command(CLI::App& app) {
   auto o = std::make_shared<ServoCommandOptions>();
   command->add_flag("--sim", o->sim, "run in the simulator (a real arm plugs in through servo::Robot and servo::Camera)");
   o->scene.add_to(command);
+  o->light.add_to(command);
   o->look.add_to(command);
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
@@ -81,7 +83,7 @@ void add_servo_command(CLI::App& app) {
     if (o->estimator == "network" && o->models.coarse.empty()) throw InputError("--estimator network needs --model M.onnx");
     if (!o->models.fine.empty() && !o->known_tilt)
       throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
-    const servo::sim::Renderer renderer(o->scene.build());
+    const servo::sim::Renderer renderer(o->scene.build(), o->light.build());
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
     const servo::Pose reference = parse_pose(o->reference);

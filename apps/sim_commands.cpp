@@ -14,15 +14,17 @@ void add_render_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("render", "Render the simulated camera's view at a pose to a PNG");
   auto scene = std::make_shared<SceneOptions>();
   auto look = std::make_shared<LookOptions>();
+  auto light = std::make_shared<CameraLightOptions>();
   auto pose = std::make_shared<std::string>("0,0,0,0,0,0");
   auto out = std::make_shared<std::string>();
   scene->add_to(command);
   look->add_to(command);
+  light->add_to(command);
   command->add_option("--pose", *pose, "end-effector pose relative to the default pose: x,y,z,roll,pitch,yaw (mm, deg)");
   command->add_option("--seed", look->seed, "seed of random lighting and noise");
   command->add_option("--out", *out, "PNG to write")->required();
-  command->callback([scene, look, pose, out] {
-    const servo::sim::Renderer renderer(scene->build());
+  command->callback([scene, look, light, pose, out] {
+    const servo::sim::Renderer renderer(scene->build(), light->build());
     const cv::Mat image = renderer.render(parse_pose(*pose), look->build());
     if (!cv::imwrite(*out, image)) throw InputError("cannot write " + *out);
     std::cout << "wrote " << *out << " (" << image.cols << "x" << image.rows << ")\n";
@@ -34,8 +36,10 @@ void add_dataset_command(CLI::App& app) {
   auto options = std::make_shared<servo::sim::DatasetOptions>();
   auto connector = std::make_shared<std::string>("A1");
   auto plain = std::make_shared<bool>(false);
+  auto light = std::make_shared<CameraLightOptions>();
   auto out = std::make_shared<std::string>();
   command->add_option("--out", *out, "new (or empty) directory for the PNGs and labels.csv")->required();
+  light->add_to(command);
   command->add_option("--connector", *connector, "A1 ... C3");
   command->add_option("--count", options->count, "samples")->check(CLI::PositiveNumber);
   command->add_option("--seed", options->seed, "seed of the poses and lighting");
@@ -51,8 +55,9 @@ void add_dataset_command(CLI::App& app) {
   command->add_option("--yaw-deg", options->ranges.yaw_deg, "yaw range, +- (paper: 10)");
   command->add_option("--min-visible", options->min_visible,
                       "redraw poses that see less than this fraction of the connector (0 ... 1; for wide ranges)");
-  command->callback([options, connector, plain, out] {
+  command->callback([options, connector, plain, light, out] {
     options->directory = *out;
+    options->camera = light->build();
     options->connector = servo::sim::ConnectorSpec::parse(*connector);
     options->augment = !*plain;
     const auto start = std::chrono::steady_clock::now();

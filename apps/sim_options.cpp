@@ -47,6 +47,17 @@ servo::sim::RenderOptions LookOptions::build() const {
   return o;
 }
 
+void CameraLightOptions::add_to(CLI::App* command) {
+  command->add_option("--ring-light", camera.ring_light, "share of the light from the camera's own LEDs, 0-1")
+      ->capture_default_str();
+  command->add_option("--gloss", camera.gloss, "peak of the LEDs' highlight on the scene, 0-1")->capture_default_str();
+}
+
+servo::sim::CameraModel CameraLightOptions::build() const {
+  camera.validate();
+  return camera;
+}
+
 servo::Pose parse_pose(const std::string& text) {
   std::stringstream in(text);
   double v[6];

@@ -29,6 +29,14 @@ struct LookOptions {
   servo::sim::RenderOptions build() const;
 };
 
+// The camera's own LEDs (CameraModel::ring_light, gloss).
+struct CameraLightOptions {
+  servo::sim::CameraModel camera;
+
+  void add_to(CLI::App* command);
+  servo::sim::CameraModel build() const;  // InputError naming a value out of range
+};
+
 // "x,y,z,roll,pitch,yaw" in mm and degrees -> pose; InputError naming the text.
 servo::Pose parse_pose(const std::string& text);
 std::string format_pose(const servo::Pose& pose);  // the same units

@@ -51,27 +51,40 @@ cv::Point2d dark_centroid(const cv::Mat& image, cv::Point2d around, int radius) 
   return {sx / sw, sy / sw};
 }
 
+// Where OpenCV's cv::projectPoints puts points of the plane (metres), from the camera pose:
+// the reference the renderer is checked against.
+std::vector<cv::Point2d> opencv_projection(const CameraModel& camera, const Pose& t_d2e,
+                                           const std::vector<cv::Point3d>& points) {
+  const Pose camera_from_world = camera.world_from_camera(t_d2e).inverse();
+  cv::Matx33d r;
+  cv::eigen2cv(Eigen::Matrix3d(camera_from_world.linear()), r);
+  cv::Mat rvec;
+  cv::Rodrigues(r, rvec);
+  const Eigen::Vector3d t = camera_from_world.translation();
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(points, rvec, cv::Vec3d(t.x(), t.y(), t.z()), camera.intrinsics(), cv::noArray(), projected);
+  return projected;
+}
+
+// A camera without its own light: the sheet evenly lit, the geometry alone.
+CameraModel unlit_camera() {
+  CameraModel camera;
+  camera.ring_light = camera.gloss = 0;
+  return camera;
+}
+
 TEST(Renderer, ScenePointsLandWhereProjectPointsPutsThem) {
   const std::vector<cv::Point2d> dots = {{0, 0}, {-12, 8}, {15, -9}, {-20, -14}, {22, 12}, {5, 18}};
-  const Renderer renderer(dot_scene(dots));
+  const Renderer renderer(dot_scene(dots), unlit_camera());
   const CameraModel& camera = renderer.camera();
   std::mt19937 rng(1);
   double worst = 0;
   for (int trial = 0; trial < 6; ++trial) {
     const Pose t_d2e = trial == 0 ? Pose::Identity() : sample_pose(rng);
     const cv::Mat image = renderer.render(t_d2e);
-    // The independent projection: OpenCV's, from the camera pose.
-    const Pose camera_from_world = camera.world_from_camera(t_d2e).inverse();
-    cv::Matx33d r;
-    cv::eigen2cv(Eigen::Matrix3d(camera_from_world.linear()), r);
-    cv::Mat rvec;
-    cv::Rodrigues(r, rvec);
-    const Eigen::Vector3d t = camera_from_world.translation();
     std::vector<cv::Point3d> points;
     for (const auto& d : dots) points.push_back({d.x / 1000.0, d.y / 1000.0, 0.0});
-    std::vector<cv::Point2d> projected;
-    cv::projectPoints(points, rvec, cv::Vec3d(t.x(), t.y(), t.z()), camera.intrinsics(), cv::noArray(), projected);
-    for (const cv::Point2d& p : projected) {
+    for (const cv::Point2d& p : opencv_projection(camera, t_d2e, points)) {
       if (p.x < 12 || p.y < 12 || p.x > image.cols - 13 || p.y > image.rows - 13) continue;
       const cv::Point2d seen = dark_centroid(image, p, 9);
       worst = std::max(worst, cv::norm(seen - p));
@@ -92,6 +105,41 @@ TEST(Renderer, DefaultViewShowsTheConnectorBesideTheImageCentre) {
   // 6 mm below the centre: past the socket (4.6 mm), on the body (8 mm).
   const cv::Vec3b body = image.at<cv::Vec3b>(int(c.y) + 19, int(c.x));
   EXPECT_GT(body[0], body[2] + 60) << "expected blue at the connector, got " << body;
+}
+
+// The camera's LEDs light the plane most, and mirror in it, straight below the camera:
+// the brightest spot of a blank sheet is the camera's foot, wherever the camera points,
+// so it stays put in the image under a sideways move and travels under a tilt.
+TEST(Renderer, CameraLightPeaksAtTheCamerasFoot) {
+  CameraModel lit;  // the default camera carries its light
+  const Renderer renderer(dot_scene({}), lit);
+  std::mt19937 rng(7);
+  double worst = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pose t_d2e = sample_pose(rng);
+    const Eigen::Vector3d camera_centre = lit.world_from_camera(t_d2e).translation();
+    const cv::Point2d foot = opencv_projection(lit, t_d2e, {{camera_centre.x(), camera_centre.y(), 0.0}})[0];
+    cv::Mat grey;
+    cv::cvtColor(renderer.render(t_d2e), grey, cv::COLOR_BGR2GRAY);
+    double peak = 0;
+    cv::Point at;
+    cv::minMaxLoc(grey, nullptr, &peak, nullptr, &at);
+    // Centroid of the top of the highlight (within 6 levels of the peak): sub-pixel.
+    double sx = 0, sy = 0, sw = 0;
+    for (int y = 0; y < grey.rows; ++y)
+      for (int x = 0; x < grey.cols; ++x) {
+        const double w = std::max(0.0, grey.at<uint8_t>(y, x) - (peak - 6));
+        sx += w * x, sy += w * y, sw += w;
+      }
+    const cv::Point2d seen(sx / sw, sy / sw);
+    worst = std::max(worst, cv::norm(seen - foot));
+    EXPECT_LT(cv::norm(seen - foot), 1.5) << "trial " << trial << ": foot projects to " << foot << ", peak at " << seen;
+    // A blank sheet lit only from the camera: darker at the edges than under it.
+    EXPECT_LT(grey.at<uint8_t>(0, 0), peak - 40) << "trial " << trial;
+  }
+  std::cout << "largest distance between the camera's foot and the brightest spot: " << worst << " px\n";
+  lit.gloss = 1.5;
+  EXPECT_THROW(Renderer(dot_scene({}), lit), InputError);
 }
 
 TEST(Renderer, NineConnectorsLookDifferent) {
@@ -204,7 +252,7 @@ TEST(Renderer, AnyImageCanBeTheScene) {
   cv::Mat photo(300, 400, CV_8UC3, cv::Scalar(200, 200, 200));
   cv::circle(photo, {200, 150}, 40, cv::Scalar(0, 0, 255), cv::FILLED);
   cv::imwrite(path.string(), photo);
-  const Renderer renderer(texture_from_file(path.string(), 80, 60));
+  const Renderer renderer(texture_from_file(path.string(), 80, 60), unlit_camera());  // colours as in the file
   const cv::Mat image = renderer.render(Pose::Identity());
   const cv::Point2d c = renderer.project_mm(Pose::Identity(), {0, 0});
   const cv::Vec3b centre = image.at<cv::Vec3b>(int(c.y), int(c.x));
@@ -271,16 +319,67 @@ TEST(Dataset, WritesImagesAndLabelsAndRefusesToOverwrite) {
   }
   EXPECT_EQ(val, 2);
   EXPECT_EQ(test, 2);
+  EXPECT_EQ(read_dataset_camera(dir).ring_light, options.camera.ring_light);
   const auto before = std::filesystem::last_write_time(dir / "labels.csv");
   EXPECT_THROW(write_dataset(options), InputError);
   EXPECT_EQ(std::filesystem::last_write_time(dir / "labels.csv"), before);
   std::filesystem::remove_all(dir);
+  EXPECT_THROW(read_dataset_camera(dir), InputError);
   EXPECT_EQ(split_of(899, 1000), "train");
   EXPECT_EQ(split_of(900, 1000), "val");
   EXPECT_EQ(split_of(949, 1000), "val");
   EXPECT_EQ(split_of(950, 1000), "test");
   EXPECT_EQ(split_of(999, 1000), "test");
   EXPECT_EQ(pair_of(7, 3), (std::pair<int, int>{2, 1}));
+}
+
+// A dataset records the light its camera carried, and its images show it: the same pose
+// and look as an unlit dataset, but brightest at the camera's foot.
+TEST(Dataset, RecordsTheCamerasLightSoTrialsCanMatchIt) {
+  const auto base = std::filesystem::temp_directory_path() / ("vkservo-dataset-lit-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  DatasetOptions options;
+  options.connector = {'A', 3};
+  options.count = 10;
+  options.augment = false;
+  options.directory = base / "plain";
+  options.camera = unlit_camera();
+  write_dataset(options);
+  EXPECT_EQ(read_dataset_camera(options.directory).gloss, 0.0);
+  // A header from before the camera carried a light reads as none.
+  std::string header;
+  {
+    std::ifstream in(options.directory / "labels.csv");
+    std::getline(in, header);
+  }
+  EXPECT_EQ(header.find("ring_light"), std::string::npos) << header;
+  options.camera.ring_light = 0.4, options.camera.gloss = 0.7;
+  options.directory = base / "lit";
+  const std::vector<Sample> lit = write_dataset(options);
+  const CameraModel camera = read_dataset_camera(options.directory);
+  EXPECT_DOUBLE_EQ(camera.ring_light, 0.4);
+  EXPECT_DOUBLE_EQ(camera.gloss, 0.7);
+  const Renderer renderer(connector_scene(options.connector), camera);
+  for (int i : {0, 9}) {
+    const cv::Mat on_disk = cv::imread((options.directory / lit[i].file).string());
+    EXPECT_EQ(cv::norm(on_disk, renderer.render(lit[i].t_d2e), cv::NORM_INF), 0) << "sample " << i;
+    EXPECT_GT(cv::norm(on_disk, cv::imread((base / "plain" / lit[i].file).string()), cv::NORM_L1), 1e6) << "sample " << i;
+  }
+  // A header that names a light out of range is refused, naming the file.
+  std::string text;
+  {
+    std::ifstream in(options.directory / "labels.csv");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("gloss=0.7"), 9, "gloss=7.0");
+  std::ofstream(options.directory / "labels.csv") << text;
+  try {
+    read_dataset_camera(options.directory);
+    ADD_FAILURE() << "a gloss of 7 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("labels.csv"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(base);
 }
 
 TEST(Dataset, GroupsForAFineModelShareATiltAndDifferByLittle) {

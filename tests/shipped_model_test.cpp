@@ -18,9 +18,10 @@
 namespace vkservo::testing {
 namespace {
 
-// Measured on these pairs when the model was shipped (1.10 mm, 0.53 deg, 0.78 deg; the
-// identity, predicting no motion, scores 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 1.45, kBoundRollPitchDeg = 0.7, kBoundYawDeg = 1.05;
+// Measured on these pairs (rendered by the default camera, its light on) when the model
+// was shipped (0.63 mm, 0.32 deg, 0.27 deg; the identity, predicting no motion, scores
+// 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
+constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
@@ -84,9 +85,9 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 
 // The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to
 // 2.5 mm per axis and a turn of up to 1.5 degrees about the tool axis, as `vkservo dataset
-// --group` draws them. Measured when it was shipped: 0.167 mm, 0.259 deg (predicting no
-// motion: 1.01 mm, 0.80 deg), plus ~30%.
-constexpr double kFineBoundMm = 0.22, kFineBoundYawDeg = 0.34;
+// --group` draws them. Measured when it was shipped (the camera's light on): 0.223 mm,
+// 0.183 deg (predicting no motion: 1.01 mm, 0.80 deg), plus ~30%.
+constexpr double kFineBoundMm = 0.29, kFineBoundYawDeg = 0.24;
 
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
   const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
@@ -108,8 +109,9 @@ TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
 // training ranges (130 mm sideways, 20 mm up, +-5 deg tilt, +-15 deg yaw), each seeing at
 // least 30% of the connector, as `vkservo dataset --radius-mm 130 ... --min-visible 0.3`
 // draws them. It is meant to bring far starts in, so only its translation is held to a
-// bound. Measured when it was shipped: 6.69 mm (predicting no motion: 19.0 mm), plus ~30%.
-constexpr double kWideBoundMm = 8.7;
+// bound. Measured when it was shipped (the camera's light on): 5.08 mm (predicting no
+// motion: 19.0 mm), plus ~30%.
+constexpr double kWideBoundMm = 6.6;
 
 TEST_F(ShippedModel, WideModelOnFixedFarPairsStaysUnderItsBound) {
   const Scores s = score_on_fixed_pairs(context(), "wide-w025.onnx", 44, [](std::mt19937& rng, const servo::sim::Renderer& renderer) {

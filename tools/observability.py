@@ -6,7 +6,8 @@
 1. Geometry (always): the pose that looks most like a 1 mm sideways move without moving
    sideways (least squares over y, z, roll, pitch, yaw on a grid of plane points across the
    view; camera as servo/sim/camera_model.hpp: 640x480, 70 deg, 30 mm beside the tool,
-   15 cm up), and how far apart the two images still are, in pixels of the network input.
+   15 cm up), and how far apart the two images still are, in pixels of the network input;
+   and how far apart the camera's own light puts its highlight in the two.
 2. A dataset of a blue (A) connector (--dataset): for every image, of a blue (A) connector, segments the connector body,
    measures its centre (u, v), length and angle (cv2.minAreaRect), and fits each label axis
 (x, y, z in mm; roll, pitch, yaw in degrees of T_d2e) by least squares on those four
@@ -43,14 +44,29 @@ def _transform(r: np.ndarray, t) -> np.ndarray:
     return m
 
 
-def project_plane_grid(pose: np.ndarray) -> np.ndarray:
-    """Pixels (640x480 image) of a grid of plane points for T_d2e = (x, y, z m, roll, pitch, yaw rad)."""
+def world_from_camera(pose: np.ndarray) -> np.ndarray:
+    """The camera in the world for T_d2e = (x, y, z m, roll, pitch, yaw rad)."""
     world_from_default = _transform(_rotation(0, math.pi), [0, 0, HEIGHT_M])
     d2e = _transform(_rotation(2, pose[5]) @ _rotation(1, pose[4]) @ _rotation(0, pose[3]), pose[:3])
-    camera = np.linalg.inv(world_from_default @ d2e @ _transform(np.eye(3), [CAMERA_BESIDE_M, 0, 0]))
-    grid = np.array([[x, y, 0, 1] for x in np.linspace(-0.07, 0.13, 21) for y in np.linspace(-0.07, 0.07, 15)]).T
-    c = (camera @ grid)[:3]
+    return world_from_default @ d2e @ _transform(np.eye(3), [CAMERA_BESIDE_M, 0, 0])
+
+
+def project(pose: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Pixels (640x480 image) of world points (4 x N, homogeneous) seen from pose."""
+    c = (np.linalg.inv(world_from_camera(pose)) @ points)[:3]
     return np.stack([FOCAL_PX * c[0] / c[2] + 319.5, FOCAL_PX * c[1] / c[2] + 239.5], axis=1)
+
+
+def project_plane_grid(pose: np.ndarray) -> np.ndarray:
+    """Pixels of a grid of plane points."""
+    grid = np.array([[x, y, 0, 1] for x in np.linspace(-0.07, 0.13, 21) for y in np.linspace(-0.07, 0.07, 15)]).T
+    return project(pose, grid)
+
+
+def camera_foot(pose: np.ndarray) -> np.ndarray:
+    """Pixel of the camera's foot on the plane: where the light it carries peaks (--ring-light, --gloss)."""
+    centre = world_from_camera(pose)[:3, 3]
+    return project(pose, np.array([[centre[0]], [centre[1]], [0.0], [1.0]]))[0]
 
 
 def sideways_lookalike(input_width: int) -> None:
@@ -72,6 +88,9 @@ def sideways_lookalike(input_width: int) -> None:
           f"without moving sideways is pitch {math.degrees(partner[4]):.2f} deg, z {partner[2] * 1000:.2f} mm;")
     print(f"  their images differ by at most {apart.max():.2f} px (rms {math.sqrt((apart ** 2).mean()):.2f} px): "
           f"x must be read from that, the tilt of the plane in perspective")
+    foot = np.linalg.norm(camera_foot(partner) - camera_foot(moved)) * scale
+    print(f"  lit from the camera (--ring-light, --gloss), the highlight at the camera's foot lies {foot:.2f} px apart "
+          f"in the two images: the light separates them")
 
 AXES = ["x mm", "y mm", "z mm", "roll deg", "pitch deg", "yaw deg"]
 

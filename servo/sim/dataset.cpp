@@ -86,7 +86,7 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   std::filesystem::create_directories(o.directory, error);
   if (error) throw InputError("cannot create " + o.directory.string() + ": " + error.message());
 
-  const Renderer renderer(connector_scene(o.connector));
+  const Renderer renderer(connector_scene(o.connector), o.camera);
   std::mt19937 rng(o.seed);
   std::vector<Sample> samples;
   std::ofstream labels(o.directory / "labels.csv");
@@ -94,6 +94,7 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
          << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
          << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0);
+  if (camera.lit_from_camera()) labels << "; ring_light=" << camera.ring_light << " gloss=" << camera.gloss;
   if (r != SampleRanges{} || o.min_visible > 0)
     labels << "; ranges=" << r.radius_mm << "mm," << r.height_mm << "mm," << r.roll_pitch_deg << "deg," << r.yaw_deg
            << "deg min_visible=" << o.min_visible;
@@ -156,6 +157,34 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   }
   if (!labels) throw InputError("cannot write " + (o.directory / "labels.csv").string());
   return samples;
+}
+
+CameraModel read_dataset_camera(const std::filesystem::path& directory) {
+  const std::filesystem::path path = directory / "labels.csv";
+  std::ifstream in(path);
+  std::string header;
+  if (!in || !std::getline(in, header)) throw InputError(path.string() + ": cannot open (not a vkservo dataset directory?)");
+  CameraModel camera;
+  auto value_of = [&](const std::string& key, double& value) {
+    const size_t at = header.find(" " + key + "=");
+    if (at == std::string::npos) {  // written before the camera carried a light: none
+      value = 0;
+      return;
+    }
+    try {
+      value = std::stod(header.substr(at + key.size() + 2));
+    } catch (const std::exception&) {
+      throw InputError(path.string() + ":1: '" + key + "' is not a number");
+    }
+  };
+  value_of("ring_light", camera.ring_light);
+  value_of("gloss", camera.gloss);
+  try {
+    camera.validate();
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ":1: " + e.what());
+  }
+  return camera;
 }
 
 std::vector<Sample> read_labels(const std::filesystem::path& directory) {

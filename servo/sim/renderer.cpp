@@ -1,6 +1,7 @@
 #include "vkservo/servo/sim/renderer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/runtime/error.hpp"
@@ -16,6 +17,40 @@ cv::Matx33d plane_homography(const cv::Matx33d& k, const Pose& camera_from_world
   const Eigen::Vector3d t = camera_from_world.translation();
   const cv::Matx33d rt(r(0, 0), r(0, 1), t.x(), r(1, 0), r(1, 1), t.y(), r(2, 0), r(2, 1), t.z());
   return k * rt;
+}
+
+// Light from LEDs at the camera's centre onto the plane z = 0, per pixel: the diffuse
+// irradiance cos(theta) / r^2 relative to that at the default pose's foot (1 there), and
+// the Blinn-Phong highlight cos(theta)^n (light and eye coincide, so the half vector is
+// the ray back to the camera). Pixels whose ray misses the plane get neither.
+struct CameraLight {
+  cv::Mat diffuse, highlight;  // CV_32F
+};
+
+CameraLight camera_light(const CameraModel& camera, const Pose& t_d2e) {
+  constexpr double kShininess = 150;  // a satin finish: the highlight is ~5 degrees wide
+  const Pose world_from_camera = camera.world_from_camera(t_d2e);
+  const Eigen::Matrix3d r = world_from_camera.linear();
+  const Eigen::Vector3d c = world_from_camera.translation();
+  const cv::Matx33d k = camera.intrinsics();
+  const double h0 = camera.height_above_connector_m;
+  CameraLight light{cv::Mat(camera.height, camera.width, CV_32F, cv::Scalar(0)),
+                    cv::Mat(camera.height, camera.width, CV_32F, cv::Scalar(0))};
+  const Eigen::Vector3d along_row = r.col(0) / k(0, 0);  // the ray is linear in the pixel
+  for (int y = 0; y < camera.height; ++y) {
+    float* diffuse = light.diffuse.ptr<float>(y);
+    float* highlight = light.highlight.ptr<float>(y);
+    const Eigen::Vector3d row_start = r * Eigen::Vector3d(-k(0, 2) / k(0, 0), (y - k(1, 2)) / k(1, 1), 1.0);
+    for (int x = 0; x < camera.width; ++x) {
+      const Eigen::Vector3d ray = row_start + x * along_row;
+      if (ray.z() >= 0 || c.z() <= 0) continue;
+      const double distance = -c.z() / ray.z() * ray.norm();
+      const double cos_theta = c.z() / distance;
+      diffuse[x] = static_cast<float>(cos_theta * h0 * h0 / (distance * distance));
+      highlight[x] = static_cast<float>(std::pow(cos_theta, kShininess));
+    }
+  }
+  return light;
 }
 
 }  // namespace
@@ -43,6 +78,7 @@ void RenderOptions::validate() const {
 
 Renderer::Renderer(SceneTexture scene, CameraModel camera) : scene_(std::move(scene)), camera_(camera) {
   if (scene_.image.empty() || scene_.image.type() != CV_8UC3) throw InputError("the scene texture must be an 8-bit BGR image");
+  camera_.validate();
 }
 
 cv::Matx33d Renderer::homography(const Pose& t_d2e) const {
@@ -103,7 +139,8 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   cv::Mat image;
   cv::resize(big, image, cv::Size(camera_.width, camera_.height), 0, 0, cv::INTER_AREA);
 
-  const bool lighting = o.gradient > 0 || o.shadow > 0 || o.specular > 0 || o.occlusion > 0 || o.noise_sigma > 0;
+  const bool lighting = o.gradient > 0 || o.shadow > 0 || o.specular > 0 || o.occlusion > 0 || o.noise_sigma > 0 ||
+                        camera_.lit_from_camera();
   if (!lighting && o.blur_sigma <= 0) return image;
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -132,6 +169,13 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
     cv::resize(small, band, band.size(), 0, 0, cv::INTER_LINEAR);
     light = light.mul(1.0 - o.shadow * band);
   }
+  std::optional<CameraLight> leds;
+  if (camera_.lit_from_camera()) {
+    leds = camera_light(camera_, t_d2e);
+    // Exposed to leave the highlight headroom: a glossy scene is not shot at the clip point.
+    const double exposure = 1.0 - camera_.gloss / 2;
+    light = light.mul(((1.0 - camera_.ring_light) + camera_.ring_light * leds->diffuse) * exposure);
+  }
   cv::Mat value;
   image.convertTo(value, CV_32FC3);
   cv::Mat light3;
@@ -145,6 +189,11 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
     cv::Mat spot3;
     cv::merge(std::vector<cv::Mat>{spot, spot, spot}, spot3);
     value += spot3;
+  }
+  if (leds && camera_.gloss > 0) {  // the highlight whitens what it falls on, without clipping
+    cv::Mat highlight3;
+    cv::merge(std::vector<cv::Mat>(3, leds->highlight * camera_.gloss), highlight3);
+    value += (cv::Scalar::all(255.0) - value).mul(highlight3);
   }
   if (o.occlusion > 0) {  // an object entering from one side over the connector
     const cv::Rect2d& b = scene_.connector_mm;

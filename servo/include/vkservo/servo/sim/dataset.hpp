@@ -59,6 +59,7 @@ struct DatasetOptions {
   ConnectorSpec connector;
   int count = 1000;
   uint32_t seed = 1;
+  CameraModel camera;   // the view, and the light the camera carries
   bool augment = true;  // random lighting, noise and blur per image (RenderOptions::random)
   SampleRanges ranges;
   // Redraw a pose until at least this fraction of the connector body is in view: with
@@ -86,6 +87,10 @@ std::vector<Sample> write_dataset(const DatasetOptions& options,
 
 // Reads labels.csv back; InputError naming the file and line when it is malformed.
 std::vector<Sample> read_labels(const std::filesystem::path& directory);
+// The camera a dataset was recorded with, from the header of its labels.csv (the light it
+// carried; the rest is the default camera), so that trials rendered against its test
+// poses look like its images. InputError naming the file when it cannot be read.
+CameraModel read_dataset_camera(const std::filesystem::path& directory);
 
 // Pair k of n samples (k < n^2): (reference, current) indices.
 inline std::pair<int, int> pair_of(long long k, int n) { return {static_cast<int>(k / n), static_cast<int>(k % n)}; }
