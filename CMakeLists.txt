@@ -23,6 +23,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # Vulkan structs are initialised as {sType} by design: the rest is zero.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 
+add_subdirectory(core)
 add_subdirectory(shaders)
 add_subdirectory(runtime)
 add_subdirectory(network)

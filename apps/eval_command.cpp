@@ -26,7 +26,7 @@
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/known_tilt.hpp"
 #include "vkservo/servo/servo_loop.hpp"
@@ -52,7 +52,7 @@ struct EvalOptions {
 struct Mean {
   double sum[6] = {0, 0, 0, 0, 0, 0};
   long count = 0;
-  void add(const servo::AxisErrors& e) {
+  void add(const AxisErrors& e) {
     const double v[6] = {e.x_mm, e.y_mm, e.z_mm, e.roll_deg, e.pitch_deg, e.yaw_deg};
     for (int i = 0; i < 6; ++i) sum[i] += v[i];
     ++count;
@@ -61,7 +61,7 @@ struct Mean {
 };
 
 // The single-shot methods: the network as the paper runs it, both orders of the pair
-// averaged (servo::average_with_swapped), and that with the reference's tilt known.
+// averaged (average_with_swapped), and that with the reference's tilt known.
 enum Method { one_order, both_orders, known_tilt, method_count };
 const char* const method_names[method_count] = {"one_order", "both_orders", "known_tilt"};
 
@@ -167,24 +167,24 @@ void add_eval_command(CLI::App& app) {
       // Trials are rendered with the camera the test images were taken with.
       const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)),
                                           servo::sim::read_dataset_camera(dir));
-      std::vector<servo::Pose> estimates(size_t(n) * n);  // [i * n + j]: reference i, current j
+      std::vector<Pose> estimates(size_t(n) * n);  // [i * n + j]: reference i, current j
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
           estimates[i * n + j] = network::decode_pose(program.run_head(features[i], features[j]), desc.convention).delta;
       Mean mean[method_count];
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          const servo::Pose& current = test[j].t_d2e;
-          const servo::Pose truth = servo::pair_label(test[i].t_d2e, current, desc.convention);
-          servo::Pose estimate[method_count];
+          const Pose& current = test[j].t_d2e;
+          const Pose truth = pair_label(test[i].t_d2e, current, desc.convention);
+          Pose estimate[method_count];
           estimate[one_order] = estimates[i * n + j];
-          estimate[both_orders] = servo::average_with_swapped(estimates[i * n + j], estimates[j * n + i]);
-          const servo::Pose target = servo::with_known_tilt(
-              servo::reference_from_label(estimate[both_orders], current, desc.convention),
+          estimate[both_orders] = average_with_swapped(estimates[i * n + j], estimates[j * n + i]);
+          const Pose target = servo::with_known_tilt(
+              reference_from_label(estimate[both_orders], current, desc.convention),
               servo::KnownTilt::of_reference(test[i].t_d2e, renderer.camera()));
-          estimate[known_tilt] = servo::pair_label(target, current, desc.convention);
+          estimate[known_tilt] = pair_label(target, current, desc.convention);
           for (int m = 0; m < method_count; ++m) {
-            const servo::AxisErrors e = servo::axis_errors(estimate[m], truth);
+            const AxisErrors e = axis_errors(estimate[m], truth);
             mean[m].add(e);
             pairs_csv << name << "," << held << "," << method_names[m] << "," << i << "," << j << "," << e.x_mm << ","
                       << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << "\n";
@@ -202,11 +202,11 @@ void add_eval_command(CLI::App& app) {
       Trials& t = trials[name];
       for (int trial = 0; trial < o->trials; ++trial) {
         std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
-        const servo::Pose reference = test[pick(rng)].t_d2e;
+        const Pose reference = test[pick(rng)].t_d2e;
         const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
         const cv::Mat reference_image = renderer.render(reference, look);
         auto record = [&](const char* mode, const servo::ServoResult& r) {
-          const servo::AxisErrors& e = *r.final_error;
+          const AxisErrors& e = *r.final_error;
           const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
           trials_csv << name << "," << held << "," << mode << "," << trial << "," << servo::status_name(r.status) << ","
                      << r.iterations.size() << "," << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << ","
@@ -223,7 +223,7 @@ void add_eval_command(CLI::App& app) {
           r.status = servo::ServoStatus::converged;  // one shot is judged by where it ends
           t.one_shot += record("one_shot", r);
         }
-        const servo::Pose start = servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.0) * reference;
+        const Pose start = servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.0) * reference;
         for (const bool tilt : {false, true}) {  // the same start with and without the tilt prior
           if (tilt && !o->known_tilt) continue;
           servo::sim::SimulatedRobot robot(start);

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
@@ -37,8 +37,8 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
     int inserted_count = 0;
     for (int k = 0; k < o.tests; ++k) {
       std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
-      const servo::Pose reference = test[pick(rng)].t_d2e;
-      const servo::Pose start = servo::sim::random_partly_visible_start(rng, renderer, reference, fraction);
+      const Pose reference = test[pick(rng)].t_d2e;
+      const Pose start = servo::sim::random_partly_visible_start(rng, renderer, reference, fraction);
       const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
       servo::sim::SimulatedRobot robot(start);
       servo::sim::SimulatedCamera camera(renderer, robot, look);
@@ -47,10 +47,10 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
       run.options.max_iterations = 100;
       if (o.known_tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
       const servo::ServoResult r = servo::run_servo(renderer.render(reference, look), estimator, camera, robot, run);
-      const servo::AxisErrors& e = *r.final_error;
+      const AxisErrors& e = *r.final_error;
       const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
       inserted_count += inserted;
-      const servo::Pose offset = start * reference.inverse();
+      const Pose offset = start * reference.inverse();
       csv << o.connector << "," << fraction << "," << k + 1 << "," << servo::translation_mm(offset) << ","
           << servo::rotation_deg(offset) << "," << servo::status_name(r.status) << "," << r.iterations.size() << ","
           << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg << ","

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"vkservo: the Siamese pose network of visual servoing, on any Vulkan device"};

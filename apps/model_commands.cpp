@@ -13,7 +13,7 @@
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/network/siamese_program.hpp"
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
 namespace {
@@ -52,7 +52,7 @@ std::string describe_model(const network::NetworkDesc& desc) {
   std::ostringstream out;
   out << "architecture " << desc.architecture << ", input " << desc.channels << "x" << desc.height << "x" << desc.width
       << " per image, preprocessing: " << desc.preprocess.str() << ", label convention "
-      << servo::convention_name(desc.convention) << "\n";
+      << convention_name(desc.convention) << "\n";
   return out.str();
 }
 
@@ -111,8 +111,8 @@ void add_estimate_command(CLI::App& app) {
       cached_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
     }
     const network::PoseEstimate pose = network::decode_pose(raw, convention);
-    const servo::PoseVector7 v = servo::to_vector(pose.delta);
-    const Eigen::Vector3d rpy = servo::roll_pitch_yaw(pose.delta.linear()) * 180.0 / M_PI;
+    const PoseVector7 v = to_vector(pose.delta);
+    const Eigen::Vector3d rpy = roll_pitch_yaw(pose.delta.linear()) * 180.0 / M_PI;
     const Eigen::Vector3d mm = pose.delta.translation() * 1000.0;
     std::cout << std::fixed << std::setprecision(4) << "{\n"
               << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"

@@ -3,7 +3,7 @@
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 
 namespace vkservo::apps {
@@ -26,11 +26,11 @@ void NetworkEstimator::set_reference(const cv::Mat& reference_image) {
   else program_.encode_reference(prepare(reference_image));
 }
 
-servo::Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
+Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
   if (!both_orders_) return network::decode_pose(program_.estimate(prepare(current_image)), convention_).delta;
   if (reference_features_.empty()) throw InputError("estimate() before set_reference()");
   const std::vector<float> current = program_.encode_features(prepare(current_image));
-  return servo::average_with_swapped(network::decode_pose(program_.run_head(reference_features_, current), convention_).delta,
+  return average_with_swapped(network::decode_pose(program_.run_head(reference_features_, current), convention_).delta,
                                      network::decode_pose(program_.run_head(current, reference_features_), convention_).delta);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The Siamese network as the servo loop's PoseEstimator: the reference image encoded
 // once, one arm plus the head per iteration. With `both_orders` the head also runs on
-// the swapped pair and the two are averaged (servo::average_with_swapped): a second head
+// the swapped pair and the two are averaged (average_with_swapped): a second head
 // run, a few percent of an iteration.
 #include <memory>
 #include <string>
@@ -17,15 +17,15 @@ class NetworkEstimator : public servo::PoseEstimator {
  public:
   NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders = true);
   void set_reference(const cv::Mat& reference_image) override;
-  servo::Pose estimate(const cv::Mat& current_image) override;
-  servo::LabelConvention convention() const override { return convention_; }
+  Pose estimate(const cv::Mat& current_image) override;
+  LabelConvention convention() const override { return convention_; }
   network::SiameseProgram& program() { return program_; }
 
  private:
   std::vector<float> prepare(const cv::Mat& image) const;
   network::PreprocessSpec preprocess_;
   uint32_t channels_, height_, width_;
-  servo::LabelConvention convention_;
+  LabelConvention convention_;
   bool both_orders_;
   std::vector<float> reference_features_;
   network::SiameseProgram program_;

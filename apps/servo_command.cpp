@@ -13,7 +13,7 @@
 #include "servo_report.hpp"
 #include "sim_options.hpp"
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
@@ -86,9 +86,9 @@ void add_servo_command(CLI::App& app) {
     const servo::sim::Renderer renderer(o->scene.build(), o->light.build());
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
-    const servo::Pose reference = parse_pose(o->reference);
+    const Pose reference = parse_pose(o->reference);
     if (o->start_visible > 0 && !o->start.empty()) throw InputError("--start and --start-visible exclude each other");
-    servo::Pose start;
+    Pose start;
     if (o->start_visible > 0) {
       start = servo::sim::random_partly_visible_start(rng, renderer, reference, o->start_visible);
     } else {
@@ -136,7 +136,7 @@ void add_servo_command(CLI::App& app) {
                   it.fine ? "  (fine gain)" : "");
     };
     const servo::ServoResult result = servo::run_servo(reference_image, *estimator, camera, robot, run);
-    const servo::AxisErrors& e = *result.final_error;
+    const AxisErrors& e = *result.final_error;
     const bool inserted = servo::insertion_succeeds(e);
     std::printf("%s: %s\nfinal error: x %.3f y %.3f z %.3f mm, roll %.3f pitch %.3f yaw %.3f deg\n",
                 servo::status_name(result.status).c_str(), result.reason.c_str(), e.x_mm, e.y_mm, e.z_mm, e.roll_deg,
@@ -151,7 +151,7 @@ void add_servo_command(CLI::App& app) {
     std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg,model\n");
     for (size_t k = 0; k < result.iterations.size(); ++k) {  // models[k]: on_iteration ran once per iteration
       const servo::ServoIteration& it = result.iterations[k];
-      const Eigen::Vector3d t = it.pose.translation() * 1e3, r = servo::roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
+      const Eigen::Vector3d t = it.pose.translation() * 1e3, r = roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
       std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s\n", it.index, t.x(), t.y(), t.z(), r.x(),
                    r.y(), r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(),
                    models[k].c_str());

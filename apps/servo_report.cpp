@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
 namespace {
@@ -66,7 +66,7 @@ void write_error_plot(const servo::ServoResult& result, const std::string& path)
   // The insertion tolerance: 0.6 mm at 0.25 degrees.
   cv::line(plot, {left, y_of(0.6)}, {w - right, y_of(0.6)}, cv::Scalar(120, 200, 120), 1, cv::LINE_AA);
   cv::line(plot, {left, y_of(0.25)}, {w - right, y_of(0.25)}, cv::Scalar(200, 170, 120), 1, cv::LINE_AA);
-  std::vector<servo::AxisErrors> errors;
+  std::vector<AxisErrors> errors;
   for (const auto& it : result.iterations)
     if (it.error) errors.push_back(*it.error);
   if (result.final_error) errors.push_back(*result.final_error);

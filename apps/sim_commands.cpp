@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "sim_options.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 
 namespace vkservo::apps {

@@ -5,7 +5,7 @@
 #include <random>
 #include <sstream>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
 
@@ -58,7 +58,7 @@ servo::sim::CameraModel CameraLightOptions::build() const {
   return camera;
 }
 
-servo::Pose parse_pose(const std::string& text) {
+Pose parse_pose(const std::string& text) {
   std::stringstream in(text);
   double v[6];
   std::string cell;
@@ -72,11 +72,11 @@ servo::Pose parse_pose(const std::string& text) {
     if (!std::isfinite(v[i])) throw InputError("pose '" + text + "': '" + cell + "' is not finite");
   }
   const double d = M_PI / 180.0;
-  return servo::pose_from_rpy({v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}, v[3] * d, v[4] * d, v[5] * d);
+  return pose_from_rpy({v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}, v[3] * d, v[4] * d, v[5] * d);
 }
 
-std::string format_pose(const servo::Pose& pose) {
-  const Eigen::Vector3d t = pose.translation() * 1e3, r = servo::roll_pitch_yaw(pose.linear()) * 180.0 / M_PI;
+std::string format_pose(const Pose& pose) {
+  const Eigen::Vector3d t = pose.translation() * 1e3, r = roll_pitch_yaw(pose.linear()) * 180.0 / M_PI;
   char text[160];
   std::snprintf(text, sizeof text, "%7.2f %7.2f %7.2f mm %7.2f %7.2f %7.2f deg", t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
   return text;

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
 
 namespace vkservo::apps {
@@ -38,7 +38,7 @@ struct CameraLightOptions {
 };
 
 // "x,y,z,roll,pitch,yaw" in mm and degrees -> pose; InputError naming the text.
-servo::Pose parse_pose(const std::string& text);
-std::string format_pose(const servo::Pose& pose);  // the same units
+Pose parse_pose(const std::string& text);
+std::string format_pose(const Pose& pose);  // the same units
 
 }  // namespace vkservo::apps

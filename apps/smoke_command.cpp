@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "op_check.hpp"
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
 

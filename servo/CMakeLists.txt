@@ -1,20 +1,11 @@
 # servo/ includes no Vulkan header (DESIGN.md): its tests need no device.
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-# Pose maths: Eigen only; network/ uses it for its pose output.
-add_library(vkservo_pose src/pose.cpp)
-add_library(vkservo::pose ALIAS vkservo_pose)
-set_target_properties(vkservo_pose PROPERTIES EXPORT_NAME pose)
-target_include_directories(vkservo_pose PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vkservo_pose PUBLIC Eigen3::Eigen vkservo_errors)
-install(TARGETS vkservo_pose EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-
 # The servo loop, the insertion model and the simulator (OpenCV + Eigen, no Vulkan).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(vkservo_servo
   src/cascade_estimator.cpp
+  src/camera_geometry.cpp
   src/insertion_model.cpp
   src/known_tilt.cpp
   src/oracle_estimator.cpp
@@ -24,6 +15,9 @@ add_library(vkservo_servo
   sim/renderer.cpp
   sim/dataset.cpp)
 add_library(vkservo::servo ALIAS vkservo_servo)
+target_include_directories(vkservo_servo PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(vkservo_servo PROPERTIES EXPORT_NAME servo)
-target_link_libraries(vkservo_servo PUBLIC vkservo_pose opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(vkservo_servo PUBLIC vkservo_core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 install(TARGETS vkservo_servo EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -83,10 +83,24 @@ if(TARGET vkservo_cli)
   set_tests_properties(cli.dataset_existing_dir PROPERTIES PASS_REGULAR_EXPRESSION "not empty.*nothing was overwritten")
 endif()
 
-# servo/ knows no Vulkan (DESIGN.md): none of its files includes a Vulkan or runtime header
-# other than the Vulkan-free error types.
-add_test(NAME servo.includes_no_vulkan COMMAND sh -c
-  "! grep -rnE '#include [<\"](vulkan/|vkservo/runtime/(context|buffer|sequence|vk_check|pipeline|device_info|transfer|descriptor)|vkservo/network/)' '${CMAKE_SOURCE_DIR}/servo'")
+# Each library includes only what its layer may (DESIGN.md, "Layers of the house"): core
+# below everything, servo and its simulator beside the device code and never on it.
+set(include_rules
+  "core=vkservo/core/,Eigen/"
+  "runtime=vkservo/core/,vkservo/runtime/,vkservo/shaders/,vulkan/"
+  "network=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/shaders/,onnx/,google/protobuf/,opencv2/,Eigen/"
+  "servo=vkservo/core/,vkservo/servo/,opencv2/,Eigen/")
+foreach(rule IN LISTS include_rules)
+  string(REGEX REPLACE "=.*" "" library "${rule}")
+  string(REGEX REPLACE ".*=" "" allowed "${rule}")
+  add_test(NAME ${library}.include_rules COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/${library}
+    -DALLOWED=${allowed} -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.cmake)
+endforeach()
+# The rule can fail: a planted header that reaches from core/ up into the runtime is named.
+add_test(NAME include_rules.catch_a_breach COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rules
+  -DALLOWED=vkservo/core/,Eigen/ -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.cmake)
+set_tests_properties(include_rules.catch_a_breach PROPERTIES
+  PASS_REGULAR_EXPRESSION "reaches_up.hpp: vkservo/runtime/context.hpp")
 
 # The network as the servo loop's estimator (random weights: it need not converge, it must run).
 if(TARGET vkservo_cli)

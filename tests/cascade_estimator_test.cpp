@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/cascade_estimator.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 

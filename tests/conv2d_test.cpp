@@ -3,7 +3,7 @@
 #include "op_test_util.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/sequence.hpp"
 #include "vulkan_fixture.hpp"
 

@@ -3,7 +3,7 @@
 #include "op_test_util.hpp"
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {

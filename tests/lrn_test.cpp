@@ -2,7 +2,7 @@
 
 #include "op_test_util.hpp"
 #include "vkservo/network/lrn_layer.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {

@@ -4,7 +4,7 @@
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/network/maxpool2d_layer.hpp"
 #include "vkservo/network/window_size.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {

@@ -6,7 +6,7 @@
 
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::network {
 namespace {

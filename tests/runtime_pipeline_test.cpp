@@ -6,7 +6,7 @@
 #include "vkservo/runtime/buffer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/pipeline_cache.hpp"
 #include "vkservo/runtime/transfer.hpp"

@@ -8,7 +8,7 @@
 #include "vkservo/runtime/buffer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/sequence.hpp"
 #include "vkservo/runtime/transfer.hpp"

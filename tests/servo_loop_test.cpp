@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 #include "vkservo/servo/servo_loop.hpp"

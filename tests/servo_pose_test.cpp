@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "vkservo/runtime/error.hpp"
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/error.hpp"
+#include "vkservo/core/pose.hpp"
 
 namespace vkservo::servo {
 namespace {

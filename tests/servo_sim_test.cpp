@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
 #include "vkservo/servo/sim/simulated_arm.hpp"

@@ -25,7 +25,7 @@ constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
-  void add(const servo::AxisErrors& e) {
+  void add(const AxisErrors& e) {
     mm += (e.x_mm + e.y_mm + e.z_mm) / 3;
     roll_pitch += (e.roll_deg + e.pitch_deg) / 2;
     yaw += e.yaw_deg;
@@ -40,7 +40,7 @@ struct Scores {
   Sums model, identity;
   int pairs = 0;
 };
-using PairMaker = std::function<std::pair<servo::Pose, servo::Pose>(std::mt19937&, const servo::sim::Renderer&)>;
+using PairMaker = std::function<std::pair<Pose, Pose>(std::mt19937&, const servo::sim::Renderer&)>;
 
 Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_file, uint32_t seed,
                             const PairMaker& make_pair) {
@@ -55,12 +55,12 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
     std::mt19937 rng(seed);
     for (int k = 0; k < 3; ++k) {
       const auto [a, b] = make_pair(rng, renderer);
-      const servo::Pose estimate =
+      const Pose estimate =
           network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
               .delta;
-      const servo::Pose truth = servo::pair_label(a, b, desc.convention);
-      scores.model.add(servo::axis_errors(estimate, truth));
-      scores.identity.add(servo::axis_errors(servo::Pose::Identity(), truth));
+      const Pose truth = pair_label(a, b, desc.convention);
+      scores.model.add(axis_errors(estimate, truth));
+      scores.identity.add(axis_errors(Pose::Identity(), truth));
       ++scores.pairs;
     }
   }
@@ -71,7 +71,7 @@ class ShippedModel : public VulkanTest {};
 
 TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   const Scores s = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng, const servo::sim::Renderer&) {
-    const servo::Pose a = servo::sim::sample_pose(rng);
+    const Pose a = servo::sim::sample_pose(rng);
     return std::pair(a, servo::sim::sample_pose(rng));
   });
   const int n = s.pairs;
@@ -92,9 +92,9 @@ constexpr double kFineBoundMm = 0.29, kFineBoundYawDeg = 0.24;
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
   const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    const servo::Pose a = servo::sim::sample_pose(rng);
-    const servo::Pose b = servo::pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
-                          servo::pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
+    const Pose a = servo::sim::sample_pose(rng);
+    const Pose b = pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
+                          pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
     return std::pair(a, b);
   });
   const int n = s.pairs;
@@ -118,12 +118,12 @@ TEST_F(ShippedModel, WideModelOnFixedFarPairsStaysUnderItsBound) {
     const servo::sim::SampleRanges wide{130, 20, 5, 15};
     auto draw = [&] {
       for (int attempt = 0; attempt < 1000; ++attempt) {  // about half of the draws see enough of it
-        const servo::Pose pose = servo::sim::sample_pose(rng, wide);
+        const Pose pose = servo::sim::sample_pose(rng, wide);
         if (renderer.visible_fraction(pose).value_or(0.0) >= 0.3) return pose;
       }
       throw std::runtime_error("no wide pose in 1000 draws sees 30% of the connector");
     };
-    const servo::Pose a = draw();
+    const Pose a = draw();
     return std::pair(a, draw());
   });
   const int n = s.pairs;

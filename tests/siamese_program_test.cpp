@@ -6,7 +6,7 @@
 
 #include "cpu_network.hpp"
 #include "vkservo/network/siamese_program.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo::testing {

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::testing {
 

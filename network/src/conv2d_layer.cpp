@@ -4,7 +4,7 @@
 
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/sequence.hpp"
 

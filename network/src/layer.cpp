@@ -1,6 +1,6 @@
 #include "vkservo/network/layer.hpp"
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::network {
 

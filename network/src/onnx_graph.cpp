@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::network::onnx_import {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "onnx_graph.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::network {
 namespace {

@@ -8,7 +8,7 @@
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_factory.hpp"
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/transfer.hpp"
 
 namespace vkservo::network {

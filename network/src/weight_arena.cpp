@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/transfer.hpp"
 
 namespace vkservo::network {

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::runtime {
 namespace {

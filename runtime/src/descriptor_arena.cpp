@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 
 namespace vkservo::runtime {

@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "vkservo/runtime/context.hpp"
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::runtime {
 namespace {

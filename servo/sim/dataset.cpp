@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::servo::sim {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::servo::sim {
 namespace {

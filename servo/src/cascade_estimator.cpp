@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/servo/servo_loop.hpp"  // translation_mm, rotation_deg
 
 namespace vkservo::servo {

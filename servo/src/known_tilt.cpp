@@ -10,7 +10,7 @@ namespace {
 
 // Image points (pixels) of world points seen from a camera pose; false when one lies
 // behind the camera.
-bool project(const sim::CameraModel& camera, const Pose& t_d2e, const std::vector<Eigen::Vector3d>& points,
+bool project(const CameraGeometry& camera, const Pose& t_d2e, const std::vector<Eigen::Vector3d>& points,
              Eigen::VectorXd& pixels) {
   const Pose camera_from_world = camera.world_from_camera(t_d2e).inverse();
   const double f = camera.focal_px();
@@ -25,7 +25,7 @@ bool project(const sim::CameraModel& camera, const Pose& t_d2e, const std::vecto
 }
 
 // Where a 5x5 grid over the image meets the base plane, seen from `t_d2e`.
-std::vector<Eigen::Vector3d> plane_points(const sim::CameraModel& camera, const Pose& t_d2e) {
+std::vector<Eigen::Vector3d> plane_points(const CameraGeometry& camera, const Pose& t_d2e) {
   const Pose world_from_camera = camera.world_from_camera(t_d2e);
   const double f = camera.focal_px();
   std::vector<Eigen::Vector3d> points;
@@ -44,7 +44,7 @@ std::vector<Eigen::Vector3d> plane_points(const sim::CameraModel& camera, const 
 // `points` project where `wanted` has them: the residual is nearly linear over the
 // millimetres involved, so a few steps settle it. Stops early where a point would fall
 // behind the camera.
-void fit_translation(const sim::CameraModel& camera, const std::vector<Eigen::Vector3d>& points,
+void fit_translation(const CameraGeometry& camera, const std::vector<Eigen::Vector3d>& points,
                      const Eigen::VectorXd& wanted, Pose& target) {
   const double h = 1e-6;  // metres
   Eigen::VectorXd seen, shifted;
@@ -65,7 +65,7 @@ void fit_translation(const sim::CameraModel& camera, const std::vector<Eigen::Ve
 
 }  // namespace
 
-KnownTilt KnownTilt::of_reference(const Pose& reference, const sim::CameraModel& camera) {
+KnownTilt KnownTilt::of_reference(const Pose& reference, const CameraGeometry& camera) {
   return {reference.linear() * Eigen::Vector3d::UnitZ(), camera};
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <optional>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo::servo {
 

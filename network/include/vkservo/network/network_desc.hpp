@@ -10,7 +10,7 @@
 
 #include "vkservo/network/op_case.hpp"
 #include "vkservo/network/preprocess_spec.hpp"
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 
 namespace vkservo::network {
 
@@ -20,8 +20,8 @@ struct LayerDesc {
   std::vector<float> weight, bias;  // empty for pooling and LRN
 };
 
-// Which relative pose the network was trained to output (see vkservo/servo/pose.hpp).
-using servo::LabelConvention;
+// Which relative pose the network was trained to output (see vkservo/core/pose.hpp).
+
 
 struct NetworkDesc {
   std::string architecture;  // "paper", "vsnet", or what the model file says

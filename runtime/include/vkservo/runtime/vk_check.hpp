@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
 namespace vkservo {
 

@@ -5,7 +5,7 @@
 // pitch and yaw together. A general error is judged by its largest translation and its
 // largest rotation component, rounded up to the table's grid (0.1 mm, 0.25 degrees): the
 // cell at or beyond the error must be a success.
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 
 namespace vkservo::servo {
 

@@ -2,7 +2,7 @@
 // What the servo loop drives: the same interfaces for the simulator and a real arm.
 #include <opencv2/core/mat.hpp>
 
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 
 namespace vkservo::servo {
 

@@ -11,8 +11,8 @@
 // solved so that the base plane appears where the estimated target would see it.
 #include <Eigen/Core>
 
-#include "vkservo/servo/pose.hpp"
-#include "vkservo/servo/sim/camera_model.hpp"
+#include "vkservo/core/pose.hpp"
+#include "vkservo/servo/camera_geometry.hpp"
 
 namespace vkservo::servo {
 
@@ -20,14 +20,14 @@ struct KnownTilt {
   // The tool's z-axis at the reference, in the default frame (need not be unit length).
   Eigen::Vector3d reference_axis = Eigen::Vector3d::UnitZ();
   // Intrinsics, camera mount and where the base plane is (world z = 0).
-  sim::CameraModel camera;
+  CameraGeometry camera;
   // Tilt disagreement up to which the estimate's tilt is read as a sideways move. The
   // look-alike holds for small turns; far from the goal the coarse network's tilt can be
   // several degrees off, and each degree would become ~2.6 mm of move (from 15 cm). Beyond
   // this the re-solved shift is scaled down to what this many degrees give.
   double max_resolved_tilt_deg = 2.0;
 
-  static KnownTilt of_reference(const Pose& reference, const sim::CameraModel& camera = {});
+  static KnownTilt of_reference(const Pose& reference, const CameraGeometry& camera = {});
 };
 
 // The pose with the known tilt nearest to `estimated_target` (the smallest turn that

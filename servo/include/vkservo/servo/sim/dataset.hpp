@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
 
 namespace vkservo::servo::sim {

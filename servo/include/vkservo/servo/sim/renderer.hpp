@@ -9,7 +9,7 @@
 #include <optional>
 #include <random>
 
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 #include "vkservo/servo/sim/camera_model.hpp"
 #include "vkservo/servo/sim/scene.hpp"
 

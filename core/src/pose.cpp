@@ -1,11 +1,11 @@
-#include "vkservo/servo/pose.hpp"
+#include "vkservo/core/pose.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "vkservo/runtime/error.hpp"
+#include "vkservo/core/error.hpp"
 
-namespace vkservo::servo {
+namespace vkservo {
 namespace {
 constexpr double kDegrees = 180.0 / M_PI;
 double angle_difference_deg(double a, double b) {
@@ -84,4 +84,4 @@ void check_pose(const Pose& pose, const std::string& what) {
     throw InputError(what + " has a rotation part that is not a rotation");
 }
 
-}  // namespace vkservo::servo
+}  // namespace vkservo

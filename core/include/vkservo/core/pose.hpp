@@ -13,7 +13,7 @@
 #include <array>
 #include <string>
 
-namespace vkservo::servo {
+namespace vkservo {
 
 using Pose = Eigen::Isometry3d;
 using PoseVector7 = std::array<double, 7>;  // tx, ty, tz (m), qw, qx, qy, qz
@@ -59,4 +59,4 @@ Pose average_with_swapped(const Pose& forward, const Pose& swapped);
 // InputError naming `what` when any entry is NaN or infinite, or the rotation is not one.
 void check_pose(const Pose& pose, const std::string& what);
 
-}  // namespace vkservo::servo
+}  // namespace vkservo
