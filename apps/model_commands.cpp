@@ -43,7 +43,7 @@ struct ModelOptions {
       std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
     }
     if (!convention.empty())
-      desc.convention = convention == "code" ? network::LabelConvention::code : network::LabelConvention::paper;
+      desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
     return desc;
   }
 };
@@ -92,7 +92,7 @@ void add_estimate_command(CLI::App& app) {
                                              desc.height, desc.width, *reference);
     const auto image_b = network::preprocess(network::read_image(*current), desc.preprocess, desc.channels,
                                              desc.height, desc.width, *current);
-    const network::LabelConvention convention = desc.convention;
+    const LabelConvention convention = desc.convention;
     runtime::Context context;
     network::SiameseProgram program(context, std::move(desc), /*timestamps=*/true);
     network::PoseVector raw{};
@@ -118,7 +118,7 @@ void add_estimate_command(CLI::App& app) {
               << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"
               << "  \"quaternion_wxyz\": [" << v[3] << ", " << v[4] << ", " << v[5] << ", " << v[6] << "],\n"
               << "  \"roll_pitch_yaw_deg\": [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "],\n"
-              << "  \"label_convention\": \"" << (convention == network::LabelConvention::paper ? "paper" : "code")
+              << "  \"label_convention\": \"" << (convention == LabelConvention::paper ? "paper" : "code")
               << "\",\n"
               << std::setprecision(2) << "  \"ms_per_pair\": " << median(pair_ms) << ",\n"
               << "  \"device_ms_per_pair\": " << median(device_ms) << ",\n"

@@ -1,5 +1,6 @@
 add_library(vkservo_network
   src/layer.cpp
+  src/kernel_policy.cpp
   src/weight_arena.cpp
   src/conv2d_layer.cpp
   src/maxpool2d_layer.cpp

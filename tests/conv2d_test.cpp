@@ -2,6 +2,7 @@
 
 #include "op_test_util.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/runtime/sequence.hpp"
@@ -49,9 +50,8 @@ INSTANTIATE_TEST_SUITE_P(Batch2, PaperConv, ::testing::ValuesIn(paper_convs(2)),
 // Odd sizes, pixel counts and channel counts that are not multiples of the workgroup
 // (64 tiles) or of the 4 or 8 channels an invocation computes, asymmetric padding, every
 // stride and group count the paper uses and some it does not. The geometry cases have at
-// least 8 channels per group, so on a device with subgroup broadcast they run
-// conv2d_subgroup.comp; k3_s1_pad1, depthwise and batch3_groups2 (fewer) run the
-// portable kernel there.
+// least 8 channels per group, so every variant computes whole tiles of them; k3_s1_pad1,
+// depthwise and batch3_groups2 (fewer) cover tiles cut short by the group's end.
 std::vector<OpCase> odd_convs() {
   return {OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 3, 1, {1, 1, 1, 1})},
           OpCase{"k3_s2_asymmetric_pad", {2, 4, 19, 13}, conv(10, 3, 3, 2, {1, 0, 2, 1}, 1, true)},
@@ -70,42 +70,37 @@ class OddConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> 
 TEST_P(OddConv, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
 INSTANTIATE_TEST_SUITE_P(Shapes, OddConv, ::testing::ValuesIn(odd_convs()), case_name);
 
-// The portable kernel (conv2d.comp), which devices without subgroup broadcast run, on the
-// same cases: a second context with the subgroup kernels turned off. (On such a device
-// both suites test conv2d.comp.)
-class PortableConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {
- protected:
-  // Made inside the first test, so its validation messages fail that test.
-  runtime::Context& portable() {
-    if (!portable_) {
-      runtime::ContextOptions options = validated_options(&messages_);
-      options.subgroup_kernels = false;
-      portable_ = std::make_unique<runtime::Context>(options);
-    }
-    return *portable_;
-  }
-  // Destroyed with the suite (left to static destruction at exit, it outlives parts of the
-  // driver and crashes there); a validation message on the way fails the program.
-  static void TearDownTestSuite() {
-    portable_.reset();
-    for (const std::string& message : messages_) ADD_FAILURE() << "destroying the portable context: " << message;
-    messages_.clear();
-  }
-  static inline std::unique_ptr<runtime::Context> portable_;
-};
-TEST_P(PortableConv, MatchesReference) {
-  ASSERT_FALSE(portable().info().subgroup_broadcast);
-  expect_matches_reference(portable(), GetParam(), seed());
+// Every convolution kernel variant, forced, on the odd and the paper's cases: whichever a
+// device picks (or a tuning record chooses) has been compared with the CPU reference here.
+// A variant this device cannot run is skipped with a message (lavapipe runs all three).
+using ConvVariantCase = std::tuple<network::ConvKernel, OpCase>;
+class ConvVariant : public VulkanTest, public ::testing::WithParamInterface<ConvVariantCase> {};
+TEST_P(ConvVariant, MatchesReference) {
+  const auto& [kernel, op] = GetParam();
+  const runtime::DeviceInfo& device = context().info();
+  if (kernel == network::ConvKernel::subgroup && !(device.subgroup_broadcast && device.subgroup_size >= 8))
+    GTEST_SKIP() << device.name << " has no 8-wide subgroup broadcast: conv2d_subgroup.comp is not tested here";
+  if (kernel == network::ConvKernel::texel && !device.texel_buffers)
+    GTEST_SKIP() << device.name << " has no R32F/RGBA32F texel buffers: conv2d_texel.comp is not tested here";
+  network::KernelPolicy policy;
+  policy.conv = kernel;
+  expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
 }
-INSTANTIATE_TEST_SUITE_P(Shapes, PortableConv, ::testing::ValuesIn(odd_convs()), case_name);
-INSTANTIATE_TEST_SUITE_P(Paper, PortableConv, ::testing::ValuesIn(paper_convs(2)), case_name);
+std::string variant_case_name(const ::testing::TestParamInfo<ConvVariantCase>& info) {
+  return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
+}
+const auto kConvKernels =
+    ::testing::Values(network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel);
+INSTANTIATE_TEST_SUITE_P(Shapes, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(odd_convs())),
+                         variant_case_name);
+INSTANTIATE_TEST_SUITE_P(Paper, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(paper_convs(2))),
+                         variant_case_name);
 
-// Which kernel a convolution records: the subgroup one where the device broadcasts across
-// at least 8 lanes (lavapipe does), the portable one elsewhere and when the options say so.
-std::string recorded_conv_shader(runtime::Context& context) {
+// Which kernel a convolution records for a policy.
+std::string recorded_conv_shader(runtime::Context& context, network::ConvKernel kernel, uint32_t out_channels = 8) {
   network::WeightArena weights(context);
-  network::Conv2dLayer layer(context, weights, "conv", conv(8, 3, 3, 1, {1, 1, 1, 1}), std::vector<float>(8 * 2 * 9, 0.1f),
-                             {});
+  network::Conv2dLayer layer(context, weights, "conv", conv(out_channels, 3, 3, 1, {1, 1, 1, 1}),
+                             std::vector<float>(out_channels * 2 * 9, 0.1f), {}, kernel);
   const Shape4 in{1, 2, 6, 6};
   const Shape4 out = layer.output_shape(in);
   weights.upload();
@@ -120,21 +115,37 @@ std::string recorded_conv_shader(runtime::Context& context) {
 
 class ConvKernelChoice : public VulkanTest {};
 
-TEST_F(ConvKernelChoice, SubgroupKernelWhereTheDeviceBroadcastsPortableOtherwise) {
-  const runtime::DeviceInfo& device = context().info();  // subgroup_broadcast cleared if the options say so
+TEST_F(ConvKernelChoice, TexelKernelWhereTheDeviceHasTexelBuffersThenSubgroupThenPortable) {
+  using network::ConvKernel;
+  const runtime::DeviceInfo& device = context().info();
   const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= 8;
-  EXPECT_EQ(recorded_conv_shader(context()), subgroup ? "conv2d_subgroup" : "conv2d");
-  runtime::ContextOptions options = validated_options(&messages_);
-  options.subgroup_kernels = false;
-  runtime::Context portable(options);
-  EXPECT_FALSE(portable.info().subgroup_broadcast);
-  EXPECT_EQ(recorded_conv_shader(portable), "conv2d");
+  EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::automatic),
+            device.texel_buffers ? "conv2d_texel" : subgroup ? "conv2d_subgroup" : "conv2d");
+  // Depthwise-like layers (under 4 channels per group) keep the storage-buffer kernels.
+  EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::automatic, 3), "conv2d");
+  EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::portable), "conv2d");
+  if (device.texel_buffers) {
+    EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::texel), "conv2d_texel");
+  }
+  if (subgroup) {
+    EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::subgroup), "conv2d_subgroup");
+  }
   if (device.name.find("llvmpipe") != std::string::npos) {
-    // lavapipe has broadcast; at 128-bit vectors (LP_NATIVE_VECTOR_WIDTH=128) its subgroups
-    // are 4 wide and every test here runs the portable kernel only: say so.
-    EXPECT_TRUE(context().all_devices().at(device.index).subgroup_broadcast) << device.name;
-    if (device.subgroup_size < 8) GTEST_SKIP() << device.name << ": subgroups of " << device.subgroup_size
-                                               << ", so conv2d_subgroup.comp is not tested on this device";
+    EXPECT_TRUE(device.texel_buffers) << device.name;
+  }
+}
+
+TEST_F(ConvKernelChoice, AForcedVariantTheDeviceCannotRunIsRefusedNamingTheLayer) {
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.subgroup_kernels = false;  // the device now reports no subgroup broadcast
+  runtime::Context no_subgroups(options);
+  EXPECT_EQ(recorded_conv_shader(no_subgroups, network::ConvKernel::portable), "conv2d");
+  try {
+    recorded_conv_shader(no_subgroups, network::ConvKernel::subgroup);
+    FAIL() << "the subgroup kernel was recorded on a context without subgroup broadcast";
+  } catch (const ShaderError& error) {
+    EXPECT_NE(std::string(error.what()).find("layer conv (Conv2d): kernel 'subgroup' cannot run"), std::string::npos)
+        << error.what();
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "op_test_util.hpp"
 #include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/core/error.hpp"
 #include "vulkan_fixture.hpp"
@@ -25,6 +26,10 @@ std::vector<OpCase> cases() {
   result.push_back({"flattened_4d_input", {2, 5, 3, 7}, DenseParams{65, true}});
   result.push_back({"batch3", {3, 130, 1, 1}, DenseParams{3, true}});
   result.push_back({"batch4_one_feature", {4, 1, 1, 1}, DenseParams{5, false}});
+  // In multiples of 4, as the texel kernel takes them, with a tail past its 8-texel unroll.
+  result.push_back({"batch3_132_to_9", {3, 132, 1, 1}, DenseParams{9, true}});
+  result.push_back({"batch2_4d_input_36", {2, 4, 3, 3}, DenseParams{70, false}});
+  result.push_back({"four_features_to_65", {1, 4, 1, 1}, DenseParams{65, true}});
   return result;
 }
 
@@ -32,13 +37,64 @@ class Dense : public VulkanTest, public ::testing::WithParamInterface<OpCase> {}
 TEST_P(Dense, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
 INSTANTIATE_TEST_SUITE_P(Shapes, Dense, ::testing::ValuesIn(cases()), case_name);
 
-// A device whose maxStorageBufferRange is smaller than the weights: the layer splits
-// them by rows into chunks, one binding and one dispatch each.
+// Each dense kernel forced: the texel GEMV on the cases whose inputs are a multiple of 4
+// (it refuses the others, below), the portable kernel on all.
+using DenseVariantCase = std::tuple<network::DenseKernel, OpCase>;
+class DenseVariant : public VulkanTest, public ::testing::WithParamInterface<DenseVariantCase> {};
+TEST_P(DenseVariant, MatchesReference) {
+  const auto& [kernel, op] = GetParam();
+  if (kernel == network::DenseKernel::texel && op.input.features() % 4 != 0)
+    GTEST_SKIP() << op.input.features() << " features: the texel kernel takes multiples of 4";
+  if (kernel == network::DenseKernel::texel && !context().info().texel_buffers)
+    GTEST_SKIP() << context().info().name << " has no RGBA32F texel buffers: dense_texel.comp is not tested here";
+  network::KernelPolicy policy;
+  policy.dense = kernel;
+  expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
+}
+INSTANTIATE_TEST_SUITE_P(Shapes, DenseVariant,
+                         ::testing::Combine(::testing::Values(network::DenseKernel::portable, network::DenseKernel::texel),
+                                            ::testing::ValuesIn(cases())),
+                         [](const ::testing::TestParamInfo<DenseVariantCase>& info) {
+                           return std::string(network::name(std::get<0>(info.param))) + "_" +
+                                  std::get<1>(info.param).name;
+                         });
+
+class DenseKernelChoice : public VulkanTest {};
+
+TEST_F(DenseKernelChoice, TexelWhereTheInputsAreAMultipleOf4AndRefusedWhenForcedOtherwise) {
+  if (!context().info().texel_buffers) GTEST_SKIP() << context().info().name << " has no texel buffers";
+  network::WeightArena weights(context());
+  const network::DenseLayer texel(context(), weights, "fc_texel", DenseParams{3, false}, std::vector<float>(3 * 8, 1.f),
+                                  {});
+  EXPECT_EQ(texel.kernel(), network::DenseKernel::texel);
+  const network::DenseLayer odd(context(), weights, "fc_odd", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f), {});
+  EXPECT_EQ(odd.kernel(), network::DenseKernel::portable);
+  try {
+    network::DenseLayer forced(context(), weights, "fc_forced", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f), {},
+                               network::DenseKernel::texel);
+    FAIL() << "the texel kernel was accepted for 7 inputs";
+  } catch (const ShaderError& error) {
+    EXPECT_NE(std::string(error.what()).find("layer fc_forced (Dense): kernel 'texel' cannot run on 7 inputs"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+// A device whose maxStorageBufferRange (portable kernel) or maxTexelBufferElements (texel
+// kernel) is smaller than the weights: the layer splits them by rows into chunks, one
+// binding and one dispatch each.
 class DenseSplit : public ::testing::Test {
  protected:
   void check_split(uint64_t range, const OpCase& op, size_t expected_chunks) {
+    check_split(range, op, expected_chunks, network::DenseKernel::portable);
+    check_split(range, op, expected_chunks, network::DenseKernel::texel);
+  }
+  // `range` in bytes; the texel kernel gets range / 16 RGBA32F texels.
+  void check_split(uint64_t range, const OpCase& op, size_t expected_chunks, network::DenseKernel kernel) {
+    SCOPED_TRACE(std::string(network::name(kernel)) + " kernel");
     runtime::ContextOptions options = validated_options(&messages_);
     options.max_storage_buffer_range = range;
+    options.max_texel_buffer_elements = range / 16;
     std::unique_ptr<runtime::Context> context;
     try {
       context = std::make_unique<runtime::Context>(options);
@@ -47,7 +103,9 @@ class DenseSplit : public ::testing::Test {
     }
     EXPECT_EQ(context->info().max_storage_buffer_range, range);
     const reference::OpData data = reference::random_op_data(op, 0x5eed + static_cast<uint32_t>(range));
-    const reference::OpCheck check = reference::check_op(*context, op, data);
+    network::KernelPolicy policy;
+    policy.dense = kernel;
+    const reference::OpCheck check = reference::check_op(*context, op, data, 1, policy);
     EXPECT_EQ(check.dispatches, expected_chunks);
     EXPECT_LE(check.comparison.max_error, kFp32Tolerance) << check.comparison.str();
     for (const std::string& message : messages_) ADD_FAILURE() << message;
@@ -77,10 +135,21 @@ TEST_F(DenseSplit, ARowLargerThanTheLimitIsRefused) {
   }
   network::WeightArena weights(*context);
   try {
-    network::DenseLayer layer(*context, weights, "wide", DenseParams{2, false}, std::vector<float>(2 * 300, 1.0f), {});
+    network::DenseLayer layer(*context, weights, "wide", DenseParams{2, false}, std::vector<float>(2 * 300, 1.0f), {},
+                              network::DenseKernel::portable);
     FAIL() << "a 1200-byte row was accepted under a 1024-byte limit";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("maxStorageBufferRange"), std::string::npos) << error.what();
+  }
+  options.max_texel_buffer_elements = 64;
+  runtime::Context texel_limited(options);
+  network::WeightArena texel_weights(texel_limited);
+  try {
+    network::DenseLayer layer(texel_limited, texel_weights, "wide", DenseParams{2, false},
+                              std::vector<float>(2 * 300, 1.0f), {}, network::DenseKernel::texel);
+    FAIL() << "a 75-texel row was accepted under a 64-texel limit";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("maxTexelBufferElements"), std::string::npos) << error.what();
   }
 }
 

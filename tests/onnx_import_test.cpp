@@ -30,7 +30,7 @@ std::vector<float> prepare(const NetworkDesc& desc, const cv::Mat& image) {
 
 // The 7 outputs as PyTorch gives them: translation and the normalised quaternion.
 std::vector<double> normalised(const network::PoseVector& raw) {
-  const PoseVector7 v = to_vector(network::decode_pose(raw, network::LabelConvention::paper).delta);
+  const PoseVector7 v = to_vector(network::decode_pose(raw, LabelConvention::paper).delta);
   const double sign = raw[3] < 0 ? -1 : 1;  // to_vector picks w >= 0; PyTorch keeps the sign
   return {v[0], v[1], v[2], sign * v[3], sign * v[4], sign * v[5], sign * v[6]};
 }

@@ -18,10 +18,11 @@ namespace vkservo::testing {
 // indexing or padding mistake, which shows up as errors of order 1.
 inline constexpr double kFp32Tolerance = 1e-5;
 
-inline reference::OpCheck expect_matches_reference(runtime::Context& context, const network::OpCase& op, uint32_t seed,
-                                                   double tolerance = kFp32Tolerance) {
+inline reference::OpCheck expect_matches_reference(
+    runtime::Context& context, const network::OpCase& op, uint32_t seed, double tolerance = kFp32Tolerance,
+    const network::KernelPolicy& policy = network::KernelPolicy::from_environment()) {
   const reference::OpData data = reference::random_op_data(op, seed);
-  reference::OpCheck check = reference::check_op(context, op, data);
+  reference::OpCheck check = reference::check_op(context, op, data, 1, policy);
   EXPECT_LE(check.comparison.max_error, tolerance)
       << op.name << " (" << network::op_kind(op.params) << ", input " << op.input.str() << "): " << check.comparison.str();
   return check;

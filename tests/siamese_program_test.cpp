@@ -118,7 +118,8 @@ TEST_F(SiameseProgramTest, FullPaperNetworkMatchesTheReference) {
 }
 
 // ... and VSNet on 640x480, whose first dense layer (51072 x 4096, 837 MB) is far over
-// any maxStorageBufferRange. Its own context, so that the peak is this program's.
+// any maxStorageBufferRange (the portable kernel splits it; a texel buffer may hold it
+// whole). Its own context, so that the peak is this program's.
 TEST(FullVsnet, MatchesTheReferenceWithinOneAndAHalfTimesTheWeightsOfMemory) {
   std::vector<std::string> messages;
   std::unique_ptr<runtime::Context> context;
@@ -134,7 +135,13 @@ TEST(FullVsnet, MatchesTheReferenceWithinOneAndAHalfTimesTheWeightsOfMemory) {
   {
     SiameseProgram program(*context, desc);
     const network::ProgramReport report = program.report();
-    EXPECT_GT(report.head.front().weight_chunks, 1u) << "fc1 must be split";
+    const network::ProgramReport::Row& fc1 = report.head.front();
+    const runtime::DeviceInfo& device = context->info();
+    const uint64_t limit = std::min(fc1.kernel == "texel" ? device.max_texel_buffer_elements * 16
+                                                          : device.max_storage_buffer_range,
+                                    device.max_memory_allocation_size);
+    EXPECT_GE(fc1.weight_chunks * limit, fc1.weight_bytes) << "fc1 (" << fc1.kernel << ") must be split to fit " << limit;
+    EXPECT_EQ(fc1.weight_chunks > 1, fc1.weight_bytes > limit) << fc1.kernel;
     pose = program.run_pair(a, b);
     std::cout << report.str();
   }

@@ -52,8 +52,9 @@ Result reference_output(const network::OpCase& op, const OpData& d) {
                     op.params);
 }
 
-OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpData& data, int runs) {
-  network::LayerChain chain(context, op.input, /*timestamps=*/true);
+OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpData& data, int runs,
+                 const network::KernelPolicy& policy) {
+  network::LayerChain chain(context, op.input, /*timestamps=*/true, policy);
   chain.add(network::LayerDesc{op.name, op.params, data.weight, data.bias});
   chain.build();
   OpCheck check;

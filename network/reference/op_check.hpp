@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cpu_ops.hpp"
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/op_case.hpp"
 
 namespace vkservo::runtime {
@@ -35,6 +36,7 @@ struct OpCheck {
 
 // Builds the op as a one-layer LayerChain, runs it `runs` times (the last one is kept),
 // and compares it with the reference.
-OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpData& data, int runs = 1);
+OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpData& data, int runs = 1,
+                 const network::KernelPolicy& policy = network::KernelPolicy::from_environment());
 
 }  // namespace vkservo::reference

@@ -19,17 +19,75 @@ constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesP
 // 8 pixels ran the paper's convolutions ~8% faster than 4 on lavapipe (docs/benchmarks.md).
 constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
 
+// conv2d_texel.comp: 8 channels x up to 8 pixels of a row per invocation (64 sums).
+constexpr uint32_t kTexelMaxPixels = 8, kTexelChannelVecs = 2;
+
 struct ConvPush {  // matches shaders/include/conv2d_interface.glsl
   uint32_t batch, in_channels, in_height, in_width;
   uint32_t out_channels, out_height, out_width;
   uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
   uint32_t groups;
 };
+struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.comp
+  uint32_t batch, in_channels, in_height, in_width;
+  uint32_t out_channels, out_height, out_width;
+  uint32_t stride_h, pad_top, pad_left, dilation_h;
+  uint32_t groups;
+};
+
+bool can_broadcast(const runtime::DeviceInfo& device) {
+  return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
+}
+
+// The variant for `wanted` on this device; ShaderError when a forced one cannot run.
+ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, uint32_t out_per_group,
+                         const std::string& layer) {
+  auto refuse = [&](const char* why) -> ConvKernel {
+    throw ShaderError("layer " + layer + " (Conv2d): kernel '" + std::string(name(wanted)) + "' cannot run on " +
+                      device.name + ": " + why);
+  };
+  switch (wanted) {
+    case ConvKernel::portable: return wanted;
+    case ConvKernel::subgroup:
+      return can_broadcast(device) ? wanted : refuse("it needs subgroups of 8 or more lanes that broadcast");
+    case ConvKernel::texel:
+      return device.texel_buffers ? wanted : refuse("it needs R32F and RGBA32F uniform texel buffers");
+    case ConvKernel::automatic: break;
+  }
+  // Texel operands are vector gathers where storage-buffer loads are lane loops (lavapipe);
+  // with fewer than 4 channels per group (depthwise) most of a tile would be dropped.
+  if (device.texel_buffers && out_per_group >= 4) return ConvKernel::texel;
+  // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
+  // channels that are dropped.
+  if (can_broadcast(device) && out_per_group >= kSubgroupChannels) return ConvKernel::subgroup;
+  return ConvKernel::portable;
+}
+
+// [C_out][C_in/groups][KH][KW] -> RGBA32F texels [block][ic][kh][kw][channel_vecs], a block
+// being channel_vecs x 4 consecutive output channels of one group, zero past its end.
+std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Conv2dParams& p, uint32_t in_per_group,
+                                      uint32_t channel_vecs) {
+  const uint32_t out_per_group = p.out_channels / p.groups;
+  const uint32_t block_channels = channel_vecs * 4;
+  const uint32_t blocks_per_group = runtime::ceil_div(out_per_group, block_channels);
+  const size_t taps = size_t{p.kernel_h} * p.kernel_w;
+  std::vector<float> packed(size_t{p.groups} * blocks_per_group * in_per_group * taps * block_channels, 0.0f);
+  for (uint32_t oc = 0; oc < p.out_channels; ++oc) {
+    const uint32_t group = oc / out_per_group, in_group = oc % out_per_group;
+    const size_t block = size_t{group} * blocks_per_group + in_group / block_channels;
+    const uint32_t lane = in_group % block_channels;
+    for (uint32_t ic = 0; ic < in_per_group; ++ic)
+      for (size_t tap = 0; tap < taps; ++tap)
+        packed[((block * in_per_group + ic) * taps + tap) * block_channels + lane] =
+            weight[(size_t{oc} * in_per_group + ic) * taps + tap];
+  }
+  return packed;
+}
 
 }  // namespace
 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
-                         std::vector<float> weight, std::vector<float> bias)
+                         std::vector<float> weight, std::vector<float> bias, ConvKernel kernel)
     : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()) {
   const Conv2dParams& p = params_;
   if (p.out_channels == 0 || p.groups == 0) fail("out_channels and groups must be positive");
@@ -45,6 +103,12 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   if (bias.empty()) bias.assign(p.out_channels, 0.0f);
   if (bias.size() != p.out_channels)
     fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
+  in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
+  kernel_ = choose_kernel(context_.info(), kernel, p.out_channels / p.groups, name_);
+  if (kernel_ == ConvKernel::texel) {
+    channel_vecs_ = p.out_channels / p.groups <= 4 ? 1 : kTexelChannelVecs;
+    weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
+  }
   weight_ = weights_.add(name_ + ".weight", std::move(weight));
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
@@ -71,11 +135,24 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const uint32_t out_per_group = p.out_channels / p.groups;
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
-  const runtime::DeviceInfo& device = context_.info();
-  // With fewer than 8 channels per group (depthwise) most of the subgroup kernel's lanes
-  // would compute channels that are dropped.
-  const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels &&
-                        out_per_group >= kSubgroupChannels;
+  const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
+  if (kernel_ == ConvKernel::texel) {
+    // As few pixels per invocation as keep the tiles of a row at ceil(width / 8): 13 wide
+    // rows take 2 tiles of 7, not 2 of 8 with 3 computed and dropped.
+    const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
+    const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
+    const runtime::ComputePipeline& pipeline = context_.pipeline(
+        {shaders::ShaderId::conv2d_texel, 4, sizeof(TexelConvPush), {kTilesPerWorkgroup, 1, 1},
+         {p.relu ? 1u : 0u, pixels, channel_vecs_, p.kernel_h, p.kernel_w, p.stride_w, p.dilation_w, in_per_group_},
+         {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}});
+    const runtime::BufferSlice bindings[] = {in, weight, bias, out};
+    const TexelConvPush push{i.n, i.c, i.h, i.w, o.c, o.h, o.w, p.stride_h, p.pad_top, p.pad_left, p.dilation_h, p.groups};
+    const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
+                                         p.groups * runtime::ceil_div(out_per_group, channel_vecs_ * 4), o.n};
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
+    return;
+  }
+  const bool subgroup = kernel_ == ConvKernel::subgroup;
   const uint32_t pixels = subgroup ? kSubgroupPixels : kPixelsPerInvocation;
   const uint32_t channels = subgroup ? kSubgroupChannels : std::min(kChannelsPerInvocation, out_per_group);
   const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
@@ -89,7 +166,6 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
                                     {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
                : context_.pipeline({shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
                                     {channels, p.relu ? 1u : 0u, pixels}});
-  const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,
                       p.kernel_w, p.stride_h, p.stride_w, p.pad_top, p.pad_left, p.dilation_h, p.dilation_w, p.groups};
@@ -99,8 +175,7 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
 }
 
 double Conv2dLayer::flops(const Shape4& input) const {
-  const uint64_t in_per_group = weight_count_ / (uint64_t{params_.out_channels} * params_.kernel_h * params_.kernel_w);
-  return 2.0 * static_cast<double>(output_shape(input).elements()) * static_cast<double>(in_per_group) *
+  return 2.0 * static_cast<double>(output_shape(input).elements()) * static_cast<double>(in_per_group_) *
          params_.kernel_h * params_.kernel_w;
 }
 

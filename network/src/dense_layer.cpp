@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "vkservo/core/error.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -13,14 +14,30 @@ namespace {
 constexpr uint32_t kLocalSize = 256;  // a power of two: the shader reduces by halving
 constexpr uint32_t kRowsPerGroup = 4;  // rows reduced together: fewer barriers, x reused
 
+constexpr uint32_t kTexelRowsPerGroup = 64;  // dense_texel.comp: one row per invocation
+
 struct DensePush {  // matches dense.comp
   uint32_t in_features, out_features, row_begin, row_count;
 };
+struct TexelDensePush {  // matches dense_texel.comp
+  uint32_t out_features, row_begin, row_count;
+};
+
+DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
+                          const std::string& layer) {
+  const bool texel = device.texel_buffers && in_features % 4 == 0;
+  if (wanted == DenseKernel::texel && !texel)
+    throw ShaderError("layer " + layer + " (Dense): kernel 'texel' cannot run " +
+                      (device.texel_buffers ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
+                                            : "on " + device.name + ": it needs RGBA32F uniform texel buffers"));
+  if (wanted == DenseKernel::automatic) return texel ? DenseKernel::texel : DenseKernel::portable;
+  return wanted;
+}
 
 }  // namespace
 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
-                       std::vector<float> weight, std::vector<float> bias)
+                       std::vector<float> weight, std::vector<float> bias, DenseKernel kernel)
     : Layer(context, std::move(name)), weights_(weights), params_(params) {
   const uint32_t out = params_.out_features;
   if (out == 0) fail("out_features must be positive");
@@ -31,14 +48,17 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
   if (bias.empty()) bias.assign(out, 0.0f);
   if (bias.size() != out) fail(std::to_string(bias.size()) + " bias values for " + std::to_string(out) + " outputs");
 
-  // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
   const runtime::DeviceInfo& info = context_.info();
+  kernel_ = choose_kernel(info, kernel, in_features_, name_);
+
+  // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
+  const bool texel = kernel_ == DenseKernel::texel;
   const uint64_t row_bytes = uint64_t{in_features_} * sizeof(float);
-  const uint64_t binding_limit = std::min(info.max_storage_buffer_range, info.max_memory_allocation_size);
-  const uint64_t max_rows = binding_limit / row_bytes;
+  const uint64_t range = texel ? info.max_texel_buffer_elements * 16 : info.max_storage_buffer_range;
+  const uint64_t max_rows = std::min(range, info.max_memory_allocation_size) / row_bytes;
   if (max_rows == 0)
-    fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) +
-         " bytes) exceeds maxStorageBufferRange " + std::to_string(info.max_storage_buffer_range));
+    fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) + " bytes) exceeds " +
+         (texel ? "maxTexelBufferElements x 16 " : "maxStorageBufferRange ") + std::to_string(range));
   const uint64_t chunk_count = (out + max_rows - 1) / max_rows;
   const uint32_t rows_per_chunk = static_cast<uint32_t>((out + chunk_count - 1) / chunk_count);
   for (uint32_t begin = 0; begin < out; begin += rows_per_chunk) {
@@ -68,21 +88,34 @@ Shape4 DenseLayer::output_shape(const Shape4& input) const {
 void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
                         const TensorView& output) const {
   const auto [in, out] = check_tensors(input, output);
+  const bool texel = kernel_ == DenseKernel::texel;
   const runtime::ComputePipeline& pipeline =
-      context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
-                         {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
+      texel ? context_.pipeline({shaders::ShaderId::dense_texel, 4, sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
+                                 {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
+                                 {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}})
+            : context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
+                                 {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
   const runtime::BufferSlice bias = weights_.slice(bias_);
   const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];
   for (size_t i = 0; i < chunks_.size(); ++i) {
     const Chunk& chunk = chunks_[i];
     const runtime::BufferSlice weight = weights_.slice(chunk.weight);
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
-    const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
-    const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
+    const VkDescriptorSet set = arena.allocate(pipeline, bindings);
     // Chunks write disjoint rows of the output, but rows of batch items interleave, so
     // the output is declared whole and the chunks are ordered by barriers.
-    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, {groups, 1, 1}, {in, weight, bias}, {out},
-                      chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]");
+    const std::string label = chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]";
+    if (texel) {
+      const TexelDensePush push{params_.out_features, chunk.row_begin, chunk.row_count};
+      const uint32_t groups = runtime::ceil_div(chunk.row_count, kTexelRowsPerGroup);
+      if (groups > max_groups)
+        fail(std::to_string(groups) + " workgroups exceed maxComputeWorkGroupCount " + std::to_string(max_groups));
+      sequence.dispatch(pipeline, set, push, {groups, 1, 1}, {in, weight, bias}, {out}, label);
+    } else {
+      const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
+      const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
+      sequence.dispatch(pipeline, set, push, {groups, 1, 1}, {in, weight, bias}, {out}, label);
+    }
   }
 }
 

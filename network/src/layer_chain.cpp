@@ -8,14 +8,14 @@
 
 namespace vkservo::network {
 
-LayerChain::LayerChain(runtime::Context& context, Shape4 input, bool timestamps)
-    : context_(context), input_shape_(input), timestamps_(timestamps), weights_(context) {
+LayerChain::LayerChain(runtime::Context& context, Shape4 input, bool timestamps, KernelPolicy policy)
+    : context_(context), input_shape_(input), timestamps_(timestamps), policy_(policy), weights_(context) {
   if (input.elements() == 0) throw InputError("input shape " + input.str() + " is empty");
 }
 
 Layer& LayerChain::add(LayerDesc desc) {
   if (sequence_) throw_built();
-  layers_.push_back(make_layer(context_, weights_, std::move(desc)));
+  layers_.push_back(make_layer(context_, weights_, std::move(desc), policy_));
   return *layers_.back();
 }
 

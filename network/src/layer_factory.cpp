@@ -7,22 +7,26 @@
 
 namespace vkservo::network {
 
-std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weights, LayerDesc desc) {
+std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weights, LayerDesc desc,
+                                  const KernelPolicy& policy) {
   struct {
     runtime::Context& context;
     WeightArena& weights;
     LayerDesc& d;
+    const KernelPolicy& policy;
     std::unique_ptr<Layer> operator()(const Conv2dParams& p) {
-      return std::make_unique<Conv2dLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias));
+      return std::make_unique<Conv2dLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias),
+                                           policy.conv);
     }
     std::unique_ptr<Layer> operator()(const DenseParams& p) {
-      return std::make_unique<DenseLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias));
+      return std::make_unique<DenseLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias),
+                                          policy.dense);
     }
     std::unique_ptr<Layer> operator()(const MaxPool2dParams& p) {
       return std::make_unique<MaxPool2dLayer>(context, d.name, p);
     }
     std::unique_ptr<Layer> operator()(const LrnParams& p) { return std::make_unique<LrnLayer>(context, d.name, p); }
-  } visitor{context, weights, desc};
+  } visitor{context, weights, desc, policy};
   const OpParams params = desc.params;
   return std::visit(visitor, params);
 }

@@ -21,19 +21,19 @@ Shape4 with_batch(Shape4 shape, uint32_t batch) {
 
 }  // namespace
 
-SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps)
+SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy)
     : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context) {
   if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
   arm_shapes_ = {with_batch(image_shape_, 2)};
   for (LayerDesc& layer : desc_.arm) {
-    arm_.push_back(make_layer(context_, weights_, std::move(layer)));
+    arm_.push_back(make_layer(context_, weights_, std::move(layer), policy));
     arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
   }
   feature_bytes_ = arm_shapes_.back().features() * sizeof(float);
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
   for (LayerDesc& layer : desc_.head) {
-    head_.push_back(make_layer(context_, weights_, std::move(layer)));
+    head_.push_back(make_layer(context_, weights_, std::move(layer), policy));
     head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
   }
   if (head_shapes_.back().features() != 7)
@@ -71,7 +71,8 @@ void SiameseProgram::plan() {
   for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_shapes_[i].bytes(), i, i + 1});
   tensors.push_back({feature_bytes_, k, k + 1});
   for (uint32_t j = 1; j < head_shapes_.size(); ++j) tensors.push_back({head_shapes_[j].bytes(), k + j, k + j + 1});
-  const uint64_t alignment = std::max<uint64_t>(256, context_.info().min_storage_buffer_offset_alignment);
+  const uint64_t alignment = std::max<uint64_t>(
+      {256, context_.info().min_storage_buffer_offset_alignment, context_.info().min_texel_buffer_offset_alignment});
   const ActivationPlan plan = plan_activations(tensors, alignment);
   arm_offsets_.assign(plan.offsets.begin(), plan.offsets.begin() + k + 1);
   head_offsets_ = {0};  // the head's input is the features buffer
@@ -180,8 +181,8 @@ ProgramReport SiameseProgram::report() const {
                  std::vector<ProgramReport::Row>& out) {
     for (size_t i = 0; i < layers.size(); ++i) {
       const auto* dense = dynamic_cast<const DenseLayer*>(layers[i].get());
-      out.push_back({layers[i]->name(), layers[i]->kind(), shapes[i + 1], layers[i]->weight_bytes(),
-                     dense ? dense->chunk_count() : 1});
+      out.push_back({layers[i]->name(), layers[i]->kind(), layers[i]->variant(), shapes[i + 1],
+                     layers[i]->weight_bytes(), dense ? dense->chunk_count() : 1});
     }
   };
   rows(arm_, arm_shapes_, report.arm);
@@ -214,9 +215,9 @@ std::string ProgramReport::str() const {
     for (const Row& r : rows) {
       std::ostringstream line;
       line << "  " << std::left << std::setw(static_cast<int>(width) + 2) << r.name << std::setw(11) << r.kind
-           << std::setw(16) << r.output.str();
+           << std::setw(10) << r.kernel << std::setw(16) << r.output.str();
       if (r.weight_bytes) line << "weights " << bytes(r.weight_bytes);
-      if (r.weight_chunks > 1) line << " in " << r.weight_chunks << " bindings (maxStorageBufferRange)";
+      if (r.weight_chunks > 1) line << " in " << r.weight_chunks << " bindings (the device's binding limit)";
       out << line.str() << "\n";
     }
   };

@@ -27,7 +27,8 @@ WeightArena::Handle WeightArena::add(std::string label, std::vector<float> value
 void WeightArena::upload() {
   if (uploaded_) return;
   const runtime::DeviceInfo& info = context_.info();
-  const uint64_t alignment = std::max<uint64_t>(256, info.min_storage_buffer_offset_alignment);
+  const uint64_t alignment =
+      std::max<uint64_t>({256, info.min_storage_buffer_offset_alignment, info.min_texel_buffer_offset_alignment});
   const uint64_t block_limit = std::min<uint64_t>(kMaxBlockBytes, info.max_memory_allocation_size);
   // Pack in order: layers' weights stay together, and a block closes when the next tensor does not fit.
   std::vector<uint64_t> block_sizes;

@@ -69,6 +69,8 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
                         "; vkservo needs 1.1");
     if (options_.max_storage_buffer_range)
       info_.max_storage_buffer_range = std::min(info_.max_storage_buffer_range, *options_.max_storage_buffer_range);
+    if (options_.max_texel_buffer_elements)
+      info_.max_texel_buffer_elements = std::min(info_.max_texel_buffer_elements, *options_.max_texel_buffer_elements);
     if (!options_.subgroup_kernels) info_.subgroup_broadcast = false;
     create_device();
     pipeline_cache_ = std::make_unique<PipelineCache>(device_, info_, options_.pipeline_cache_dir);

@@ -9,17 +9,45 @@
 
 namespace vkservo::runtime {
 
+VkBufferView DescriptorArena::texel_view(const std::string& where, const BufferSlice& slice, VkFormat format) {
+  const DeviceInfo& info = context_.info();
+  const uint64_t texel = texel_bytes(format);
+  if (slice.offset % info.min_texel_buffer_offset_alignment != 0)
+    throw InputError(where + ": offset is not a multiple of minTexelBufferOffsetAlignment " +
+                     std::to_string(info.min_texel_buffer_offset_alignment));
+  if (slice.size % texel != 0)
+    throw InputError(where + ": " + std::to_string(slice.size) + " bytes are not whole texels of " +
+                     std::to_string(texel) + " bytes");
+  if (slice.size / texel > info.max_texel_buffer_elements)
+    throw InputError(where + ": " + std::to_string(slice.size / texel) + " texels exceed maxTexelBufferElements " +
+                     std::to_string(info.max_texel_buffer_elements));
+  VkBufferViewCreateInfo create{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  create.buffer = slice.buffer->handle();
+  create.format = format;
+  create.offset = slice.offset;
+  create.range = slice.size;
+  VkBufferView view = VK_NULL_HANDLE;
+  context_.check(vkCreateBufferView(context_.device(), &create, nullptr, &view), "vkCreateBufferView");
+  views_.push_back(view);
+  return view;
+}
+
 DescriptorArena::DescriptorArena(Context& context, uint32_t max_sets, uint32_t max_buffers)
     : context_(context), sets_left_(max_sets), buffers_left_(max_buffers) {
-  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::max(max_buffers, 1u)};
+  // Either kind may take every binding: a program's mix depends on the kernels chosen.
+  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::max(max_buffers, 1u)},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, std::max(max_buffers, 1u)}};
   VkDescriptorPoolCreateInfo create{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   create.maxSets = std::max(max_sets, 1u);
-  create.poolSizeCount = 1;
-  create.pPoolSizes = &size;
+  create.poolSizeCount = 2;
+  create.pPoolSizes = sizes;
   context_.check(vkCreateDescriptorPool(context_.device(), &create, nullptr, &pool_), "vkCreateDescriptorPool");
 }
 
-DescriptorArena::~DescriptorArena() { vkDestroyDescriptorPool(context_.device(), pool_, nullptr); }
+DescriptorArena::~DescriptorArena() {
+  for (VkBufferView view : views_) vkDestroyBufferView(context_.device(), view, nullptr);
+  vkDestroyDescriptorPool(context_.device(), pool_, nullptr);
+}
 
 VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::span<const BufferSlice> bindings) {
   const std::string shader(pipeline.name());
@@ -30,13 +58,19 @@ VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::
     throw InputError("descriptor arena exhausted: it was sized for fewer sets or buffers than the program binds");
 
   const DeviceInfo& info = context_.info();
+  const PipelineDesc& desc = pipeline.desc();
   std::vector<VkDescriptorBufferInfo> infos(bindings.size());
+  std::vector<VkBufferView> views(bindings.size(), VK_NULL_HANDLE);
   for (size_t i = 0; i < bindings.size(); ++i) {
     const BufferSlice& slice = bindings[i];
     const std::string where = "shader " + shader + " binding " + std::to_string(i) + " (" +
                               (slice.buffer ? slice.describe() : std::string("no buffer")) + ")";
     if (!slice.buffer || slice.size == 0) throw InputError(where + ": empty binding");
     if (slice.offset + slice.size > slice.buffer->size()) throw InputError(where + ": lies outside its buffer");
+    if (desc.is_texel(static_cast<uint32_t>(i))) {
+      views[i] = texel_view(where, slice, desc.texel_formats[i]);
+      continue;
+    }
     if (slice.size > info.max_storage_buffer_range)
       throw InputError(where + ": " + std::to_string(slice.size) + " bytes exceed maxStorageBufferRange " +
                        std::to_string(info.max_storage_buffer_range));
@@ -62,8 +96,11 @@ VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::
     writes[i].dstSet = set;
     writes[i].dstBinding = static_cast<uint32_t>(i);
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    writes[i].descriptorType = desc.descriptor_type(static_cast<uint32_t>(i));
+    if (views[i] != VK_NULL_HANDLE)
+      writes[i].pTexelBufferView = &views[i];
+    else
+      writes[i].pBufferInfo = &infos[i];
   }
   vkUpdateDescriptorSets(context_.device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
   return set;

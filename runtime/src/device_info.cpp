@@ -79,6 +79,14 @@ DeviceInfo query_device(VkPhysicalDevice handle, uint32_t index) {
   info.max_storage_buffer_range = limits.maxStorageBufferRange;
   info.max_memory_allocation_size = maintenance3.maxMemoryAllocationSize;
   info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
+  info.max_texel_buffer_elements = limits.maxTexelBufferElements;
+  info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
+  info.texel_buffers = true;
+  for (VkFormat format : {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}) {
+    VkFormatProperties format_properties{};
+    vkGetPhysicalDeviceFormatProperties(handle, format, &format_properties);
+    if (!(format_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT)) info.texel_buffers = false;
+  }
   info.max_push_constants_size = limits.maxPushConstantsSize;
   info.max_compute_shared_memory_size = limits.maxComputeSharedMemorySize;
   info.max_compute_workgroup_invocations = limits.maxComputeWorkGroupInvocations;

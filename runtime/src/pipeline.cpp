@@ -23,6 +23,12 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
   if (desc.push_constant_bytes > info.max_push_constants_size)
     throw ShaderError("shader " + shader + ": " + std::to_string(desc.push_constant_bytes) +
                       " bytes of push constants exceed " + std::to_string(info.max_push_constants_size));
+  if (desc.texel_formats.size() > desc.bindings)
+    throw ShaderError("shader " + shader + ": " + std::to_string(desc.texel_formats.size()) + " texel formats for " +
+                      std::to_string(desc.bindings) + " bindings");
+  if (!desc.texel_formats.empty() && !info.texel_buffers)
+    throw ShaderError("shader " + shader + " reads uniform texel buffers, which " + info.name +
+                      " does not offer for R32F and RGBA32F");
 }
 
 }  // namespace
@@ -32,6 +38,8 @@ std::string PipelineDesc::key() const {
   for (uint32_t v : local_size) key += "," + std::to_string(v);
   key += "|" + std::to_string(bindings) + "|" + std::to_string(push_constant_bytes) + "|";
   for (uint32_t v : constants) key += std::to_string(v) + ",";
+  key += "|";
+  for (VkFormat f : texel_formats) key += std::to_string(static_cast<int>(f)) + ",";
   return key;
 }
 
@@ -41,7 +49,7 @@ ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc) : d
 
   std::vector<VkDescriptorSetLayoutBinding> bindings(desc.bindings);
   for (uint32_t i = 0; i < desc.bindings; ++i)
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    bindings[i] = {i, desc.descriptor_type(i), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = desc.bindings;
   set_info.pBindings = bindings.data();

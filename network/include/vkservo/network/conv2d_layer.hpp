@@ -1,6 +1,7 @@
 #pragma once
 #include <vector>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/weight_arena.hpp"
@@ -10,13 +11,16 @@ namespace vkservo::network {
 
 // 2-D convolution (grouped, strided, padded, dilated) with bias and optional fused ReLU.
 // weights: [out_channels][in_channels / groups][kernel_h][kernel_w]; bias: [out_channels]
-// or empty for none.
+// or empty for none. The kernel variant is fixed when the layer is made (`kernel`, or the
+// device's best for `automatic`), since the texel kernel wants its weights re-packed.
 class Conv2dLayer : public Layer {
  public:
   Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
-              std::vector<float> weight, std::vector<float> bias);
+              std::vector<float> weight, std::vector<float> bias, ConvKernel kernel = ConvKernel::automatic);
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
+  ConvKernel kernel() const { return kernel_; }
+  std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_buffers() const override { return 4; }
@@ -29,6 +33,9 @@ class Conv2dLayer : public Layer {
   WeightArena& weights_;
   Conv2dParams params_;
   uint64_t weight_count_;
+  uint32_t in_per_group_;
+  ConvKernel kernel_;
+  uint32_t channel_vecs_ = 0;  // texel kernel: output channels / 4 per invocation
   WeightArena::Handle weight_, bias_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <vector>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/weight_arena.hpp"
@@ -10,17 +11,21 @@ namespace vkservo::network {
 // Dense layer on the flattened input ([n, c, h, w] seen as [n, c*h*w], no copy), batch
 // 1 to 4. weight: [out_features][in_features] (PyTorch Linear); bias: [out_features] or
 // empty. Weights larger than maxStorageBufferRange are split by rows into chunks that
-// each fit one binding; each chunk is one dispatch.
+// each fit one binding; each chunk is one dispatch. The kernel variant is fixed when the
+// layer is made (`kernel`, or the device's best for `automatic`): the texel GEMV where the
+// device has texel buffers and in_features is a multiple of 4, dense.comp otherwise.
 class DenseLayer : public Layer {
  public:
   static constexpr uint32_t kMaxBatch = 4;
 
   DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
-             std::vector<float> weight, std::vector<float> bias);
+             std::vector<float> weight, std::vector<float> bias, DenseKernel kernel = DenseKernel::automatic);
   std::string kind() const override { return "Dense"; }
   const DenseParams& params() const { return params_; }
   uint32_t in_features() const { return in_features_; }
   size_t chunk_count() const { return chunks_.size(); }
+  DenseKernel kernel() const { return kernel_; }
+  std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_sets() const override { return static_cast<uint32_t>(chunks_.size()); }
@@ -38,6 +43,7 @@ class DenseLayer : public Layer {
   WeightArena& weights_;
   DenseParams params_;
   uint32_t in_features_;
+  DenseKernel kernel_;
   std::vector<Chunk> chunks_;
   WeightArena::Handle bias_;
 };

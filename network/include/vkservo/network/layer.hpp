@@ -29,6 +29,8 @@ class Layer {
 
   const std::string& name() const { return name_; }
   virtual std::string kind() const = 0;
+  // The kernel variant it runs, for layers that have several ("texel", "portable", ...).
+  virtual std::string variant() const { return {}; }
 
   virtual Shape4 output_shape(const Shape4& input) const = 0;
   // What one record() takes from the descriptor arena.

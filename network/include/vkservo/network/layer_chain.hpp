@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/network_desc.hpp"
 #include "vkservo/network/weight_arena.hpp"
@@ -19,7 +20,8 @@ namespace vkservo::network {
 
 class LayerChain {
  public:
-  LayerChain(runtime::Context& context, Shape4 input, bool timestamps = false);
+  LayerChain(runtime::Context& context, Shape4 input, bool timestamps = false,
+             KernelPolicy policy = KernelPolicy::from_environment());
 
   // Layers that hold weights take the chain's arena as their second argument.
   template <class L, class... Args>
@@ -54,6 +56,7 @@ class LayerChain {
   runtime::Context& context_;
   Shape4 input_shape_;
   bool timestamps_;
+  KernelPolicy policy_;
   WeightArena weights_;
   std::vector<std::unique_ptr<Layer>> layers_;
   std::vector<Shape4> shapes_;  // shapes_[i] is the input of layer i; back() the output

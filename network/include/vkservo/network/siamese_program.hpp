@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/network_desc.hpp"
 #include "vkservo/network/weight_arena.hpp"
@@ -31,9 +32,10 @@ using PoseVector = std::array<float, 7>;  // tx, ty, tz (metres), then the quate
 struct ProgramReport {
   struct Row {
     std::string name, kind;
+    std::string kernel;  // the variant it runs, where the layer has several
     Shape4 output;  // in the pair recording (arm layers at batch 2)
     uint64_t weight_bytes = 0;
-    size_t weight_chunks = 1;  // bindings a large dense weight was split into
+    size_t weight_chunks = 1;  // bindings a large dense weight was split into (device limits)
   };
   std::vector<Row> arm, head;
   uint64_t weight_bytes = 0, activation_bytes = 0, feature_bytes = 0, staging_bytes = 0;
@@ -44,7 +46,8 @@ struct ProgramReport {
 
 class SiameseProgram {
  public:
-  SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps = false);
+  SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps = false,
+                 const KernelPolicy& policy = KernelPolicy::from_environment());
   ~SiameseProgram();
 
   // Images are preprocessed tensors of image_shape() (C x H x W floats each).

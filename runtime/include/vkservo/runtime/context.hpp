@@ -36,6 +36,8 @@ struct ContextOptions {
   std::filesystem::path pipeline_cache_dir;
   // Use a lower maxStorageBufferRange than the device's (tests of weight splitting).
   std::optional<uint64_t> max_storage_buffer_range;
+  // Likewise a lower maxTexelBufferElements (tests of texel-buffer splitting).
+  std::optional<uint64_t> max_texel_buffer_elements;
   // Use the kernels that need subgroup broadcast (conv2d_subgroup.comp) where the device
   // has it. Off: the portable kernels everywhere. Defaults to VKSERVO_SUBGROUP_KERNELS=1.
   bool subgroup_kernels = true;

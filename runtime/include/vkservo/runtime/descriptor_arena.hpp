@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
 
@@ -13,6 +15,9 @@ namespace vkservo::runtime {
 class Context;
 class ComputePipeline;
 
+// Bytes of one texel of the formats texel-buffer kernels read (R32F, RGBA32F).
+constexpr uint64_t texel_bytes(VkFormat format) { return format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 4; }
+
 class DescriptorArena {
  public:
   DescriptorArena(Context& context, uint32_t max_sets, uint32_t max_buffers);
@@ -20,15 +25,20 @@ class DescriptorArena {
   DescriptorArena(const DescriptorArena&) = delete;
   DescriptorArena& operator=(const DescriptorArena&) = delete;
 
-  // A set for `pipeline` with binding i = bindings[i]. Throws InputError when a slice is
-  // empty, misaligned (minStorageBufferOffsetAlignment) or larger than
-  // maxStorageBufferRange, naming the binding and the limit; ShaderError when the count
+  // A set for `pipeline` with binding i = bindings[i] (a buffer view of the pipeline's
+  // format where it reads a texel buffer; the arena owns the views). Throws InputError when
+  // a slice is empty, misaligned (minStorageBufferOffsetAlignment, or
+  // minTexelBufferOffsetAlignment and whole texels) or larger than maxStorageBufferRange
+  // (maxTexelBufferElements), naming the binding and the limit; ShaderError when the count
   // does not match the pipeline.
   VkDescriptorSet allocate(const ComputePipeline& pipeline, std::span<const BufferSlice> bindings);
 
  private:
+  VkBufferView texel_view(const std::string& where, const BufferSlice& slice, VkFormat format);
+
   Context& context_;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  std::vector<VkBufferView> views_;
   uint32_t sets_left_, buffers_left_;
 };
 

@@ -26,6 +26,11 @@ struct DeviceInfo {
   uint64_t max_storage_buffer_range = 0;
   uint64_t max_memory_allocation_size = 0;
   uint64_t min_storage_buffer_offset_alignment = 0;
+  // Uniform texel buffers (samplerBuffer) of R32F and RGBA32F: on CPU drivers a texel fetch
+  // is a vector gather where a storage-buffer load is a loop over the lanes.
+  bool texel_buffers = false;
+  uint64_t max_texel_buffer_elements = 0;
+  uint64_t min_texel_buffer_offset_alignment = 0;
   uint32_t max_push_constants_size = 0;
   uint32_t max_compute_shared_memory_size = 0;
   uint32_t max_compute_workgroup_invocations = 0;

@@ -1,6 +1,7 @@
 #pragma once
-// A compute pipeline built from embedded SPIR-V: `bindings` storage buffers in set 0,
-// one push-constant block, and specialisation constants (ids 0-2: the local size,
+// A compute pipeline built from embedded SPIR-V: `bindings` buffers in set 0 (storage
+// buffers, or uniform texel buffers where `texel_formats` names a format), one
+// push-constant block, and specialisation constants (ids 0-2: the local size,
 // ids 3.. : the shader's own, in order).
 #include <vulkan/vulkan_core.h>
 
@@ -21,6 +22,16 @@ struct PipelineDesc {
   uint32_t push_constant_bytes = 0;
   std::array<uint32_t, 3> local_size{64, 1, 1};
   std::vector<uint32_t> constants;  // specialisation constants 3, 4, ... (bools as 0/1)
+  // Per binding: VK_FORMAT_UNDEFINED for a storage buffer, else the format of a uniform
+  // texel buffer (samplerBuffer). Empty: every binding is a storage buffer.
+  std::vector<VkFormat> texel_formats;
+
+  bool is_texel(uint32_t binding) const {
+    return binding < texel_formats.size() && texel_formats[binding] != VK_FORMAT_UNDEFINED;
+  }
+  VkDescriptorType descriptor_type(uint32_t binding) const {
+    return is_texel(binding) ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  }
 
   std::string key() const;  // identifies the pipeline in the context's table
 };

@@ -1,0 +1,53 @@
+#include "vkservo/network/kernel_policy.hpp"
+
+#include <array>
+#include <cstdlib>
+#include <utility>
+
+#include "vkservo/core/error.hpp"
+
+namespace vkservo::network {
+namespace {
+
+constexpr std::array<std::pair<ConvKernel, std::string_view>, 4> kConvNames{
+    {{ConvKernel::automatic, "auto"}, {ConvKernel::portable, "portable"}, {ConvKernel::subgroup, "subgroup"},
+     {ConvKernel::texel, "texel"}}};
+constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
+    {{DenseKernel::automatic, "auto"}, {DenseKernel::portable, "portable"}, {DenseKernel::texel, "texel"}}};
+
+template <typename Kernel, size_t N>
+Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, std::string_view text,
+             const std::string& what) {
+  std::string accepted;
+  for (const auto& [kernel, kernel_name] : names) {
+    if (text == kernel_name) return kernel;
+    accepted += (accepted.empty() ? "" : ", ") + std::string(kernel_name);
+  }
+  throw InputError(what + ": unknown kernel '" + std::string(text) + "' (one of " + accepted + ")");
+}
+
+template <typename Kernel, size_t N>
+std::string_view lookup(const std::array<std::pair<Kernel, std::string_view>, N>& names, Kernel kernel) {
+  for (const auto& [k, kernel_name] : names)
+    if (k == kernel) return kernel_name;
+  return "?";
+}
+
+}  // namespace
+
+std::string_view name(ConvKernel kernel) { return lookup(kConvNames, kernel); }
+std::string_view name(DenseKernel kernel) { return lookup(kDenseNames, kernel); }
+ConvKernel parse_conv_kernel(std::string_view text, const std::string& what) { return parse(kConvNames, text, what); }
+DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
+  return parse(kDenseNames, text, what);
+}
+
+KernelPolicy KernelPolicy::from_environment() {
+  KernelPolicy policy;
+  if (const char* conv = std::getenv("VKSERVO_CONV_KERNEL")) policy.conv = parse_conv_kernel(conv, "VKSERVO_CONV_KERNEL");
+  if (const char* dense = std::getenv("VKSERVO_DENSE_KERNEL"))
+    policy.dense = parse_dense_kernel(dense, "VKSERVO_DENSE_KERNEL");
+  return policy;
+}
+
+}  // namespace vkservo::network
