@@ -1,18 +1,22 @@
-// Per-kernel benchmark: every layer of the paper's network at its real shape, timed with
-// GPU timestamps (manual time = device time of the dispatches), with GFLOP/s for
-// compute-bound layers and GB/s of weights for dense layers. The roofline shaders run
-// in the same process on the same device. Each op's output is checked against the CPU
-// reference before it is timed.
+// Per-kernel benchmark: every layer of the paper's network at its real shape, in every
+// kernel variant the device runs, timed with GPU timestamps (manual time = device time
+// of the dispatches), with GFLOP/s for compute-bound layers and GB/s of weights for dense
+// layers. In the same process: the driver's roofline (FMA, storage copy, texel read
+// shaders on the same device) and the silicon's (native FMA and read bandwidth on every
+// hardware thread), so each layer can be stated as a share of both. Each op's output is
+// checked against the CPU reference before it is timed.
 //
-//   build/bench/vkservo_bench_kernels --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true --benchmark_out=docs/bench/kernels.json
+//   build/bench/vkservo_bench_kernels --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//       --benchmark_out=build/kernels.json --benchmark_out_format=json   (one command)
 #include <benchmark/benchmark.h>
 
 #include <iostream>
 #include <memory>
 
+#include "native_peak.hpp"
 #include "op_check.hpp"
 #include "roofline.hpp"
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/context.hpp"
 
@@ -24,16 +28,16 @@ runtime::Context& shared_context() {
   return context;
 }
 
-void time_op(benchmark::State& state, const network::OpCase& op) {
+void time_op(benchmark::State& state, const network::OpCase& op, const network::KernelPolicy& policy) {
   runtime::Context& context = shared_context();
   const reference::OpData data = reference::random_op_data(op, 1234);
   // Correctness first: a wrong kernel's speed means nothing.
-  const reference::OpCheck check = reference::check_op(context, op, data);
+  const reference::OpCheck check = reference::check_op(context, op, data, 1, policy);
   if (check.comparison.max_error > 1e-5) {
     state.SkipWithError(("output differs from the CPU reference: " + check.comparison.str()).c_str());
     return;
   }
-  network::LayerChain chain(context, op.input, /*timestamps=*/true);
+  network::LayerChain chain(context, op.input, /*timestamps=*/true, policy);
   chain.add(network::LayerDesc{op.name, op.params, data.weight, data.bias});
   chain.build();
   chain.run(data.input);  // warm-up
@@ -58,14 +62,60 @@ void peak_flops(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void copy_bandwidth(benchmark::State& state) {
+void bandwidth(benchmark::State& state, RooflineSample (*measure)(runtime::Context&)) {
   double bytes = 0;
   for (auto _ : state) {
-    const RooflineSample s = measure_copy_bandwidth(shared_context());
+    const RooflineSample s = measure(shared_context());
     state.SetIterationTime(s.milliseconds * 1e-3);
     bytes = s.bytes;
   }
   state.counters["GB/s"] = benchmark::Counter(bytes * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Native rows: time = 1 s per GFLOP (or GB) so the rate also reads as a time.
+void native_fma(benchmark::State& state, bool avx512) {
+  NativePeak peak;
+  for (auto _ : state) {
+    peak = native_fma_peak(avx512);
+    state.SetIterationTime(1.0 / peak.gflops);
+  }
+  state.SetLabel(peak.isa + ", " + std::to_string(peak.threads) + " threads");
+  state.counters["GFLOP/s"] = peak.gflops;
+}
+
+void native_read(benchmark::State& state) {
+  NativeBandwidth read;
+  for (auto _ : state) {
+    read = native_read_bandwidth();
+    state.SetIterationTime(1.0 / read.gb_per_s);
+  }
+  state.SetLabel(std::to_string(read.threads) + " threads");
+  state.counters["GB/s"] = read.gb_per_s;
+}
+
+// The variants of an op this device runs: every convolution and dense kernel it can, one
+// row each (an op with one kernel: one row, "-").
+std::vector<std::pair<std::string, network::KernelPolicy>> variants(const network::OpCase& op,
+                                                                    const runtime::DeviceInfo& device) {
+  std::vector<std::pair<std::string, network::KernelPolicy>> out;
+  network::KernelPolicy policy;
+  if (std::holds_alternative<network::Conv2dParams>(op.params)) {
+    for (network::ConvKernel k : {network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel}) {
+      if (k == network::ConvKernel::subgroup && !(device.subgroup_broadcast && device.subgroup_size >= 8)) continue;
+      if (k == network::ConvKernel::texel && !device.texel_buffers) continue;
+      policy.conv = k;
+      out.emplace_back(network::name(k), policy);
+    }
+  } else if (std::holds_alternative<network::DenseParams>(op.params)) {
+    for (network::DenseKernel k : {network::DenseKernel::portable, network::DenseKernel::texel}) {
+      if (k == network::DenseKernel::texel && (!device.texel_buffers || op.input.features() % 4 != 0)) continue;
+      policy.dense = k;
+      out.emplace_back(network::name(k), policy);
+    }
+  } else {
+    out.emplace_back("-", policy);
+  }
+  return out;
 }
 
 }  // namespace
@@ -73,17 +123,28 @@ void copy_bandwidth(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   using namespace vkservo;
+  auto* runtime_copy = &bench::measure_copy_bandwidth;
+  auto* texel_read = &bench::measure_texel_read_bandwidth;
   benchmark::RegisterBenchmark("roofline/peak_fma", bench::peak_flops)->UseManualTime()->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("roofline/copy", bench::copy_bandwidth)->UseManualTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("roofline/copy", bench::bandwidth, runtime_copy)->UseManualTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("roofline/texel_read", bench::bandwidth, texel_read)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("native/fma_avx2", bench::native_fma, false)->UseManualTime()->Iterations(3);
+  if (__builtin_cpu_supports("avx512f"))
+    benchmark::RegisterBenchmark("native/fma_avx512", bench::native_fma, true)->UseManualTime()->Iterations(3);
+  benchmark::RegisterBenchmark("native/read", bench::native_read)->UseManualTime()->Iterations(3);
+  const runtime::DeviceInfo& device = bench::shared_context().info();
   for (const network::OpCase& op : network::paper_op_cases(2, 1))
-    benchmark::RegisterBenchmark(("paper/" + op.name + "/" + op.input.str()).c_str(),
-                                 [op](benchmark::State& state) { bench::time_op(state, op); })
-        ->UseManualTime()
-        ->Unit(benchmark::kMillisecond)
-        ->MinTime(0.5);
+    for (const auto& [variant, policy] : bench::variants(op, device))
+      benchmark::RegisterBenchmark(("paper/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
+                                   [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.5);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  std::cout << "device: " << bench::shared_context().info().name << "\n";
+  std::cout << "device: " << device.name << " (" << device.driver << ")\n";
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -46,4 +46,21 @@ RooflineSample measure_copy_bandwidth(runtime::Context& context) {
   return {sequence.total_milliseconds(), 0, 2.0 * kCopyBytes};
 }
 
+RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
+  constexpr uint32_t kTexelsPerInvocation = 64;
+  const uint32_t invocations = static_cast<uint32_t>(kCopyBytes / 16 / kTexelsPerInvocation);
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, 2, 0, {kLocal, 1, 1},
+                                           {kTexelsPerInvocation}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
+  runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "texel in");
+  runtime::Buffer out(context, uint64_t{invocations} * 16, runtime::MemoryUse::device, "texel sums");
+  runtime::DescriptorArena arena(context, 1, 2);
+  const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
+  runtime::Sequence sequence(context, true);
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), std::span<const std::byte>{},
+                    {invocations / kLocal, 1, 1}, {bindings[0]}, {bindings[1]}, "texel read");
+  sequence.run();  // first touch of fresh memory is not bandwidth
+  sequence.run();
+  return {sequence.total_milliseconds(), 0, double(kCopyBytes)};
+}
+
 }  // namespace vkservo::bench

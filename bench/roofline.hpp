@@ -1,6 +1,6 @@
 #pragma once
-// The device's own ceiling, measured with the same runtime: peak fp32 FMA throughput
-// and device-memory copy bandwidth.
+// The device's own ceiling, measured with the same runtime: peak fp32 FMA throughput,
+// device-memory copy bandwidth and texel-buffer read bandwidth.
 namespace vkservo::runtime {
 class Context;
 }
@@ -15,5 +15,7 @@ struct RooflineSample {
 
 RooflineSample measure_peak_flops(runtime::Context& context);
 RooflineSample measure_copy_bandwidth(runtime::Context& context);
+// Bytes read through an RGBA32F texel buffer (as the texel kernels read their operands).
+RooflineSample measure_texel_read_bandwidth(runtime::Context& context);
 
 }  // namespace vkservo::bench

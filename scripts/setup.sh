@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages vkservo needs to build, test and benchmark.
 # Safe to run twice: only missing packages are installed, and apt is not
-# touched at all when everything is already there.
+# touched at all when everything is already there. Then Mesa 25's lavapipe, beside the
+# system's, in .deps/mesa-25 (scripts/setup_lavapipe25.sh).
 set -euo pipefail
 
 packages=(
@@ -22,16 +23,16 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages already installed"
-  exit 0
-fi
-
-if [ "$(id -u)" -ne 0 ]; then
+elif [ "$(id -u)" -ne 0 ]; then
   echo "setup: missing packages: ${missing[*]}" >&2
   echo "setup: run this script as root (or with sudo) to install them" >&2
   exit 1
+else
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The second lavapipe generation, project-local (never fatal: without it, one generation).
+bash "$(dirname "$0")/setup_lavapipe25.sh"

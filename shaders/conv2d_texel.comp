@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#extension GL_EXT_samplerless_texture_functions : require
 // 2-D convolution as conv2d.comp computes it (NCHW fp32 activations, bias, fused ReLU,
 // grouped, strided, padded, dilated), with both operands read through uniform texel
 // buffers. On a CPU driver (lavapipe 22.3) a storage-buffer load is a loop over the SIMD
@@ -39,8 +40,8 @@ layout(push_constant) uniform Params {
   uint groups;
 } p;
 
-layout(set = 0, binding = 0) uniform samplerBuffer x;  // R32F, NCHW
-layout(set = 0, binding = 1) uniform samplerBuffer w;  // RGBA32F, packed as above
+layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F, NCHW
+layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F, packed as above
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
 

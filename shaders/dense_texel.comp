@@ -1,5 +1,6 @@
 #version 450
 #extension GL_EXT_control_flow_attributes : require
+#extension GL_EXT_samplerless_texture_functions : require
 // Dense (fully connected) layer as dense.comp computes it, y[b][o] = sum_i W[o][i] x[b][i]
 // + bias[o] for a batch of BATCH rows with an optional fused ReLU, for in_features a
 // multiple of 4: one output row per invocation, both operands read through RGBA32F
@@ -21,8 +22,8 @@ layout(push_constant) uniform Params {
   uint out_features, row_begin, row_count;
 } p;
 
-layout(set = 0, binding = 0) uniform samplerBuffer x;  // RGBA32F, [BATCH][IN_VECS]
-layout(set = 0, binding = 1) uniform samplerBuffer w;  // RGBA32F, [row_count][IN_VECS]
+layout(set = 0, binding = 0) uniform textureBuffer x;  // RGBA32F, [BATCH][IN_VECS]
+layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F, [row_count][IN_VECS]
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
 

@@ -4,11 +4,12 @@ include(GoogleTest)
 add_library(vkservo_test_support STATIC vulkan_fixture.cpp)
 target_link_libraries(vkservo_test_support PUBLIC vkservo_network vkservo_reference GTest::gtest)
 
-# One program per part of the house; CTest runs each test case as its own process.
+# One program per part of the house; CTest runs each test case as its own process. Their
+# tests carry the label "device": scripts/test.sh runs those again on Mesa 25's lavapipe.
 function(vkservo_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE vkservo_test_support GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS device)
 endfunction()
 
 vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp runtime_sequence_test.cpp)

@@ -26,7 +26,7 @@ struct DeviceInfo {
   uint64_t max_storage_buffer_range = 0;
   uint64_t max_memory_allocation_size = 0;
   uint64_t min_storage_buffer_offset_alignment = 0;
-  // Uniform texel buffers (samplerBuffer) of R32F and RGBA32F: on CPU drivers a texel fetch
+  // Uniform texel buffers (textureBuffer) of R32F and RGBA32F: on CPU drivers a texel fetch
   // is a vector gather where a storage-buffer load is a loop over the lanes.
   bool texel_buffers = false;
   uint64_t max_texel_buffer_elements = 0;

@@ -23,7 +23,7 @@ struct PipelineDesc {
   std::array<uint32_t, 3> local_size{64, 1, 1};
   std::vector<uint32_t> constants;  // specialisation constants 3, 4, ... (bools as 0/1)
   // Per binding: VK_FORMAT_UNDEFINED for a storage buffer, else the format of a uniform
-  // texel buffer (samplerBuffer). Empty: every binding is a storage buffer.
+  // texel buffer (textureBuffer). Empty: every binding is a storage buffer.
   std::vector<VkFormat> texel_formats;
 
   bool is_texel(uint32_t binding) const {
