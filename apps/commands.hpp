@@ -12,5 +12,6 @@ void add_render_command(CLI::App& app);
 void add_dataset_command(CLI::App& app);
 void add_servo_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_tune_command(CLI::App& app);
 
 }  // namespace vkservo::apps

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "kernel_options.hpp"
+#include "model_options.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -17,36 +19,6 @@
 
 namespace vkservo::apps {
 namespace {
-
-struct ModelOptions {
-  std::string model;
-  std::string scale, channel_order, convention;  // overrides of the model's metadata
-
-  void add_to(CLI::App* command) {
-    command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    command->add_option("--preprocess", scale, "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
-        ->check(CLI::IsMember({"caffe_mean", "unit"}));
-    command->add_option("--channel-order", channel_order, "rgb or bgr; default: the model's metadata")
-        ->check(CLI::IsMember({"rgb", "bgr"}));
-    command->add_option("--convention", convention, "label convention: paper (T_A x T_B^-1) or code (T_B^-1 x T_A)")
-        ->check(CLI::IsMember({"paper", "code"}));
-  }
-
-  network::NetworkDesc load() const {
-    network::NetworkDesc desc = network::import_onnx(model);
-    if (scale == "caffe_mean") desc.preprocess = {network::PreprocessSpec::Scale::caffe_mean, false, network::kCaffeMeanBgr};
-    if (scale == "unit") desc.preprocess = {network::PreprocessSpec::Scale::unit, desc.preprocess.rgb, {0, 0, 0}};
-    if (!channel_order.empty() && (channel_order == "rgb") != desc.preprocess.rgb) {
-      desc.preprocess.rgb = channel_order == "rgb";
-      std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
-    }
-    if (!convention.empty())
-      desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
-    return desc;
-  }
-};
 
 std::string describe_model(const network::NetworkDesc& desc) {
   std::ostringstream out;
@@ -71,7 +43,7 @@ void add_info_command(CLI::App& app) {
     network::NetworkDesc desc = options->load();
     const std::string header = describe_model(desc);
     runtime::Context context;
-    network::SiameseProgram program(context, std::move(desc));
+    network::SiameseProgram program(context, std::move(desc), false, cli_kernel_policy());
     std::cout << options->model << ": " << header << "device: " << context.info().name << "\n"
               << program.report().str();
   });
@@ -94,7 +66,7 @@ void add_estimate_command(CLI::App& app) {
                                              desc.height, desc.width, *current);
     const LabelConvention convention = desc.convention;
     runtime::Context context;
-    network::SiameseProgram program(context, std::move(desc), /*timestamps=*/true);
+    network::SiameseProgram program(context, std::move(desc), /*timestamps=*/true, cli_kernel_policy());
     network::PoseVector raw{};
     std::vector<double> pair_ms, device_ms, cached_ms;
     using clock = std::chrono::steady_clock;

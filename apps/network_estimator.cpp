@@ -1,5 +1,7 @@
 #include "network_estimator.hpp"
 
+#include "kernel_options.hpp"
+
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -8,14 +10,15 @@
 
 namespace vkservo::apps {
 
-NetworkEstimator::NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders)
+NetworkEstimator::NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders,
+                                   const network::KernelPolicy& policy)
     : preprocess_(desc.preprocess),
       channels_(desc.channels),
       height_(desc.height),
       width_(desc.width),
       convention_(desc.convention),
       both_orders_(both_orders),
-      program_(context, std::move(desc)) {}
+      program_(context, std::move(desc), false, policy) {}
 
 std::vector<float> NetworkEstimator::prepare(const cv::Mat& image) const {
   return network::preprocess(image, preprocess_, channels_, height_, width_);
@@ -36,7 +39,8 @@ Pose NetworkEstimator::estimate(const cv::Mat& current_image) {
 
 NetworkCascade make_network_cascade(runtime::Context& context, const ModelFiles& files, bool both_orders) {
   if (files.coarse.empty()) throw InputError("the model cascade needs the coarse model (--model)");
-  auto load = [&](const std::string& path) { return std::make_unique<NetworkEstimator>(context, network::import_onnx(path), both_orders); };
+  auto load = [&](const std::string& path) { return std::make_unique<NetworkEstimator>(context, network::import_onnx(path), both_orders, cli_kernel_policy());
+  };
   std::vector<servo::CascadeStage> stages;
   NetworkCascade cascade;
   if (!files.wide.empty()) {

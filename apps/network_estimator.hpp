@@ -15,7 +15,8 @@ namespace vkservo::apps {
 
 class NetworkEstimator : public servo::PoseEstimator {
  public:
-  NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders = true);
+  NetworkEstimator(runtime::Context& context, network::NetworkDesc desc, bool both_orders = true,
+                   const network::KernelPolicy& policy = network::KernelPolicy::from_environment());
   void set_reference(const cv::Mat& reference_image) override;
   Pose estimate(const cv::Mat& current_image) override;
   LabelConvention convention() const override { return convention_; }

@@ -14,7 +14,7 @@ endfunction()
 
 vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp runtime_sequence_test.cpp)
 vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp)
-vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp)
+vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp kernel_tuner_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
 vkservo_test(pose_tests pose_preprocess_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
@@ -52,6 +52,18 @@ if(TARGET vkservo_cli)
   set_tests_properties(cli.estimate_missing_image PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.estimate_corrupt_model COMMAND vkservo_cli estimate --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden ${images})
   set_tests_properties(cli.estimate_corrupt_model PROPERTIES PASS_REGULAR_EXPRESSION "not an ONNX model")
+endif()
+
+# vkservo tune: every variant of every layer timed, the fastest named, the record written.
+if(TARGET vkservo_cli)
+  add_test(NAME cli.tune COMMAND vkservo_cli tune --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx)
+  set_tests_properties(cli.tune PROPERTIES
+    ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-tune-cache"
+    PASS_REGULAR_EXPRESSION "Conv2d +1x3x[0-9]+x[0-9]+ +(portable|subgroup|texel|texel16) .*record: .*cli-tune-cache/kernels-"
+    FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME cli.bad_kernel_variable COMMAND vkservo_cli info --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx)
+  set_tests_properties(cli.bad_kernel_variable PROPERTIES ENVIRONMENT "VKSERVO_CONV_KERNEL=fast;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "VKSERVO_CONV_KERNEL: unknown value 'fast' \\(one of auto, portable, subgroup, texel, texel16\\)")
 endif()
 
 # The simulator commands end to end (no device: the oracle estimator).

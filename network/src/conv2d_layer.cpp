@@ -19,8 +19,8 @@ constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesP
 // 8 pixels ran the paper's convolutions ~8% faster than 4 on lavapipe (docs/benchmarks.md).
 constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
 
-// conv2d_texel.comp: 8 channels x up to 8 pixels of a row per invocation (64 sums).
-constexpr uint32_t kTexelMaxPixels = 8, kTexelChannelVecs = 2;
+// conv2d_texel.comp: 8 (texel16: 16) channels x up to 8 pixels of a row per invocation.
+constexpr uint32_t kTexelMaxPixels = 8;
 
 struct ConvPush {  // matches shaders/include/conv2d_interface.glsl
   uint32_t batch, in_channels, in_height, in_width;
@@ -51,6 +51,7 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, u
     case ConvKernel::subgroup:
       return can_broadcast(device) ? wanted : refuse("it needs subgroups of 8 or more lanes that broadcast");
     case ConvKernel::texel:
+    case ConvKernel::texel16:
       return device.texel_buffers ? wanted : refuse("it needs R32F and RGBA32F uniform texel buffers");
     case ConvKernel::automatic: break;
   }
@@ -105,8 +106,8 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
     fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
   in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
   kernel_ = choose_kernel(context_.info(), kernel, p.out_channels / p.groups, name_);
-  if (kernel_ == ConvKernel::texel) {
-    channel_vecs_ = p.out_channels / p.groups <= 4 ? 1 : kTexelChannelVecs;
+  if (kernel_ == ConvKernel::texel || kernel_ == ConvKernel::texel16) {
+    channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;
     weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
   }
   weight_ = weights_.add(name_ + ".weight", std::move(weight));
@@ -136,7 +137,7 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
-  if (kernel_ == ConvKernel::texel) {
+  if (channel_vecs_ > 0) {
     // As few pixels per invocation as keep the tiles of a row at ceil(width / 8): 13 wide
     // rows take 2 tiles of 7, not 2 of 8 with 3 computed and dropped.
     const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));

@@ -9,9 +9,11 @@
 namespace vkservo::network {
 namespace {
 
-constexpr std::array<std::pair<ConvKernel, std::string_view>, 4> kConvNames{
+constexpr std::array<std::pair<ConvKernel, std::string_view>, 5> kConvNames{
     {{ConvKernel::automatic, "auto"}, {ConvKernel::portable, "portable"}, {ConvKernel::subgroup, "subgroup"},
-     {ConvKernel::texel, "texel"}}};
+     {ConvKernel::texel, "texel"}, {ConvKernel::texel16, "texel16"}}};
+constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
+    {{Tuning::off, "off"}, {Tuning::records, "records"}, {Tuning::measure, "measure"}}};
 constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
     {{DenseKernel::automatic, "auto"}, {DenseKernel::portable, "portable"}, {DenseKernel::texel, "texel"}}};
 
@@ -23,7 +25,7 @@ Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, st
     if (text == kernel_name) return kernel;
     accepted += (accepted.empty() ? "" : ", ") + std::string(kernel_name);
   }
-  throw InputError(what + ": unknown kernel '" + std::string(text) + "' (one of " + accepted + ")");
+  throw InputError(what + ": unknown value '" + std::string(text) + "' (one of " + accepted + ")");
 }
 
 template <typename Kernel, size_t N>
@@ -41,12 +43,14 @@ ConvKernel parse_conv_kernel(std::string_view text, const std::string& what) { r
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
   return parse(kDenseNames, text, what);
 }
+Tuning parse_tuning(std::string_view text, const std::string& what) { return parse(kTuningNames, text, what); }
 
 KernelPolicy KernelPolicy::from_environment() {
   KernelPolicy policy;
   if (const char* conv = std::getenv("VKSERVO_CONV_KERNEL")) policy.conv = parse_conv_kernel(conv, "VKSERVO_CONV_KERNEL");
   if (const char* dense = std::getenv("VKSERVO_DENSE_KERNEL"))
     policy.dense = parse_dense_kernel(dense, "VKSERVO_DENSE_KERNEL");
+  if (const char* tuning = std::getenv("VKSERVO_TUNE")) policy.tuning = parse_tuning(tuning, "VKSERVO_TUNE");
   return policy;
 }
 

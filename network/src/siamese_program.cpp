@@ -6,6 +6,7 @@
 
 #include "vkservo/network/activation_plan.hpp"
 #include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_factory.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
@@ -25,15 +26,17 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
     : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context) {
   if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
+  const std::vector<KernelPolicy> policies = tuned_policies(policy);
+  size_t next_policy = 0;
   arm_shapes_ = {with_batch(image_shape_, 2)};
   for (LayerDesc& layer : desc_.arm) {
-    arm_.push_back(make_layer(context_, weights_, std::move(layer), policy));
+    arm_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
     arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
   }
   feature_bytes_ = arm_shapes_.back().features() * sizeof(float);
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
   for (LayerDesc& layer : desc_.head) {
-    head_.push_back(make_layer(context_, weights_, std::move(layer), policy));
+    head_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
     head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
   }
   if (head_shapes_.back().features() != 7)
@@ -61,6 +64,43 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
 }
 
 SiameseProgram::~SiameseProgram() = default;
+
+std::vector<OpCase> tuning_cases(const NetworkDesc& desc) {
+  // The shapes a servo iteration runs: the arm at batch 1, the head on one pair.
+  std::vector<OpCase> ops;
+  Shape4 shape = desc.image_shape(1);
+  for (const LayerDesc& layer : desc.arm) {
+    ops.push_back({layer.name, shape, layer.params});
+    shape = output_shape(layer.params, shape);
+  }
+  shape = {1, static_cast<uint32_t>(2 * shape.features()), 1, 1};
+  for (const LayerDesc& layer : desc.head) {
+    ops.push_back({layer.name, shape, layer.params});
+    shape = output_shape(layer.params, shape);
+  }
+  return ops;
+}
+
+std::vector<KernelPolicy> SiameseProgram::tuned_policies(const KernelPolicy& policy) {
+  const std::vector<OpCase> ops = tuning_cases(desc_);
+  if (policy.tuning == Tuning::off) return std::vector<KernelPolicy>(ops.size(), policy);
+  KernelTuner tuner(context_, context_.options().pipeline_cache_dir);
+  tuning_file_ = tuner.file();
+  if (policy.tuning == Tuning::measure) {
+    std::vector<const OpCase*> missing;
+    for (const OpCase& op : ops)
+      if (KernelTuner::tunable(op, context_.info()) && !tuner.recorded(op)) missing.push_back(&op);
+    for (size_t i = 0; i < missing.size(); ++i) {
+      if (policy.on_tuning_progress) policy.on_tuning_progress(i, missing.size(), missing[i]->name);
+      tuner.measure(*missing[i]);
+    }
+    if (!missing.empty() && policy.on_tuning_progress) policy.on_tuning_progress(missing.size(), missing.size(), "");
+    tuner.save();
+  }
+  std::vector<KernelPolicy> policies;
+  for (const OpCase& op : ops) policies.push_back(tuner.apply(op, policy));
+  return policies;
+}
 
 void SiameseProgram::plan() {
   // Steps: 0 copies the images in, 1..K run the arm, K+1..K+M the head, K+M+1 copies out.

@@ -1,8 +1,11 @@
 #pragma once
-// Which kernel variant a layer runs. `automatic` lets the layer pick for the device (what
-// it can run, and what ran fastest where it was measured: docs/benchmarks.md); the others
-// force one variant, for tests that cover every variant and for benchmarks that compare
-// them. A forced variant the device cannot run is a ShaderError naming the layer.
+// Which kernel variant a layer runs. `automatic` takes the tuning record's choice for the
+// layer's shape on this device (kernel_tuner.hpp) or, without one, the layer's built-in
+// pick for the device; the others force one variant, for tests that cover every variant
+// and for benchmarks that compare them. A forced variant the device cannot run is a
+// ShaderError naming the layer.
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -12,7 +15,9 @@ enum class ConvKernel {
   automatic,
   portable,  // conv2d.comp: storage buffers only
   subgroup,  // conv2d_subgroup.comp: weights broadcast across 8 lanes
-  texel,     // conv2d_texel.comp: operands through uniform texel buffers, re-packed weights
+  texel,     // conv2d_texel.comp: operands through uniform texel buffers, re-packed weights,
+             // 8 output channels per invocation
+  texel16,   // the same with 16 output channels per invocation (fewer input fetches, more sums)
 };
 enum class DenseKernel {
   automatic,
@@ -20,12 +25,23 @@ enum class DenseKernel {
   texel,     // dense_texel.comp: one output row per invocation through RGBA32F texels
 };
 
+// What a program does about tuning records for its automatic layers.
+enum class Tuning {
+  off,      // the built-in pick only
+  records,  // a recorded choice where there is one, else the built-in pick (the default)
+  measure,  // as records, and layer shapes without a record are measured now and recorded
+};
+
 struct KernelPolicy {
   ConvKernel conv = ConvKernel::automatic;
   DenseKernel dense = DenseKernel::automatic;
+  Tuning tuning = Tuning::records;
+  // Called while measuring: layers done, layers to measure, the layer being measured.
+  std::function<void(size_t done, size_t total, const std::string& layer)> on_tuning_progress;
 
-  // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel, VKSERVO_DENSE_KERNEL=auto|portable|texel
-  // (unset: auto); InputError naming the variable and the value otherwise.
+  // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel|texel16,
+  // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_TUNE=off|records|measure (unset: auto,
+  // auto, records); InputError naming the variable and the value otherwise.
   static KernelPolicy from_environment();
 };
 
@@ -34,5 +50,6 @@ std::string_view name(DenseKernel kernel);
 // InputError naming `what` and the accepted names.
 ConvKernel parse_conv_kernel(std::string_view text, const std::string& what);
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);
+Tuning parse_tuning(std::string_view text, const std::string& what);
 
 }  // namespace vkservo::network

@@ -12,12 +12,14 @@
 // Inputs go through persistently mapped staging, copied to the device inside each
 // recording; the 7 outputs come back the same way.
 #include <array>
+#include <filesystem>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/op_case.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/network_desc.hpp"
 #include "vkservo/network/weight_arena.hpp"
@@ -44,6 +46,13 @@ struct ProgramReport {
   std::string str() const;
 };
 
+// The layer shapes of a servo iteration (the arm at batch 1, the head on one pair): what
+// the kernel tuner measures and records for a network.
+std::vector<OpCase> tuning_cases(const NetworkDesc& desc);
+
+// `policy` picks the layers' kernel variants: its tuning mode says whether the device's
+// tuning record (in the context's cache directory) is read, and whether layer shapes
+// missing from it are measured now (kernel_tuner.hpp).
 class SiameseProgram {
  public:
   SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps = false,
@@ -66,11 +75,15 @@ class SiameseProgram {
   Shape4 image_shape() const { return image_shape_; }
   const NetworkDesc& desc() const { return desc_; }  // without its weights
   ProgramReport report() const;
+  // Where this device's tuning record is kept (empty: nowhere).
+  const std::filesystem::path& tuning_file() const { return tuning_file_; }
   // Per-layer device times of the last run of each recording (with timestamps on).
   const runtime::Sequence& pair_sequence() const { return *pair_; }
   const runtime::Sequence& estimate_sequence() const { return *estimate_; }
 
  private:
+  // One policy per layer (arm, then head), with the record's variants put in.
+  std::vector<KernelPolicy> tuned_policies(const KernelPolicy& policy);
   void plan();
   void record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot, uint32_t feature_slot);
   void record_head(runtime::Sequence& sequence);
@@ -91,6 +104,7 @@ class SiameseProgram {
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;
   bool has_reference_ = false;
+  std::filesystem::path tuning_file_;
 };
 
 }  // namespace vkservo::network

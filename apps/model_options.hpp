@@ -1,0 +1,41 @@
+#pragma once
+// --model and the overrides of its metadata, as the model commands take them.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <utility>
+
+#include "vkservo/network/onnx_import.hpp"
+
+namespace vkservo::apps {
+
+struct ModelOptions {
+  std::string model;
+  std::string scale, channel_order, convention;  // overrides of the model's metadata
+
+  void add_to(CLI::App* command) {
+    command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    command->add_option("--preprocess", scale, "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
+        ->check(CLI::IsMember({"caffe_mean", "unit"}));
+    command->add_option("--channel-order", channel_order, "rgb or bgr; default: the model's metadata")
+        ->check(CLI::IsMember({"rgb", "bgr"}));
+    command->add_option("--convention", convention, "label convention: paper (T_A x T_B^-1) or code (T_B^-1 x T_A)")
+        ->check(CLI::IsMember({"paper", "code"}));
+  }
+
+  network::NetworkDesc load() const {
+    network::NetworkDesc desc = network::import_onnx(model);
+    if (scale == "caffe_mean") desc.preprocess = {network::PreprocessSpec::Scale::caffe_mean, false, network::kCaffeMeanBgr};
+    if (scale == "unit") desc.preprocess = {network::PreprocessSpec::Scale::unit, desc.preprocess.rgb, {0, 0, 0}};
+    if (!channel_order.empty() && (channel_order == "rgb") != desc.preprocess.rgb) {
+      desc.preprocess.rgb = channel_order == "rgb";
+      std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
+    }
+    if (!convention.empty())
+      desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
+    return desc;
+  }
+};
+
+}  // namespace vkservo::apps

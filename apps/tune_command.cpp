@@ -1,0 +1,65 @@
+// vkservo tune: measures every kernel variant of every layer of a model on the chosen
+// device, records the fastest (the tuning record in the cache directory) and prints the
+// table.
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+
+#include "commands.hpp"
+#include "model_options.hpp"
+#include "vkservo/network/kernel_tuner.hpp"
+#include "vkservo/network/layer_factory.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vkservo/runtime/context.hpp"
+
+namespace vkservo::apps {
+namespace {
+
+// Useful arithmetic of an op (2 per multiply-add) from its shape alone.
+double op_flops(const network::OpCase& op) {
+  const network::Shape4 out = network::output_shape(op.params, op.input);
+  if (const auto* c = std::get_if<network::Conv2dParams>(&op.params))
+    return 2.0 * double(out.elements()) * (op.input.c / std::max(c->groups, 1u)) * c->kernel_h * c->kernel_w;
+  if (std::holds_alternative<network::DenseParams>(op.params))
+    return 2.0 * double(op.input.features()) * double(out.elements());
+  return 0;
+}
+
+}  // namespace
+
+void add_tune_command(CLI::App& app) {
+  CLI::App* command =
+      app.add_subcommand("tune", "Time every kernel variant of every layer of a model on this device and record the fastest");
+  auto options = std::make_shared<ModelOptions>();
+  options->add_to(command);
+  command->callback([options] {
+    const network::NetworkDesc desc = options->load();
+    runtime::Context context;
+    network::KernelTuner tuner(context, context.options().pipeline_cache_dir);
+    const std::vector<network::OpCase> ops = network::tuning_cases(desc);
+    size_t width = 6;
+    for (const network::OpCase& op : ops) width = std::max(width, op.name.size() + 2);
+    const int name_width = static_cast<int>(width);
+    std::cout << options->model << " on " << context.info().name << " (" << context.info().driver << ")\n"
+              << std::left << std::setw(name_width) << "layer" << std::setw(11) << "op" << std::setw(16) << "input"
+              << std::setw(10) << "fastest" << std::right << std::setw(10) << "ms" << std::setw(10) << "GFLOP/s"
+              << "   every variant (ms)\n";
+    double total = 0;
+    for (const network::OpCase& op : ops) {
+      if (!network::KernelTuner::tunable(op, context.info())) continue;
+      const network::TuningResult& result = tuner.measure(op);
+      total += result.milliseconds;
+      std::cout << std::left << std::setw(name_width) << op.name << std::setw(11) << network::op_kind(op.params)
+                << std::setw(16) << op.input.str() << std::setw(10) << result.variant << std::right << std::fixed
+                << std::setprecision(3) << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10)
+                << op_flops(op) / result.milliseconds * 1e-6 << "  ";
+      for (const auto& [variant, ms] : result.timings) std::cout << " " << variant << " " << std::setprecision(3) << ms;
+      std::cout << std::endl;
+    }
+    tuner.save();
+    std::cout << "tuned layers together: " << std::setprecision(1) << total << " ms; record: "
+              << (tuner.file().empty() ? std::string("not kept (no cache directory)") : tuner.file().string()) << "\n";
+  });
+}
+
+}  // namespace vkservo::apps

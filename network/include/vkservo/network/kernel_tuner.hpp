@@ -1,0 +1,56 @@
+#pragma once
+// Kernel variants chosen per device by measurement. For a layer shape (op, parameters,
+// input) the tuner times every variant the device runs (device timestamps where there
+// are any, a warm-up then the median of three runs) and keeps the fastest. Choices are
+// recorded in a small text file in the cache directory, one per device and driver
+// version (`kernels-<pipelineCacheUUID>.txt`), so a second run pays nothing; the file is
+// replaced atomically, and a record that cannot be read is ignored (and rewritten).
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/op_case.hpp"
+
+namespace vkservo::runtime {
+class Context;
+struct DeviceInfo;
+}
+
+namespace vkservo::network {
+
+struct TuningResult {
+  std::string variant;  // the fastest
+  double milliseconds = 0;
+  std::vector<std::pair<std::string, double>> timings;  // every variant measured (empty: from the record)
+};
+
+class KernelTuner {
+ public:
+  // `directory` empty: nothing is read or kept.
+  KernelTuner(runtime::Context& context, std::filesystem::path directory);
+
+  // Whether the layer has variants to choose from on this device.
+  static bool tunable(const OpCase& op, const runtime::DeviceInfo& device);
+  static std::string key(const OpCase& op);
+
+  const TuningResult* recorded(const OpCase& op) const;
+  // Times every variant of `op` on the device and records the fastest.
+  const TuningResult& measure(const OpCase& op);
+  // `policy` with the recorded variant of `op` put in where the policy leaves it automatic.
+  KernelPolicy apply(const OpCase& op, KernelPolicy policy) const;
+
+  // Writes the record (when something was measured and there is a directory).
+  void save() const;
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  runtime::Context& context_;
+  std::filesystem::path file_;
+  std::map<std::string, TuningResult> results_;
+  bool changed_ = false;
+};
+
+}  // namespace vkservo::network

@@ -1,0 +1,164 @@
+#include "vkservo/network/kernel_tuner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "vkservo/network/layer_chain.hpp"
+#include "vkservo/runtime/context.hpp"
+
+namespace vkservo::network {
+namespace {
+
+bool broadcasts(const runtime::DeviceInfo& device) { return device.subgroup_broadcast && device.subgroup_size >= 8; }
+
+// The variants of `op` this device runs, as forced policies.
+std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op, const runtime::DeviceInfo& device) {
+  std::vector<std::pair<std::string, KernelPolicy>> out;
+  KernelPolicy policy;
+  policy.tuning = Tuning::off;
+  if (std::holds_alternative<Conv2dParams>(op.params)) {
+    for (ConvKernel k : {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16}) {
+      if (k == ConvKernel::subgroup && !broadcasts(device)) continue;
+      if ((k == ConvKernel::texel || k == ConvKernel::texel16) && !device.texel_buffers) continue;
+      policy.conv = k;
+      out.emplace_back(name(k), policy);
+    }
+  } else if (std::holds_alternative<DenseParams>(op.params)) {
+    for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel}) {
+      if (k == DenseKernel::texel && (!device.texel_buffers || op.input.features() % 4 != 0)) continue;
+      policy.dense = k;
+      out.emplace_back(name(k), policy);
+    }
+  }
+  return out;
+}
+
+// Zero weights of the size the op takes: timing does not depend on the values.
+LayerDesc timing_layer(const OpCase& op) {
+  LayerDesc desc{op.name, op.params, {}, {}};
+  if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
+    desc.weight.assign(size_t{conv->out_channels} * (op.input.c / std::max(conv->groups, 1u)) * conv->kernel_h *
+                           conv->kernel_w,
+                       0.0f);
+  } else if (const auto* dense = std::get_if<DenseParams>(&op.params)) {
+    desc.weight.assign(size_t{dense->out_features} * op.input.features(), 0.0f);
+  }
+  return desc;
+}
+
+double median_milliseconds(runtime::Context& context, const OpCase& op, const KernelPolicy& policy, double give_up_ms) {
+  LayerChain chain(context, op.input, /*timestamps=*/true, policy);
+  chain.add(timing_layer(op));
+  chain.build();
+  const std::vector<float> input(op.input.elements(), 0.5f);
+  chain.run(input);  // warm-up: first touch of memory, the driver's compile
+  std::vector<double> times;
+  for (int run = 0; run < 3; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    chain.run(input);
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double device = chain.sequence().total_milliseconds();
+    times.push_back(device > 0 ? device : wall);
+    if (times.back() > give_up_ms) break;  // far behind the best: no need for a median
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+std::string record_name(const runtime::DeviceInfo& device) {
+  std::ostringstream name;
+  name << "kernels-";
+  for (uint8_t byte : device.pipeline_cache_uuid) name << std::hex << (byte >> 4) << (byte & 15);
+  name << "-" << std::hex << device.driver_version << ".txt";
+  return name.str();
+}
+
+}  // namespace
+
+KernelTuner::KernelTuner(runtime::Context& context, std::filesystem::path directory) : context_(context) {
+  if (directory.empty()) return;
+  file_ = directory / record_name(context.info());
+  std::ifstream in(file_);
+  std::string line;
+  // key \t variant \t milliseconds; anything else makes the line be ignored.
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string key, variant, ms;
+    if (!std::getline(fields, key, '\t') || !std::getline(fields, variant, '\t') || !std::getline(fields, ms)) continue;
+    try {
+      results_[key] = {variant, std::stod(ms), {}};
+    } catch (const std::exception&) {
+    }
+  }
+}
+
+bool KernelTuner::tunable(const OpCase& op, const runtime::DeviceInfo& device) {
+  return op.input.elements() > 0 && variants(op, device).size() > 1;
+}
+
+std::string KernelTuner::key(const OpCase& op) {
+  std::ostringstream key;
+  key << op_kind(op.params) << " " << op.input.str();
+  if (const auto* c = std::get_if<Conv2dParams>(&op.params))
+    key << " out " << c->out_channels << " k " << c->kernel_h << "x" << c->kernel_w << " s " << c->stride_h << "x"
+        << c->stride_w << " p " << c->pad_top << "," << c->pad_left << "," << c->pad_bottom << "," << c->pad_right << " d "
+        << c->dilation_h << "x" << c->dilation_w << " g " << c->groups << (c->relu ? " relu" : "");
+  if (const auto* d = std::get_if<DenseParams>(&op.params)) key << " out " << d->out_features << (d->relu ? " relu" : "");
+  return key.str();
+}
+
+const TuningResult* KernelTuner::recorded(const OpCase& op) const {
+  const auto found = results_.find(key(op));
+  return found == results_.end() ? nullptr : &found->second;
+}
+
+const TuningResult& KernelTuner::measure(const OpCase& op) {
+  TuningResult result;
+  double best = 0;
+  for (const auto& [variant, policy] : variants(op, context_.info())) {
+    const double ms = median_milliseconds(context_, op, policy, best > 0 ? 3 * best : 1e30);
+    result.timings.emplace_back(variant, ms);
+    if (best == 0 || ms < best) best = ms, result.variant = variant;
+  }
+  result.milliseconds = best;
+  changed_ = true;
+  return results_[key(op)] = result;
+}
+
+KernelPolicy KernelTuner::apply(const OpCase& op, KernelPolicy policy) const {
+  const TuningResult* result = recorded(op);
+  if (!result) return policy;
+  // A record naming a variant this build does not know (or an old one) leaves the pick alone.
+  try {
+    if (std::holds_alternative<Conv2dParams>(op.params) && policy.conv == ConvKernel::automatic)
+      policy.conv = parse_conv_kernel(result->variant, "tuning record");
+    if (std::holds_alternative<DenseParams>(op.params) && policy.dense == DenseKernel::automatic)
+      policy.dense = parse_dense_kernel(result->variant, "tuning record");
+  } catch (const std::exception&) {
+  }
+  return policy;
+}
+
+void KernelTuner::save() const {
+  if (!changed_ || file_.empty()) return;
+  std::error_code error;
+  std::filesystem::create_directories(file_.parent_path(), error);
+  // A name of this process's own, renamed over the record: readers see the old or the new.
+  const std::filesystem::path temporary = file_.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    for (const auto& [key, result] : results_) out << key << "\t" << result.variant << "\t" << result.milliseconds << "\n";
+    if (!out.flush()) {
+      std::filesystem::remove(temporary, error);
+      return;  // a record is an optimisation: without it the next run measures again
+    }
+  }
+  std::filesystem::rename(temporary, file_, error);
+  if (error) std::filesystem::remove(temporary, error);
+}
+
+}  // namespace vkservo::network

@@ -1,0 +1,129 @@
+// The kernel tuner: it measures every variant a device runs, keeps the fastest, records
+// it per device, and a program built afterwards runs what the record says.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "cpu_network.hpp"
+#include "vkservo/network/kernel_tuner.hpp"
+#include "vkservo/network/siamese_program.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::KernelTuner;
+using network::OpCase;
+
+std::filesystem::path fresh_directory(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-tuner-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+OpCase small_conv() {
+  return {"conv", {1, 16, 13, 13}, network::square_conv(24, 3, 1, 1, 1, true)};
+}
+
+class KernelTunerTest : public VulkanTest {};
+
+TEST_F(KernelTunerTest, KeepsTheFastestVariantItMeasuredAndRecordsIt) {
+  const auto dir = fresh_directory("record");
+  const OpCase op = small_conv();
+  ASSERT_TRUE(KernelTuner::tunable(op, context().info())) << "lavapipe runs several convolution kernels";
+  {
+    KernelTuner tuner(context(), dir);
+    EXPECT_EQ(tuner.recorded(op), nullptr);
+    const network::TuningResult& result = tuner.measure(op);
+    ASSERT_GE(result.timings.size(), 2u);
+    const auto fastest = std::min_element(result.timings.begin(), result.timings.end(),
+                                          [](const auto& a, const auto& b) { return a.second < b.second; });
+    EXPECT_EQ(result.variant, fastest->first);
+    EXPECT_DOUBLE_EQ(result.milliseconds, fastest->second);
+    EXPECT_GT(result.milliseconds, 0);
+    tuner.save();
+    ASSERT_TRUE(std::filesystem::exists(tuner.file())) << tuner.file();
+  }
+  KernelTuner reread(context(), dir);
+  const network::TuningResult* result = reread.recorded(op);
+  ASSERT_NE(result, nullptr);
+  network::KernelPolicy policy;
+  EXPECT_EQ(std::string(network::name(reread.apply(op, policy).conv)), result->variant);
+  // A forced variant stays forced.
+  policy.conv = network::ConvKernel::portable;
+  EXPECT_EQ(reread.apply(op, policy).conv, network::ConvKernel::portable);
+  // Another shape has no record.
+  OpCase other = op;
+  other.input.h = 14;
+  EXPECT_EQ(reread.recorded(other), nullptr);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(KernelTunerTest, ARecordThatCannotBeReadIsIgnoredLineByLine) {
+  const auto dir = fresh_directory("corrupt");
+  KernelTuner first(context(), dir);
+  const OpCase op = small_conv();
+  first.measure(op);
+  first.save();
+  const OpCase unknown{"odd", {1, 1, 1, 1}, network::square_conv(1, 1, 1, 0, 1, false)};
+  {
+    std::ofstream out(first.file(), std::ios::app);
+    out << "garbage without tabs\n" << KernelTuner::key(small_conv()) << "x\ttexel\tnot-a-number\n";
+    out << KernelTuner::key(unknown) << "\tno-such-kernel\t1.0\n";
+  }
+  KernelTuner reread(context(), dir);
+  ASSERT_NE(reread.recorded(op), nullptr);
+  // An unknown variant name leaves the layer's own pick.
+  ASSERT_NE(reread.recorded(unknown), nullptr);
+  EXPECT_EQ(reread.apply(unknown, network::KernelPolicy{}).conv, network::ConvKernel::automatic);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMatchesTheReference) {
+  const auto dir = fresh_directory("program");
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.pipeline_cache_dir = dir;
+  runtime::Context tuned_context(options);
+  const network::NetworkDesc desc = network::paper_network(0.125f);
+  network::KernelPolicy policy;
+  policy.tuning = network::Tuning::measure;
+  size_t progress_calls = 0, total = 0;
+  policy.on_tuning_progress = [&](size_t, size_t t, const std::string&) { ++progress_calls, total = t; };
+  std::mt19937 rng(seed());
+  std::uniform_real_distribution<float> dist(-100, 100);
+  std::vector<float> a(desc.image_shape().elements()), b(a.size());
+  for (float& v : a) v = dist(rng);
+  for (float& v : b) v = dist(rng);
+  const std::vector<double> expected = reference::run_network(desc, a, b);
+  {
+    network::SiameseProgram program(tuned_context, desc, false, policy);
+    EXPECT_GT(total, 0u);
+    EXPECT_EQ(progress_calls, total + 1) << "one call per layer measured and one at the end";
+    ASSERT_TRUE(std::filesystem::exists(program.tuning_file()));
+    EXPECT_LE(reference::relative_error(program.run_pair(a, b), expected), 1e-4);
+  }
+  // Second program: nothing left to measure; every tunable layer runs the recorded variant.
+  progress_calls = 0;
+  network::SiameseProgram again(tuned_context, desc, false, policy);
+  EXPECT_EQ(progress_calls, 0u);
+  KernelTuner record(tuned_context, dir);
+  const std::vector<OpCase> ops = network::tuning_cases(desc);
+  const network::ProgramReport report = again.report();
+  ASSERT_EQ(ops.size(), report.arm.size() + report.head.size());
+  for (size_t i = 0; i < ops.size(); ++i) {
+    const network::ProgramReport::Row& row = i < report.arm.size() ? report.arm[i] : report.head[i - report.arm.size()];
+    if (const network::TuningResult* result = record.recorded(ops[i])) {
+      EXPECT_EQ(row.kernel, result->variant) << row.name;
+    }
+  }
+  EXPECT_LE(reference::relative_error(again.run_pair(a, b), expected), 1e-4);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vkservo::testing
