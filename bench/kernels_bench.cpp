@@ -1,5 +1,5 @@
 // Per-kernel benchmark: every layer of the paper's network at its real shape, in every
-// kernel variant the device runs, timed with GPU timestamps (manual time = device time
+// kernel variant the device runs (those the tuner chooses from), timed with GPU timestamps (manual time = device time
 // of the dispatches), with GFLOP/s for compute-bound layers and GB/s of weights for dense
 // layers. In the same process: the driver's roofline (FMA, storage copy, texel read
 // shaders on the same device) and the silicon's (native FMA and read bandwidth on every
@@ -16,7 +16,7 @@
 #include "native_peak.hpp"
 #include "op_check.hpp"
 #include "roofline.hpp"
-#include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/context.hpp"
 
@@ -93,31 +93,6 @@ void native_read(benchmark::State& state) {
   state.counters["GB/s"] = read.gb_per_s;
 }
 
-// The variants of an op this device runs: every convolution and dense kernel it can, one
-// row each (an op with one kernel: one row, "-").
-std::vector<std::pair<std::string, network::KernelPolicy>> variants(const network::OpCase& op,
-                                                                    const runtime::DeviceInfo& device) {
-  std::vector<std::pair<std::string, network::KernelPolicy>> out;
-  network::KernelPolicy policy;
-  if (std::holds_alternative<network::Conv2dParams>(op.params)) {
-    for (network::ConvKernel k : {network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel}) {
-      if (k == network::ConvKernel::subgroup && !(device.subgroup_broadcast && device.subgroup_size >= 8)) continue;
-      if (k == network::ConvKernel::texel && !device.texel_buffers) continue;
-      policy.conv = k;
-      out.emplace_back(network::name(k), policy);
-    }
-  } else if (std::holds_alternative<network::DenseParams>(op.params)) {
-    for (network::DenseKernel k : {network::DenseKernel::portable, network::DenseKernel::texel}) {
-      if (k == network::DenseKernel::texel && (!device.texel_buffers || op.input.features() % 4 != 0)) continue;
-      policy.dense = k;
-      out.emplace_back(network::name(k), policy);
-    }
-  } else {
-    out.emplace_back("-", policy);
-  }
-  return out;
-}
-
 }  // namespace
 }  // namespace vkservo::bench
 
@@ -136,7 +111,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("native/read", bench::native_read)->UseManualTime()->Iterations(3);
   const runtime::DeviceInfo& device = bench::shared_context().info();
   for (const network::OpCase& op : network::paper_op_cases(2, 1))
-    for (const auto& [variant, policy] : bench::variants(op, device))
+    for (const auto& [variant, policy] : network::KernelTuner::variants(op, device))
       benchmark::RegisterBenchmark(("paper/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
                                    [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
           ->UseManualTime()

@@ -29,9 +29,10 @@ std::vector<OpCase> cases() {
 }
 
 // pow() is accurate to a few ulps on conforming devices, the window sum to K * eps.
-class Lrn : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
-TEST_P(Lrn, MatchesReference) { expect_matches_reference(context(), GetParam(), seed()); }
-INSTANTIATE_TEST_SUITE_P(Shapes, Lrn, ::testing::ValuesIn(cases()), case_name);
+class Lrn : public VulkanTest, public ::testing::WithParamInterface<WindowVariantCase> {};
+TEST_P(Lrn, MatchesReference) { expect_variant_matches_reference(context(), GetParam(), seed(), kFp32Tolerance); }
+INSTANTIATE_TEST_SUITE_P(Shapes, Lrn, ::testing::Combine(kWindowKernels, ::testing::ValuesIn(cases())),
+                         window_case_name);
 
 class LrnErrors : public VulkanTest {};
 TEST_F(LrnErrors, NonPositiveSizeOrBiasIsRefused) {

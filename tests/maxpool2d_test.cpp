@@ -43,9 +43,10 @@ std::vector<OpCase> cases() {
   return result;
 }
 
-class MaxPool : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
-TEST_P(MaxPool, MatchesReference) { expect_matches_reference(context(), GetParam(), seed(), 0.0); }
-INSTANTIATE_TEST_SUITE_P(Shapes, MaxPool, ::testing::ValuesIn(cases()), case_name);
+class MaxPool : public VulkanTest, public ::testing::WithParamInterface<WindowVariantCase> {};
+TEST_P(MaxPool, MatchesReference) { expect_variant_matches_reference(context(), GetParam(), seed(), 0.0); }
+INSTANTIATE_TEST_SUITE_P(Shapes, MaxPool, ::testing::Combine(kWindowKernels, ::testing::ValuesIn(cases())),
+                         window_case_name);
 
 // Output sizes PyTorch 1.13 gives for the same pools (F.max_pool2d on these inputs):
 // the ceil-mode rule that drops a window starting in the trailing padding.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "op_check.hpp"
+#include "vkservo/runtime/context.hpp"
 #include "vkservo/network/op_case.hpp"
 
 namespace vkservo::network {
@@ -29,5 +30,22 @@ inline reference::OpCheck expect_matches_reference(
 }
 
 inline std::string case_name(const ::testing::TestParamInfo<network::OpCase>& info) { return info.param.name; }
+
+// LRN and pooling in each of their variants (storage-buffer and texel reads).
+using WindowVariantCase = std::tuple<network::WindowKernel, network::OpCase>;
+inline const auto kWindowKernels = ::testing::Values(network::WindowKernel::portable, network::WindowKernel::texel);
+inline std::string window_case_name(const ::testing::TestParamInfo<WindowVariantCase>& info) {
+  return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
+}
+// Runs the case in its variant (skipped, saying so, where the device has no texel buffers).
+inline void expect_variant_matches_reference(runtime::Context& context, const WindowVariantCase& param, uint32_t seed,
+                                             double tolerance) {
+  const auto& [kernel, op] = param;
+  if (kernel == network::WindowKernel::texel && !context.info().texel_buffers)
+    GTEST_SKIP() << context.info().name << " has no R32F texel buffers: the texel variant is not tested here";
+  network::KernelPolicy policy;
+  policy.window = kernel;
+  expect_matches_reference(context, op, seed, tolerance, policy);
+}
 
 }  // namespace vkservo::testing

@@ -12,6 +12,8 @@ namespace {
 constexpr std::array<std::pair<ConvKernel, std::string_view>, 5> kConvNames{
     {{ConvKernel::automatic, "auto"}, {ConvKernel::portable, "portable"}, {ConvKernel::subgroup, "subgroup"},
      {ConvKernel::texel, "texel"}, {ConvKernel::texel16, "texel16"}}};
+constexpr std::array<std::pair<WindowKernel, std::string_view>, 3> kWindowNames{
+    {{WindowKernel::automatic, "auto"}, {WindowKernel::portable, "portable"}, {WindowKernel::texel, "texel"}}};
 constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
     {{Tuning::off, "off"}, {Tuning::records, "records"}, {Tuning::measure, "measure"}}};
 constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
@@ -39,17 +41,30 @@ std::string_view lookup(const std::array<std::pair<Kernel, std::string_view>, N>
 
 std::string_view name(ConvKernel kernel) { return lookup(kConvNames, kernel); }
 std::string_view name(DenseKernel kernel) { return lookup(kDenseNames, kernel); }
+std::string_view name(WindowKernel kernel) { return lookup(kWindowNames, kernel); }
+WindowKernel parse_window_kernel(std::string_view text, const std::string& what) {
+  return parse(kWindowNames, text, what);
+}
 ConvKernel parse_conv_kernel(std::string_view text, const std::string& what) { return parse(kConvNames, text, what); }
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
   return parse(kDenseNames, text, what);
 }
 Tuning parse_tuning(std::string_view text, const std::string& what) { return parse(kTuningNames, text, what); }
 
+WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer) {
+  if (wanted == WindowKernel::automatic) return texel_buffers ? WindowKernel::texel : WindowKernel::portable;
+  if (wanted == WindowKernel::texel && !texel_buffers)
+    throw ShaderError("layer " + layer + ": kernel 'texel' needs R32F uniform texel buffers, which this device lacks");
+  return wanted;
+}
+
 KernelPolicy KernelPolicy::from_environment() {
   KernelPolicy policy;
   if (const char* conv = std::getenv("VKSERVO_CONV_KERNEL")) policy.conv = parse_conv_kernel(conv, "VKSERVO_CONV_KERNEL");
   if (const char* dense = std::getenv("VKSERVO_DENSE_KERNEL"))
     policy.dense = parse_dense_kernel(dense, "VKSERVO_DENSE_KERNEL");
+  if (const char* window = std::getenv("VKSERVO_WINDOW_KERNEL"))
+    policy.window = parse_window_kernel(window, "VKSERVO_WINDOW_KERNEL");
   if (const char* tuning = std::getenv("VKSERVO_TUNE")) policy.tuning = parse_tuning(tuning, "VKSERVO_TUNE");
   return policy;
 }

@@ -15,8 +15,10 @@ namespace {
 
 bool broadcasts(const runtime::DeviceInfo& device) { return device.subgroup_broadcast && device.subgroup_size >= 8; }
 
-// The variants of `op` this device runs, as forced policies.
-std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op, const runtime::DeviceInfo& device) {
+}  // namespace
+
+std::vector<std::pair<std::string, KernelPolicy>> KernelTuner::variants(const OpCase& op,
+                                                                        const runtime::DeviceInfo& device) {
   std::vector<std::pair<std::string, KernelPolicy>> out;
   KernelPolicy policy;
   policy.tuning = Tuning::off;
@@ -33,9 +35,17 @@ std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op, con
       policy.dense = k;
       out.emplace_back(name(k), policy);
     }
+  } else {  // LRN, max pooling
+    for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel}) {
+      if (k == WindowKernel::texel && !device.texel_buffers) continue;
+      policy.window = k;
+      out.emplace_back(name(k), policy);
+    }
   }
   return out;
 }
+
+namespace {
 
 // Zero weights of the size the op takes: timing does not depend on the values.
 LayerDesc timing_layer(const OpCase& op) {
@@ -138,6 +148,9 @@ KernelPolicy KernelTuner::apply(const OpCase& op, KernelPolicy policy) const {
       policy.conv = parse_conv_kernel(result->variant, "tuning record");
     if (std::holds_alternative<DenseParams>(op.params) && policy.dense == DenseKernel::automatic)
       policy.dense = parse_dense_kernel(result->variant, "tuning record");
+    if ((std::holds_alternative<LrnParams>(op.params) || std::holds_alternative<MaxPool2dParams>(op.params)) &&
+        policy.window == WindowKernel::automatic)
+      policy.window = parse_window_kernel(result->variant, "tuning record");
   } catch (const std::exception&) {
   }
   return policy;

@@ -23,9 +23,11 @@ std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weight
                                           policy.dense);
     }
     std::unique_ptr<Layer> operator()(const MaxPool2dParams& p) {
-      return std::make_unique<MaxPool2dLayer>(context, d.name, p);
+      return std::make_unique<MaxPool2dLayer>(context, d.name, p, policy.window);
     }
-    std::unique_ptr<Layer> operator()(const LrnParams& p) { return std::make_unique<LrnLayer>(context, d.name, p); }
+    std::unique_ptr<Layer> operator()(const LrnParams& p) {
+      return std::make_unique<LrnLayer>(context, d.name, p, policy.window);
+    }
   } visitor{context, weights, desc, policy};
   const OpParams params = desc.params;
   return std::visit(visitor, params);

@@ -19,8 +19,9 @@ struct LrnPush {  // matches lrn.comp
 
 }  // namespace
 
-LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params)
+LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel)
     : Layer(context, std::move(name)), params_(params) {
+  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)");
   if (params_.size == 0) fail("size must be positive");
   if (!std::isfinite(params_.alpha) || !std::isfinite(params_.beta) || !std::isfinite(params_.bias) ||
       params_.bias <= 0 || params_.alpha < 0)
@@ -36,8 +37,10 @@ Shape4 LrnLayer::output_shape(const Shape4& input) const {
 void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
                       const TensorView& output) const {
   const auto [in, out] = check_tensors(input, output);
-  const runtime::ComputePipeline& pipeline =
-      context_.pipeline({shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {}});
+  const bool texel = kernel_ == WindowKernel::texel;
+  const runtime::ComputePipeline& pipeline = context_.pipeline(
+      {texel ? shaders::ShaderId::lrn_texel : shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {},
+       texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;
   const LrnPush push{static_cast<uint32_t>(shape.elements()), shape.c, shape.h * shape.w, params_.size,

@@ -18,8 +18,9 @@ struct PoolPush {  // matches maxpool2d.comp
 
 }  // namespace
 
-MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params)
+MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel)
     : Layer(context, std::move(name)), params_(params) {
+  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (MaxPool2d)");
   const MaxPool2dParams& p = params_;
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0)
     fail("kernel and stride must be positive");
@@ -43,8 +44,10 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
                             const TensorView& output) const {
   const auto [in, out] = check_tensors(input, output);
   const MaxPool2dParams& p = params_;
-  const runtime::ComputePipeline& pipeline =
-      context_.pipeline({shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {}});
+  const bool texel = kernel_ == WindowKernel::texel;
+  const runtime::ComputePipeline& pipeline = context_.pipeline(
+      {texel ? shaders::ShaderId::maxpool2d_texel : shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {},
+       texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;

@@ -25,6 +25,13 @@ enum class DenseKernel {
   texel,     // dense_texel.comp: one output row per invocation through RGBA32F texels
 };
 
+// LRN and max pooling: how they read their input.
+enum class WindowKernel {
+  automatic,
+  portable,  // lrn.comp, maxpool2d.comp: storage buffers
+  texel,     // lrn_texel.comp, maxpool2d_texel.comp: the input through an R32F texel buffer
+};
+
 // What a program does about tuning records for its automatic layers.
 enum class Tuning {
   off,      // the built-in pick only
@@ -35,21 +42,28 @@ enum class Tuning {
 struct KernelPolicy {
   ConvKernel conv = ConvKernel::automatic;
   DenseKernel dense = DenseKernel::automatic;
+  WindowKernel window = WindowKernel::automatic;
   Tuning tuning = Tuning::records;
   // Called while measuring: layers done, layers to measure, the layer being measured.
   std::function<void(size_t done, size_t total, const std::string& layer)> on_tuning_progress;
 
   // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel|texel16,
-  // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_TUNE=off|records|measure (unset: auto,
-  // auto, records); InputError naming the variable and the value otherwise.
+  // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_WINDOW_KERNEL=auto|portable|texel (LRN
+  // and pooling), VKSERVO_TUNE=off|records|measure (unset: auto and records); InputError
+  // naming the variable and the value otherwise.
   static KernelPolicy from_environment();
 };
 
 std::string_view name(ConvKernel kernel);
 std::string_view name(DenseKernel kernel);
+std::string_view name(WindowKernel kernel);
 // InputError naming `what` and the accepted names.
 ConvKernel parse_conv_kernel(std::string_view text, const std::string& what);
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);
+WindowKernel parse_window_kernel(std::string_view text, const std::string& what);
+// The LRN or pooling variant for `wanted` on a device with or without texel buffers (the
+// texel one where it can; ShaderError naming `layer` when it is forced and cannot run).
+WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer);
 Tuning parse_tuning(std::string_view text, const std::string& what);
 
 }  // namespace vkservo::network

@@ -32,6 +32,8 @@ class KernelTuner {
   // `directory` empty: nothing is read or kept.
   KernelTuner(runtime::Context& context, std::filesystem::path directory);
 
+  // Every variant of `op` this device runs, as a name and a policy that forces it.
+  static std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op, const runtime::DeviceInfo& device);
   // Whether the layer has variants to choose from on this device.
   static bool tunable(const OpCase& op, const runtime::DeviceInfo& device);
   static std::string key(const OpCase& op);

@@ -1,4 +1,5 @@
 #pragma once
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/op_params.hpp"
 
@@ -7,9 +8,11 @@ namespace vkservo::network {
 // Local response normalisation across channels (ONNX LRN, Caffe ACROSS_CHANNELS).
 class LrnLayer : public Layer {
  public:
-  LrnLayer(runtime::Context& context, std::string name, const LrnParams& params);
+  LrnLayer(runtime::Context& context, std::string name, const LrnParams& params,
+           WindowKernel kernel = WindowKernel::automatic);
   std::string kind() const override { return "LRN"; }
   const LrnParams& params() const { return params_; }
+  std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_buffers() const override { return 2; }
@@ -19,6 +22,7 @@ class LrnLayer : public Layer {
 
  private:
   LrnParams params_;
+  WindowKernel kernel_;
 };
 
 }  // namespace vkservo::network

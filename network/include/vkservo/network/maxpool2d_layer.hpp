@@ -1,4 +1,5 @@
 #pragma once
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
 #include "vkservo/network/op_params.hpp"
 
@@ -8,9 +9,11 @@ namespace vkservo::network {
 // kernel, and padded positions never win).
 class MaxPool2dLayer : public Layer {
  public:
-  MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params);
+  MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params,
+                 WindowKernel kernel = WindowKernel::automatic);
   std::string kind() const override { return "MaxPool2d"; }
   const MaxPool2dParams& params() const { return params_; }
+  std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_buffers() const override { return 2; }
@@ -20,6 +23,7 @@ class MaxPool2dLayer : public Layer {
 
  private:
   MaxPool2dParams params_;
+  WindowKernel kernel_;
 };
 
 }  // namespace vkservo::network
