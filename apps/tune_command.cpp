@@ -51,8 +51,11 @@ void add_tune_command(CLI::App& app) {
       total += result.milliseconds;
       std::cout << std::left << std::setw(name_width) << op.name << std::setw(11) << network::op_kind(op.params)
                 << std::setw(16) << op.input.str() << std::setw(10) << result.variant << std::right << std::fixed
-                << std::setprecision(3) << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10)
-                << op_flops(op) / result.milliseconds * 1e-6 << "  ";
+                << std::setprecision(3) << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10);
+      if (const double flops = op_flops(op); flops > 0)
+        std::cout << flops / result.milliseconds * 1e-6 << "  ";
+      else
+        std::cout << "-" << "  ";
       for (const auto& [variant, ms] : result.timings) std::cout << " " << variant << " " << std::setprecision(3) << ms;
       std::cout << std::endl;
     }
