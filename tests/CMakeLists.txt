@@ -159,3 +159,12 @@ if(TARGET vkservo_cli)
     --wide-model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   set_tests_properties(cli.eval_wide_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "take part in the known-tilt trials: add --known-tilt")
 endif()
+
+# find_package(vkservo) as a user's project does it: the build installed into a fresh
+# prefix, a consumer configured, built and run against it (the shipped model, two images).
+add_test(NAME install.consumer_finds_and_runs_vkservo COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR}
+  -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-consumer
+  -DMODEL=${CMAKE_SOURCE_DIR}/models/paper-w025.onnx -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
+  -DCURRENT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
+set_tests_properties(install.consumer_finds_and_runs_vkservo PROPERTIES TIMEOUT 300 ENVIRONMENT "VKSERVO_CACHE_DIR=none"
+  PASS_REGULAR_EXPRESSION "consumer: translation_mm [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ on ")

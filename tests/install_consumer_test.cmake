@@ -1,0 +1,21 @@
+# Installs the build tree into a fresh prefix, then configures, builds and runs the
+# consumer project (tests/consumer) against that prefix alone.
+#   cmake -DBUILD=<build dir> -DSOURCE=<tests/consumer> -DWORK=<scratch dir> -DMODEL=m.onnx -DREFERENCE=a.png -DCURRENT=b.png -P this
+foreach(var BUILD SOURCE WORK MODEL REFERENCE CURRENT)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "install_consumer_test.cmake needs -D${var}")
+  endif()
+endforeach()
+file(REMOVE_RECURSE "${WORK}")
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "failed (${result}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+step(${CMAKE_COMMAND} --install "${BUILD}" --prefix "${WORK}/prefix")
+step(${CMAKE_COMMAND} -S "${SOURCE}" -B "${WORK}/build" -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release)
+step(${CMAKE_COMMAND} --build "${WORK}/build" -j 2)
+step("${WORK}/build/consumer" "${MODEL}" "${REFERENCE}" "${CURRENT}")
+message(STATUS "${step_output}")
