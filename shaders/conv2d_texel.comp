@@ -32,6 +32,7 @@ layout(constant_id = 9) const uint DILATION_W = 1;
 layout(constant_id = 10) const uint IN_PER_GROUP = 1;   // input channels of a group
 const uint WINDOW = (PIXELS - 1) * STRIDE_W + (KERNEL_W - 1) * DILATION_W + 1;
 const uint TAPS = KERNEL_H * KERNEL_W;
+const bool UNROLL_ROWS = TAPS <= 25;
 
 layout(push_constant) uniform Params {
   uint batch, in_channels, in_height, in_width;
@@ -44,6 +45,29 @@ layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F, NCHW
 layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F, packed as above
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+
+// The register tile: module scope, so that the kernel-row function below adds to it.
+vec4 acc[CHANNEL_VECS * PIXELS];
+
+// Adds one kernel row (input row `row`, zero where `row_inside` is false) of one input
+// channel to the tile; `w_index` walks the packed weights.
+void accumulate_row(int row, bool row_inside, int iw0, inout int w_index) {
+  float window[WINDOW];
+  [[unroll]] for (uint t = 0; t < WINDOW; ++t) {
+    // Padding fetches a clamped (valid) texel and counts as zero: no divergent branch.
+    const int iw = iw0 + int(t);
+    const float v = texelFetch(x, row + clamp(iw, 0, int(p.in_width) - 1)).r;
+    window[t] = (row_inside && iw >= 0 && iw < int(p.in_width)) ? v : 0.0;
+  }
+  [[unroll]] for (uint kw = 0; kw < KERNEL_W; ++kw) {
+    [[unroll]] for (uint c = 0; c < CHANNEL_VECS; ++c) {
+      const vec4 weight = texelFetch(w, w_index + int(c));
+      [[unroll]] for (uint q = 0; q < PIXELS; ++q)
+        acc[c * PIXELS + q] += window[q * STRIDE_W + kw * DILATION_W] * weight;
+    }
+    w_index += int(CHANNEL_VECS);
+  }
+}
 
 void main() {
   const uint tiles_per_row = (p.out_width + PIXELS - 1) / PIXELS;
@@ -64,30 +88,24 @@ void main() {
   const int ih0 = oh * int(p.stride_h) - int(p.pad_top);
   const int iw0 = ow0 * int(STRIDE_W) - int(p.pad_left);
 
-  vec4 acc[CHANNEL_VECS * PIXELS];
   [[unroll]] for (uint j = 0; j < CHANNEL_VECS * PIXELS; ++j) acc[j] = vec4(0.0);
-  float window[WINDOW];
 
   int in_base = int((n * p.in_channels + group * IN_PER_GROUP) * p.in_height * p.in_width);
   int w_index = int(block * IN_PER_GROUP * TAPS * CHANNEL_VECS);
   for (uint ic = 0; ic < IN_PER_GROUP; ++ic) {
-    [[unroll]] for (uint kh = 0; kh < KERNEL_H; ++kh) {
-      const int ih = ih0 + int(kh * p.dilation_h);
-      const bool row_inside = ih >= 0 && ih < int(p.in_height);
-      const int row = in_base + clamp(ih, 0, int(p.in_height) - 1) * int(p.in_width);
-      [[unroll]] for (uint t = 0; t < WINDOW; ++t) {
-        // Padding fetches a clamped (valid) texel and counts as zero: no divergent branch.
-        const int iw = iw0 + int(t);
-        const float v = texelFetch(x, row + clamp(iw, 0, int(p.in_width) - 1)).r;
-        window[t] = (row_inside && iw >= 0 && iw < int(p.in_width)) ? v : 0.0;
+    // Kernel rows unrolled for small kernels; a large one (conv1's 11x11) unrolled whole
+    // ran 1.5x slower on lavapipe 22.3 (code size), and a small one rolled 1.4x slower.
+    if (UNROLL_ROWS) {
+      [[unroll]] for (uint kh = 0; kh < KERNEL_H; ++kh) {
+        const int ih = ih0 + int(kh * p.dilation_h);
+        accumulate_row(in_base + clamp(ih, 0, int(p.in_height) - 1) * int(p.in_width),
+                       ih >= 0 && ih < int(p.in_height), iw0, w_index);
       }
-      [[unroll]] for (uint kw = 0; kw < KERNEL_W; ++kw) {
-        [[unroll]] for (uint c = 0; c < CHANNEL_VECS; ++c) {
-          const vec4 weight = texelFetch(w, w_index + int(c));
-          [[unroll]] for (uint q = 0; q < PIXELS; ++q)
-            acc[c * PIXELS + q] += window[q * STRIDE_W + kw * DILATION_W] * weight;
-        }
-        w_index += int(CHANNEL_VECS);
+    } else {
+      [[dont_unroll]] for (uint kh = 0; kh < KERNEL_H; ++kh) {
+        const int ih = ih0 + int(kh * p.dilation_h);
+        accumulate_row(in_base + clamp(ih, 0, int(p.in_height) - 1) * int(p.in_width),
+                       ih >= 0 && ih < int(p.in_height), iw0, w_index);
       }
     }
     in_base += int(p.in_height * p.in_width);
