@@ -29,4 +29,5 @@ for driver in "${drivers[@]}"; do
 done
 for width in 1.0 0.25; do /usr/bin/python3 bench/pytorch_peer.py --width $width; done > "$out/pytorch.jsonl"
 for f in "$out"/*.json; do /usr/bin/python3 tools/bench_table.py "$f" > "${f%.json}.md"; done
+/usr/bin/python3 tools/plot_bench.py "$out" "$out/layers.png"
 echo "bench: results in $out"

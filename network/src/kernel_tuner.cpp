@@ -9,6 +9,7 @@
 
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/context.hpp"
+#include "vkservo/shaders/shader_id.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -79,11 +80,19 @@ double median_milliseconds(runtime::Context& context, const OpCase& op, const Ke
   return times[times.size() / 2];
 }
 
+// FNV-1a over every embedded shader: a build whose kernels changed measures afresh.
+uint32_t kernels_hash() {
+  uint32_t hash = 2166136261u;
+  for (size_t i = 0; i < shaders::shader_count(); ++i)
+    for (uint32_t word : shaders::spirv(static_cast<shaders::ShaderId>(i))) hash = (hash ^ word) * 16777619u;
+  return hash;
+}
+
 std::string record_name(const runtime::DeviceInfo& device) {
   std::ostringstream name;
   name << "kernels-";
   for (uint8_t byte : device.pipeline_cache_uuid) name << std::hex << (byte >> 4) << (byte & 15);
-  name << "-" << std::hex << device.driver_version << ".txt";
+  name << "-" << std::hex << device.driver_version << "-" << kernels_hash() << ".txt";
   return name.str();
 }
 

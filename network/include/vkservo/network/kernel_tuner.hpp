@@ -2,9 +2,10 @@
 // Kernel variants chosen per device by measurement. For a layer shape (op, parameters,
 // input) the tuner times every variant the device runs (device timestamps where there
 // are any, a warm-up then the median of three runs) and keeps the fastest. Choices are
-// recorded in a small text file in the cache directory, one per device and driver
-// version (`kernels-<pipelineCacheUUID>.txt`), so a second run pays nothing; the file is
-// replaced atomically, and a record that cannot be read is ignored (and rewritten).
+// recorded in a small text file in the cache directory, one per device, driver version
+// and set of embedded kernels (`kernels-<pipelineCacheUUID>-<driver>-<kernels hash>.txt`),
+// so a second run pays nothing and a build with other kernels measures afresh; the file
+// is replaced atomically, and a record that cannot be read is ignored (and rewritten).
 #include <filesystem>
 #include <map>
 #include <optional>
