@@ -47,10 +47,10 @@ void add_tune_command(CLI::App& app) {
     double total = 0;
     for (const network::OpCase& op : ops) {
       if (!network::KernelTuner::tunable(op, context.info())) continue;
-      const network::TuningResult& result = tuner.measure(op);
+      const network::TuningResult result = tuner.measure(op);
       total += result.milliseconds;
       std::cout << std::left << std::setw(name_width) << op.name << std::setw(11) << network::op_kind(op.params)
-                << std::setw(16) << op.input.str() << std::setw(10) << result.variant << std::right << std::fixed
+                << std::setw(16) << op.input.str() << std::setw(10) << (result.variant.empty() ? "(none ran)" : result.variant) << std::right << std::fixed
                 << std::setprecision(3) << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10);
       if (const double flops = op_flops(op); flops > 0)
         std::cout << flops / result.milliseconds * 1e-6 << "  ";

@@ -39,7 +39,7 @@ TEST_F(KernelTunerTest, KeepsTheFastestVariantItMeasuredAndRecordsIt) {
   {
     KernelTuner tuner(context(), dir);
     EXPECT_EQ(tuner.recorded(op), nullptr);
-    const network::TuningResult& result = tuner.measure(op);
+    const network::TuningResult result = tuner.measure(op);
     ASSERT_GE(result.timings.size(), 2u);
     const auto fastest = std::min_element(result.timings.begin(), result.timings.end(),
                                           [](const auto& a, const auto& b) { return a.second < b.second; });
@@ -62,6 +62,21 @@ TEST_F(KernelTunerTest, KeepsTheFastestVariantItMeasuredAndRecordsIt) {
   other.input.h = 14;
   EXPECT_EQ(reread.recorded(other), nullptr);
   std::filesystem::remove_all(dir);
+}
+
+TEST_F(KernelTunerTest, AVariantPastOneOfItsLimitsIsLeftOutNotFatal) {
+  // A 300-input row is 75 RGBA32F texels: over a 64-texel limit the texel GEMV refuses the
+  // layer, and the tuner keeps the portable kernel.
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.max_texel_buffer_elements = 64;
+  runtime::Context limited(options);
+  if (!limited.info().texel_buffers) GTEST_SKIP() << limited.info().name << " has no texel buffers";
+  KernelTuner tuner(limited, {});
+  const OpCase op{"fc", {1, 300, 1, 1}, network::DenseParams{5, false}};
+  const network::TuningResult result = tuner.measure(op);
+  ASSERT_EQ(result.timings.size(), 1u);
+  EXPECT_EQ(result.variant, "portable");
+  EXPECT_EQ(tuner.apply(op, network::KernelPolicy{}).dense, network::DenseKernel::portable);
 }
 
 TEST_F(KernelTunerTest, ARecordThatCannotBeReadIsIgnoredLineByLine) {

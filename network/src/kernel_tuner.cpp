@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "vkservo/core/error.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/shaders/shader_id.hpp"
@@ -135,15 +136,21 @@ const TuningResult* KernelTuner::recorded(const OpCase& op) const {
   return found == results_.end() ? nullptr : &found->second;
 }
 
-const TuningResult& KernelTuner::measure(const OpCase& op) {
+TuningResult KernelTuner::measure(const OpCase& op) {
   TuningResult result;
   double best = 0;
   for (const auto& [variant, policy] : variants(op, context_.info())) {
-    const double ms = median_milliseconds(context_, op, policy, best > 0 ? 3 * best : 1e30);
+    double ms = 0;
+    try {
+      ms = median_milliseconds(context_, op, policy, best > 0 ? 3 * best : 1e30);
+    } catch (const InputError&) {
+      continue;  // this shape is past a limit of the variant (a texel buffer's size, say): not a candidate
+    }
     result.timings.emplace_back(variant, ms);
     if (best == 0 || ms < best) best = ms, result.variant = variant;
   }
   result.milliseconds = best;
+  if (result.variant.empty()) return result;  // no variant ran: leave the layer's own pick
   changed_ = true;
   return results_[key(op)] = result;
 }

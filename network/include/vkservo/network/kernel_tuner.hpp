@@ -40,8 +40,10 @@ class KernelTuner {
   static std::string key(const OpCase& op);
 
   const TuningResult* recorded(const OpCase& op) const;
-  // Times every variant of `op` on the device and records the fastest.
-  const TuningResult& measure(const OpCase& op);
+  // Times every variant of `op` on the device and records the fastest. A variant that
+  // refuses the shape (past one of its limits) is left out; when none runs, nothing is
+  // recorded and the result names no variant.
+  TuningResult measure(const OpCase& op);
   // `policy` with the recorded variant of `op` put in where the policy leaves it automatic.
   KernelPolicy apply(const OpCase& op, KernelPolicy policy) const;
 
