@@ -78,10 +78,8 @@ class ConvVariant : public VulkanTest, public ::testing::WithParamInterface<Conv
 TEST_P(ConvVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
   const runtime::DeviceInfo& device = context().info();
-  if (kernel == network::ConvKernel::subgroup && !(device.subgroup_broadcast && device.subgroup_size >= 8))
-    GTEST_SKIP() << device.name << " has no 8-wide subgroup broadcast: conv2d_subgroup.comp is not tested here";
-  if (kernel == network::ConvKernel::texel && !device.texel_buffers)
-    GTEST_SKIP() << device.name << " has no R32F/RGBA32F texel buffers: conv2d_texel.comp is not tested here";
+  if (!network::Conv2dLayer::runs_on(kernel, device))
+    GTEST_SKIP() << device.name << " cannot run the " << network::name(kernel) << " kernel: it is not tested here";
   network::KernelPolicy policy;
   policy.conv = kernel;
   expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
@@ -89,8 +87,8 @@ TEST_P(ConvVariant, MatchesReference) {
 std::string variant_case_name(const ::testing::TestParamInfo<ConvVariantCase>& info) {
   return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
 }
-const auto kConvKernels =
-    ::testing::Values(network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel);
+const auto kConvKernels = ::testing::Values(network::ConvKernel::portable, network::ConvKernel::subgroup,
+                                            network::ConvKernel::texel, network::ConvKernel::texel16);
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(odd_convs())),
                          variant_case_name);
 INSTANTIATE_TEST_SUITE_P(Paper, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(paper_convs(2))),

@@ -43,10 +43,9 @@ using DenseVariantCase = std::tuple<network::DenseKernel, OpCase>;
 class DenseVariant : public VulkanTest, public ::testing::WithParamInterface<DenseVariantCase> {};
 TEST_P(DenseVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
-  if (kernel == network::DenseKernel::texel && op.input.features() % 4 != 0)
-    GTEST_SKIP() << op.input.features() << " features: the texel kernel takes multiples of 4";
-  if (kernel == network::DenseKernel::texel && !context().info().texel_buffers)
-    GTEST_SKIP() << context().info().name << " has no RGBA32F texel buffers: dense_texel.comp is not tested here";
+  if (!network::DenseLayer::runs_on(kernel, context().info(), op.input.features()))
+    GTEST_SKIP() << "the " << network::name(kernel) << " kernel cannot take " << op.input.features() << " features on "
+                 << context().info().name << " (texel: multiples of 4, with texel buffers)";
   network::KernelPolicy policy;
   policy.dense = kernel;
   expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);

@@ -41,7 +41,7 @@ inline std::string window_case_name(const ::testing::TestParamInfo<WindowVariant
 inline void expect_variant_matches_reference(runtime::Context& context, const WindowVariantCase& param, uint32_t seed,
                                              double tolerance) {
   const auto& [kernel, op] = param;
-  if (kernel == network::WindowKernel::texel && !context.info().texel_buffers)
+  if (!network::runs_on(kernel, context.info().texel_buffers))
     GTEST_SKIP() << context.info().name << " has no R32F texel buffers: the texel variant is not tested here";
   network::KernelPolicy policy;
   policy.window = kernel;

@@ -35,10 +35,6 @@ struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.co
   uint32_t groups;
 };
 
-bool can_broadcast(const runtime::DeviceInfo& device) {
-  return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
-}
-
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
 ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, uint32_t out_per_group,
                          const std::string& layer) {
@@ -46,21 +42,18 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, u
     throw ShaderError("layer " + layer + " (Conv2d): kernel '" + std::string(name(wanted)) + "' cannot run on " +
                       device.name + ": " + why);
   };
-  switch (wanted) {
-    case ConvKernel::portable: return wanted;
-    case ConvKernel::subgroup:
-      return can_broadcast(device) ? wanted : refuse("it needs subgroups of 8 or more lanes that broadcast");
-    case ConvKernel::texel:
-    case ConvKernel::texel16:
-      return device.texel_buffers ? wanted : refuse("it needs R32F and RGBA32F uniform texel buffers");
-    case ConvKernel::automatic: break;
+  if (wanted != ConvKernel::automatic) {
+    if (Conv2dLayer::runs_on(wanted, device)) return wanted;
+    return refuse(wanted == ConvKernel::subgroup ? "it needs subgroups of 8 or more lanes that broadcast"
+                                                 : "it needs R32F and RGBA32F uniform texel buffers");
   }
   // Texel operands are vector gathers where storage-buffer loads are lane loops (lavapipe);
   // with fewer than 4 channels per group (depthwise) most of a tile would be dropped.
   if (device.texel_buffers && out_per_group >= 4) return ConvKernel::texel;
   // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
   // channels that are dropped.
-  if (can_broadcast(device) && out_per_group >= kSubgroupChannels) return ConvKernel::subgroup;
+  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device) && out_per_group >= kSubgroupChannels)
+    return ConvKernel::subgroup;
   return ConvKernel::portable;
 }
 
@@ -86,6 +79,17 @@ std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Co
 }
 
 }  // namespace
+
+bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device) {
+  switch (kernel) {
+    case ConvKernel::subgroup: return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
+    case ConvKernel::texel:
+    case ConvKernel::texel16: return device.texel_buffers;
+    case ConvKernel::automatic:
+    case ConvKernel::portable: break;
+  }
+  return true;
+}
 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
                          std::vector<float> weight, std::vector<float> bias, ConvKernel kernel)

@@ -25,7 +25,7 @@ struct TexelDensePush {  // matches dense_texel.comp
 
 DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
                           const std::string& layer) {
-  const bool texel = device.texel_buffers && in_features % 4 == 0;
+  const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features);
   if (wanted == DenseKernel::texel && !texel)
     throw ShaderError("layer " + layer + " (Dense): kernel 'texel' cannot run " +
                       (device.texel_buffers ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
@@ -35,6 +35,10 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
 }
 
 }  // namespace
+
+bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features) {
+  return kernel != DenseKernel::texel || (device.texel_buffers && in_features % 4 == 0);
+}
 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
                        std::vector<float> weight, std::vector<float> bias, DenseKernel kernel)

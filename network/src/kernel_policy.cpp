@@ -51,9 +51,11 @@ DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
 }
 Tuning parse_tuning(std::string_view text, const std::string& what) { return parse(kTuningNames, text, what); }
 
+bool runs_on(WindowKernel kernel, bool texel_buffers) { return kernel != WindowKernel::texel || texel_buffers; }
+
 WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer) {
   if (wanted == WindowKernel::automatic) return texel_buffers ? WindowKernel::texel : WindowKernel::portable;
-  if (wanted == WindowKernel::texel && !texel_buffers)
+  if (!runs_on(wanted, texel_buffers))
     throw ShaderError("layer " + layer + ": kernel 'texel' needs R32F uniform texel buffers, which this device lacks");
   return wanted;
 }

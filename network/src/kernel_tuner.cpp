@@ -8,14 +8,14 @@
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/conv2d_layer.hpp"
+#include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/shaders/shader_id.hpp"
 
 namespace vkservo::network {
 namespace {
-
-bool broadcasts(const runtime::DeviceInfo& device) { return device.subgroup_broadcast && device.subgroup_size >= 8; }
 
 }  // namespace
 
@@ -26,20 +26,19 @@ std::vector<std::pair<std::string, KernelPolicy>> KernelTuner::variants(const Op
   policy.tuning = Tuning::off;
   if (std::holds_alternative<Conv2dParams>(op.params)) {
     for (ConvKernel k : {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16}) {
-      if (k == ConvKernel::subgroup && !broadcasts(device)) continue;
-      if ((k == ConvKernel::texel || k == ConvKernel::texel16) && !device.texel_buffers) continue;
+      if (!Conv2dLayer::runs_on(k, device)) continue;
       policy.conv = k;
       out.emplace_back(name(k), policy);
     }
   } else if (std::holds_alternative<DenseParams>(op.params)) {
     for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel}) {
-      if (k == DenseKernel::texel && (!device.texel_buffers || op.input.features() % 4 != 0)) continue;
+      if (!DenseLayer::runs_on(k, device, op.input.features())) continue;
       policy.dense = k;
       out.emplace_back(name(k), policy);
     }
   } else {  // LRN, max pooling
     for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel}) {
-      if (k == WindowKernel::texel && !device.texel_buffers) continue;
+      if (!runs_on(k, device.texel_buffers)) continue;
       policy.window = k;
       out.emplace_back(name(k), policy);
     }

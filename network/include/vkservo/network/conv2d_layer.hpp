@@ -7,6 +7,10 @@
 #include "vkservo/network/weight_arena.hpp"
 #include "vkservo/network/window_size.hpp"
 
+namespace vkservo::runtime {
+struct DeviceInfo;
+}
+
 namespace vkservo::network {
 
 // 2-D convolution (grouped, strided, padded, dilated) with bias and optional fused ReLU.
@@ -20,6 +24,8 @@ class Conv2dLayer : public Layer {
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
   ConvKernel kernel() const { return kernel_; }
+  // Whether `kernel` can run on the device (automatic and portable always can).
+  static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;

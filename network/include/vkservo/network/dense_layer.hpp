@@ -6,6 +6,10 @@
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/weight_arena.hpp"
 
+namespace vkservo::runtime {
+struct DeviceInfo;
+}
+
 namespace vkservo::network {
 
 // Dense layer on the flattened input ([n, c, h, w] seen as [n, c*h*w], no copy), batch
@@ -25,6 +29,8 @@ class DenseLayer : public Layer {
   uint32_t in_features() const { return in_features_; }
   size_t chunk_count() const { return chunks_.size(); }
   DenseKernel kernel() const { return kernel_; }
+  // Whether `kernel` can run on the device for `in_features` inputs.
+  static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;

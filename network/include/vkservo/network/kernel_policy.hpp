@@ -63,6 +63,7 @@ DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);
 WindowKernel parse_window_kernel(std::string_view text, const std::string& what);
 // The LRN or pooling variant for `wanted` on a device with or without texel buffers (the
 // texel one where it can; ShaderError naming `layer` when it is forced and cannot run).
+bool runs_on(WindowKernel kernel, bool texel_buffers);
 WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer);
 Tuning parse_tuning(std::string_view text, const std::string& what);
 
