@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(vkservo_bench_kernels kernels_bench.cpp roofline.cpp native_peak.cpp)
+add_executable(vkservo_bench_kernels kernels_bench.cpp native_peak.cpp)
 target_link_libraries(vkservo_bench_kernels PRIVATE vkservo_network vkservo_reference benchmark::benchmark)
 find_package(OpenCV REQUIRED COMPONENTS dnn)
 add_executable(vkservo_bench_end_to_end end_to_end_bench.cpp)

@@ -15,9 +15,9 @@
 
 #include "native_peak.hpp"
 #include "op_check.hpp"
-#include "roofline.hpp"
 #include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_chain.hpp"
+#include "vkservo/network/roofline.hpp"
 #include "vkservo/runtime/context.hpp"
 
 namespace vkservo::bench {
@@ -55,17 +55,17 @@ void time_op(benchmark::State& state, const network::OpCase& op, const network::
 void peak_flops(benchmark::State& state) {
   double flops = 0;
   for (auto _ : state) {
-    const RooflineSample s = measure_peak_flops(shared_context());
+    const network::RooflineSample s = network::measure_peak_flops(shared_context());
     state.SetIterationTime(s.milliseconds * 1e-3);
     flops = s.flops;
   }
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void bandwidth(benchmark::State& state, RooflineSample (*measure)(runtime::Context&)) {
+void bandwidth(benchmark::State& state, network::RooflineSample (*measure)(runtime::Context&)) {
   double bytes = 0;
   for (auto _ : state) {
-    const RooflineSample s = measure(shared_context());
+    const network::RooflineSample s = measure(shared_context());
     state.SetIterationTime(s.milliseconds * 1e-3);
     bytes = s.bytes;
   }
@@ -98,8 +98,8 @@ void native_read(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   using namespace vkservo;
-  auto* runtime_copy = &bench::measure_copy_bandwidth;
-  auto* texel_read = &bench::measure_texel_read_bandwidth;
+  auto* runtime_copy = &network::measure_copy_bandwidth;
+  auto* texel_read = &network::measure_texel_read_bandwidth;
   benchmark::RegisterBenchmark("roofline/peak_fma", bench::peak_flops)->UseManualTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("roofline/copy", bench::bandwidth, runtime_copy)->UseManualTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("roofline/texel_read", bench::bandwidth, texel_read)

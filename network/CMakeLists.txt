@@ -4,6 +4,8 @@ add_library(vkservo_network
   src/kernel_tuner.cpp
   src/weight_arena.cpp
   src/conv2d_layer.cpp
+  src/conv2d_winograd.cpp
+  src/roofline.cpp
   src/maxpool2d_layer.cpp
   src/lrn_layer.cpp
   src/dense_layer.cpp

@@ -1,7 +1,7 @@
 include(EmbedShaders)
 file(GLOB shader_includes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.glsl)
 vkservo_embed_shaders(TARGET vkservo_shaders
-  SOURCES conv2d.comp conv2d_subgroup.comp conv2d_texel.comp maxpool2d.comp maxpool2d_texel.comp lrn.comp lrn_texel.comp dense.comp dense_texel.comp roofline_fma.comp roofline_copy.comp roofline_texel.comp
+  SOURCES conv2d.comp conv2d_subgroup.comp conv2d_texel.comp maxpool2d.comp maxpool2d_texel.comp lrn.comp lrn_texel.comp dense.comp dense_texel.comp winograd_input.comp winograd_gemm.comp winograd_output.comp roofline_fma.comp roofline_copy.comp roofline_texel.comp
   DEPENDS ${shader_includes})
 add_library(vkservo::shaders ALIAS vkservo_shaders)
 set_target_properties(vkservo_shaders PROPERTIES EXPORT_NAME shaders)

@@ -5,6 +5,7 @@
 //   y = x / (bias + alpha / size * sum_{window} x^2) ^ beta
 // with the window [c - floor((size-1)/2), c + ceil((size-1)/2)] clipped to the channels.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_samplerless_texture_functions : require
 
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;

@@ -2,6 +2,7 @@
 // Max pooling, NCHW fp32. Padding never wins: padded positions are skipped, as ONNX and
 // PyTorch define it. The output size (floor or ceil mode) is computed on the host.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;
 

@@ -63,7 +63,12 @@ std::vector<OpCase> odd_convs() {
           OpCase{"depthwise", {2, 6, 7, 9}, conv(6, 3, 3, 1, {1, 1, 1, 1}, 6)},
           OpCase{"one_pixel_output", {1, 8, 5, 5}, conv(130, 5, 5, 1, {0, 0, 0, 0})},
           OpCase{"batch3_groups2", {3, 8, 11, 10}, conv(10, 3, 3, 1, {1, 1, 1, 1}, 2, true)},
-          OpCase{"groups2_17_channels_each", {1, 6, 9, 30}, conv(34, 3, 3, 1, {1, 1, 1, 1}, 2, true)}};
+          OpCase{"groups2_17_channels_each", {1, 6, 9, 30}, conv(34, 3, 3, 1, {1, 1, 1, 1}, 2, true)},
+          // 3x3 stride 1 (the Winograd variant's layers): odd output sizes, so tiles of 2x2
+          // hang over the edge; asymmetric padding; one output pixel.
+          OpCase{"k3_s1_unpadded_odd", {2, 7, 12, 9}, conv(13, 3, 3, 1, {0, 0, 0, 0}, 1, true)},
+          OpCase{"k3_s1_asymmetric_pad", {1, 5, 6, 11}, conv(9, 3, 3, 1, {0, 1, 2, 0})},
+          OpCase{"k3_s1_one_pixel", {1, 4, 3, 3}, conv(8, 3, 3, 1, {0, 0, 0, 0})}};
 }
 
 class OddConv : public VulkanTest, public ::testing::WithParamInterface<OpCase> {};
@@ -72,13 +77,13 @@ INSTANTIATE_TEST_SUITE_P(Shapes, OddConv, ::testing::ValuesIn(odd_convs()), case
 
 // Every convolution kernel variant, forced, on the odd and the paper's cases: whichever a
 // device picks (or a tuning record chooses) has been compared with the CPU reference here.
-// A variant this device cannot run is skipped with a message (lavapipe runs all three).
+// A variant this device cannot run is skipped with a message (lavapipe runs them all).
 using ConvVariantCase = std::tuple<network::ConvKernel, OpCase>;
 class ConvVariant : public VulkanTest, public ::testing::WithParamInterface<ConvVariantCase> {};
 TEST_P(ConvVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
   const runtime::DeviceInfo& device = context().info();
-  if (!network::Conv2dLayer::runs_on(kernel, device))
+  if (!network::Conv2dLayer::runs_on(kernel, device, std::get<Conv2dParams>(op.params)))
     GTEST_SKIP() << device.name << " cannot run the " << network::name(kernel) << " kernel: it is not tested here";
   network::KernelPolicy policy;
   policy.conv = kernel;
@@ -87,12 +92,18 @@ TEST_P(ConvVariant, MatchesReference) {
 std::string variant_case_name(const ::testing::TestParamInfo<ConvVariantCase>& info) {
   return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
 }
-const auto kConvKernels = ::testing::Values(network::ConvKernel::portable, network::ConvKernel::subgroup,
-                                            network::ConvKernel::texel, network::ConvKernel::texel16);
-INSTANTIATE_TEST_SUITE_P(Shapes, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(odd_convs())),
-                         variant_case_name);
-INSTANTIATE_TEST_SUITE_P(Paper, ConvVariant, ::testing::Combine(kConvKernels, ::testing::ValuesIn(paper_convs(2))),
-                         variant_case_name);
+// Every variant with every case it takes (winograd: the 3x3 stride-1 ones).
+std::vector<ConvVariantCase> variant_cases(const std::vector<OpCase>& ops) {
+  std::vector<ConvVariantCase> cases;
+  for (network::ConvKernel kernel : {network::ConvKernel::portable, network::ConvKernel::subgroup,
+                                     network::ConvKernel::texel, network::ConvKernel::texel16,
+                                     network::ConvKernel::winograd})
+    for (const OpCase& op : ops)
+      if (network::Conv2dLayer::takes(kernel, std::get<Conv2dParams>(op.params))) cases.emplace_back(kernel, op);
+  return cases;
+}
+INSTANTIATE_TEST_SUITE_P(Shapes, ConvVariant, ::testing::ValuesIn(variant_cases(odd_convs())), variant_case_name);
+INSTANTIATE_TEST_SUITE_P(Paper, ConvVariant, ::testing::ValuesIn(variant_cases(paper_convs(2))), variant_case_name);
 
 // Which kernel a convolution records for a policy.
 std::string recorded_conv_shader(runtime::Context& context, network::ConvKernel kernel, uint32_t out_channels = 8) {
@@ -106,7 +117,8 @@ std::string recorded_conv_shader(runtime::Context& context, network::ConvKernel 
   runtime::Buffer output(context, out.bytes(), runtime::MemoryUse::device, "out");
   runtime::DescriptorArena arena(context, 1, 4);
   runtime::Sequence sequence(context);
-  layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out});
+  layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out},
+               {});
   const std::vector<std::string_view> shaders = sequence.dispatched_shaders();
   return shaders.size() == 1 ? std::string(shaders[0]) : "(" + std::to_string(shaders.size()) + " dispatches)";
 }
@@ -143,6 +155,71 @@ TEST_F(ConvKernelChoice, AForcedVariantTheDeviceCannotRunIsRefusedNamingTheLayer
     FAIL() << "the subgroup kernel was recorded on a context without subgroup broadcast";
   } catch (const ShaderError& error) {
     EXPECT_NE(std::string(error.what()).find("layer conv (Conv2d): kernel 'subgroup' cannot run"), std::string::npos)
+        << error.what();
+  }
+}
+
+TEST_F(ConvKernelChoice, WinogradRecordsItsThreePassesAndIsRefusedOtherKernelShapes) {
+  if (!context().info().texel_buffers) GTEST_SKIP() << context().info().name << " has no texel buffers";
+  network::KernelPolicy policy;
+  policy.conv = network::ConvKernel::winograd;
+  network::LayerChain chain(context(), {1, 4, 9, 9}, false, policy);
+  chain.add<network::Conv2dLayer>("conv3x3", conv(8, 3, 3, 1, {1, 1, 1, 1}), std::vector<float>(8 * 4 * 9, 0.1f),
+                                  std::vector<float>{}, network::ConvKernel::winograd);
+  chain.build();
+  EXPECT_EQ(chain.sequence().dispatched_shaders(),
+            (std::vector<std::string_view>{"winograd_input", "winograd_gemm", "winograd_output"}));
+  EXPECT_GT(chain.layers()[0]->workspace_bytes({1, 4, 9, 9}), 0u);
+
+  // Without a tuning record, winograd is picked for wide layers only (128 inputs and 64
+  // outputs per group and more), the direct texel kernel for narrow ones like this.
+  for (const auto& [in_channels, out_channels, expected] :
+       {std::tuple<uint32_t, uint32_t, const char*>{128, 64, "winograd"}, {4, 8, "texel"}}) {
+    network::KernelPolicy untuned;
+    untuned.tuning = network::Tuning::off;
+    network::LayerChain automatic(context(), {1, in_channels, 9, 9}, false, untuned);
+    automatic.add<network::Conv2dLayer>("auto3x3", conv(out_channels, 3, 3, 1, {1, 1, 1, 1}),
+                                        std::vector<float>(size_t{out_channels} * in_channels * 9, 0.1f),
+                                        std::vector<float>{});
+    EXPECT_EQ(automatic.layers()[0]->variant(), expected) << in_channels << " -> " << out_channels;
+  }
+
+  network::WeightArena weights(context());
+  for (const Conv2dParams& other : {conv(8, 5, 5, 1, {2, 2, 2, 2}), conv(8, 3, 3, 2, {1, 1, 1, 1}),
+                                    conv(8, 3, 3, 1, {2, 2, 2, 2}, 1, false, 2)}) {
+    try {
+      network::Conv2dLayer layer(context(), weights, "not3x3s1", other,
+                                 std::vector<float>(size_t{8} * 4 * other.kernel_h * other.kernel_w, 0.1f), {},
+                                 network::ConvKernel::winograd);
+      FAIL() << "winograd was accepted for a " << other.kernel_h << "x" << other.kernel_w << " stride "
+             << other.stride_h << " dilation " << other.dilation_h << " layer";
+    } catch (const ShaderError& error) {
+      EXPECT_NE(std::string(error.what()).find("layer not3x3s1 (Conv2d): kernel 'winograd' cannot run"),
+                std::string::npos)
+          << error.what();
+      EXPECT_NE(std::string(error.what()).find("3x3"), std::string::npos) << error.what();
+    }
+  }
+}
+
+TEST_F(ConvKernelChoice, AWinogradLayerRecordedWithoutItsWorkspaceIsRefusedNamingIt) {
+  if (!context().info().texel_buffers) GTEST_SKIP() << context().info().name << " has no texel buffers";
+  network::WeightArena weights(context());
+  network::Conv2dLayer layer(context(), weights, "no_workspace", conv(8, 3, 3, 1, {1, 1, 1, 1}),
+                             std::vector<float>(8 * 2 * 9, 0.1f), {}, network::ConvKernel::winograd);
+  const Shape4 in{1, 2, 6, 6};
+  const Shape4 out = layer.output_shape(in);
+  weights.upload();
+  runtime::Buffer input(context(), in.bytes(), runtime::MemoryUse::device, "in");
+  runtime::Buffer output(context(), out.bytes(), runtime::MemoryUse::device, "out");
+  runtime::DescriptorArena arena(context(), 3, 8);
+  runtime::Sequence sequence(context());
+  try {
+    layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out},
+                 {});
+    FAIL() << "a Winograd layer was recorded without a workspace";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("layer no_workspace (Conv2d): the workspace"), std::string::npos)
         << error.what();
   }
 }
@@ -197,13 +274,14 @@ TEST_F(ConvErrors, OutputBufferTooSmallOrOfTheWrongShapeIsRefused) {
   runtime::DescriptorArena arena(context(), 2, 8);
   runtime::Sequence sequence(context());
   try {
-    layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out});
+    layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out},
+               {});
     FAIL() << "an output buffer 4 bytes short was accepted";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("small_out"), std::string::npos) << error.what();
   }
   EXPECT_THROW(layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in},
-                            {runtime::BufferSlice::whole(input), Shape4{1, 4, 3, 3}}),
+                            {runtime::BufferSlice::whole(input), Shape4{1, 4, 3, 3}}, {}),
                InputError);
 }
 

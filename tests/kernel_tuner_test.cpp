@@ -104,7 +104,7 @@ TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMat
   runtime::ContextOptions options = validated_options(&messages_);
   options.pipeline_cache_dir = dir;
   runtime::Context tuned_context(options);
-  const network::NetworkDesc desc = network::paper_network(0.125f);
+  const network::NetworkDesc desc = network::paper_network(0.125f, 131, 131);  // 131x131: every layer, a third of the time
   network::KernelPolicy policy;
   policy.tuning = network::Tuning::measure;
   size_t progress_calls = 0, total = 0;

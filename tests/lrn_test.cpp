@@ -40,6 +40,15 @@ TEST_F(LrnErrors, NonPositiveSizeOrBiasIsRefused) {
   EXPECT_THROW(network::LrnLayer(context(), "lrn", LrnParams{5, 1e-4f, 0.75f, 0.0f}), InputError);
   EXPECT_THROW(network::LrnLayer(context(), "lrn", LrnParams{5, NAN, 0.75f, 1.0f}), InputError);
 }
+TEST_F(LrnErrors, AWindowPastTheUnrolledLimitIsRefusedNamingIt) {
+  try {
+    network::LrnLayer(context(), "wide_lrn", LrnParams{64, 1e-4f, 0.75f, 1.0f});
+    FAIL() << "an LRN of size 64 was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("layer wide_lrn (LRN): size 64 is outside 1-63"), std::string::npos)
+        << error.what();
+  }
+}
 
 }  // namespace
 }  // namespace vkservo::testing

@@ -40,6 +40,8 @@ std::vector<OpCase> cases() {
   result.push_back({"k3_s3_pad1_ceil_rect", {1, 5, 10, 7}, pool(3, 3, 3, {1, 1, 1, 1}, true)});
   result.push_back({"k3_s2_floor_odd", {1, 7, 54, 31}, pool(3, 3, 2, {0, 0, 0, 0}, false)});
   result.push_back({"k2x3_asymmetric_pad", {3, 2, 9, 11}, pool(2, 3, 1, {1, 0, 0, 1}, false)});
+  // Past the 49 taps the kernels unroll: the rolled loop (a global pool of a 13x13 map).
+  result.push_back({"k13_global_rolled", {1, 6, 13, 13}, pool(13, 13, 1, {0, 0, 0, 0}, false)});
   return result;
 }
 

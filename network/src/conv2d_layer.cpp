@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "conv2d_winograd.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/core/error.hpp"
@@ -36,23 +37,31 @@ struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.co
 };
 
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
-ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, uint32_t out_per_group,
-                         const std::string& layer) {
+ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, const Conv2dParams& params,
+                         uint32_t in_per_group, const std::string& layer) {
   auto refuse = [&](const char* why) -> ConvKernel {
     throw ShaderError("layer " + layer + " (Conv2d): kernel '" + std::string(name(wanted)) + "' cannot run on " +
                       device.name + ": " + why);
   };
   if (wanted != ConvKernel::automatic) {
-    if (Conv2dLayer::runs_on(wanted, device)) return wanted;
-    return refuse(wanted == ConvKernel::subgroup ? "it needs subgroups of 8 or more lanes that broadcast"
-                                                 : "it needs R32F and RGBA32F uniform texel buffers");
+    if (Conv2dLayer::runs_on(wanted, device, params)) return wanted;
+    if (wanted == ConvKernel::subgroup) return refuse("it needs subgroups of 8 or more lanes that broadcast");
+    if (!Conv2dLayer::takes(wanted, params)) return refuse("it takes 3x3 kernels of stride 1 without dilation only");
+    return refuse("it needs R32F and RGBA32F uniform texel buffers");
   }
+  const uint32_t out_per_group = params.out_channels / params.groups;
+  // Winograd F(2,3) for wide 3x3 layers: 1.4-2.2x the direct texel kernels at the paper's
+  // conv3-5 (192-256 input channels per group) on both lavapipe generations, but 1.1-1.4x
+  // slower at the shipped width-0.25 model's (48-64), where its three passes' fixed cost
+  // and short sums do not pay (docs/benchmarks.md).
+  if (Conv2dLayer::runs_on(ConvKernel::winograd, device, params) && in_per_group >= 128 && out_per_group >= 64)
+    return ConvKernel::winograd;
   // Texel operands are vector gathers where storage-buffer loads are lane loops (lavapipe);
   // with fewer than 4 channels per group (depthwise) most of a tile would be dropped.
   if (device.texel_buffers && out_per_group >= 4) return ConvKernel::texel;
   // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
   // channels that are dropped.
-  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device) && out_per_group >= kSubgroupChannels)
+  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params) && out_per_group >= kSubgroupChannels)
     return ConvKernel::subgroup;
   return ConvKernel::portable;
 }
@@ -80,11 +89,17 @@ std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Co
 
 }  // namespace
 
-bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device) {
+bool Conv2dLayer::takes(ConvKernel kernel, const Conv2dParams& params) {
+  return kernel != ConvKernel::winograd || winograd::applies(params);
+}
+
+bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params) {
+  if (!takes(kernel, params)) return false;
   switch (kernel) {
     case ConvKernel::subgroup: return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
     case ConvKernel::texel:
     case ConvKernel::texel16: return device.texel_buffers;
+    case ConvKernel::winograd: return device.texel_buffers;
     case ConvKernel::automatic:
     case ConvKernel::portable: break;
   }
@@ -109,7 +124,8 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   if (bias.size() != p.out_channels)
     fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
   in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
-  kernel_ = choose_kernel(context_.info(), kernel, p.out_channels / p.groups, name_);
+  kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_);
+  if (kernel_ == ConvKernel::winograd) weight = winograd::transform_weights(weight, p, in_per_group_);
   if (kernel_ == ConvKernel::texel || kernel_ == ConvKernel::texel16) {
     channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;
     weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
@@ -134,13 +150,18 @@ Shape4 Conv2dLayer::output_shape(const Shape4& input) const {
 }
 
 void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-                         const TensorView& output) const {
+                         const TensorView& output, const runtime::BufferSlice& workspace) const {
   const auto [in, out] = check_tensors(input, output);
   const Conv2dParams& p = params_;
   const uint32_t out_per_group = p.out_channels / p.groups;
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
+  if (kernel_ == ConvKernel::winograd) {
+    winograd::record(context_, sequence, arena, p, in_per_group_, i, o,
+                     {in, weight, bias, out, check_workspace(workspace, i)}, name_);
+    return;
+  }
   if (channel_vecs_ > 0) {
     // As few pixels per invocation as keep the tiles of a row at ceil(width / 8): 13 wide
     // rows take 2 tiles of 7, not 2 of 8 with 3 computed and dropped.
@@ -177,6 +198,11 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, local),
                                        p.groups * runtime::ceil_div(out_per_group, channels), o.n};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
+}
+
+uint64_t Conv2dLayer::workspace_bytes(const Shape4& input) const {
+  if (kernel_ != ConvKernel::winograd) return 0;
+  return winograd::workspace_bytes(context_, params_, in_per_group_, input, output_shape(input));
 }
 
 double Conv2dLayer::flops(const Shape4& input) const {

@@ -90,7 +90,7 @@ Shape4 DenseLayer::output_shape(const Shape4& input) const {
 }
 
 void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-                        const TensorView& output) const {
+                        const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == DenseKernel::texel;
   const runtime::ComputePipeline& pipeline =

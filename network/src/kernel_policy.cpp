@@ -9,9 +9,9 @@
 namespace vkservo::network {
 namespace {
 
-constexpr std::array<std::pair<ConvKernel, std::string_view>, 5> kConvNames{
+constexpr std::array<std::pair<ConvKernel, std::string_view>, 6> kConvNames{
     {{ConvKernel::automatic, "auto"}, {ConvKernel::portable, "portable"}, {ConvKernel::subgroup, "subgroup"},
-     {ConvKernel::texel, "texel"}, {ConvKernel::texel16, "texel16"}}};
+     {ConvKernel::texel, "texel"}, {ConvKernel::texel16, "texel16"}, {ConvKernel::winograd, "winograd"}}};
 constexpr std::array<std::pair<WindowKernel, std::string_view>, 3> kWindowNames{
     {{WindowKernel::automatic, "auto"}, {WindowKernel::portable, "portable"}, {WindowKernel::texel, "texel"}}};
 constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{

@@ -24,9 +24,10 @@ std::vector<std::pair<std::string, KernelPolicy>> KernelTuner::variants(const Op
   std::vector<std::pair<std::string, KernelPolicy>> out;
   KernelPolicy policy;
   policy.tuning = Tuning::off;
-  if (std::holds_alternative<Conv2dParams>(op.params)) {
-    for (ConvKernel k : {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16}) {
-      if (!Conv2dLayer::runs_on(k, device)) continue;
+  if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
+    for (ConvKernel k :
+         {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16, ConvKernel::winograd}) {
+      if (!Conv2dLayer::runs_on(k, device, *conv)) continue;
       policy.conv = k;
       out.emplace_back(name(k), policy);
     }

@@ -1,5 +1,7 @@
 #include "vkservo/network/layer_chain.hpp"
 
+#include <algorithm>
+
 #include "vkservo/network/layer_factory.hpp"
 
 #include "vkservo/runtime/context.hpp"
@@ -35,11 +37,17 @@ void LayerChain::build() {
   for (size_t i = 0; i < shapes_.size(); ++i)
     activations_.emplace_back(context_, shapes_[i].bytes(), runtime::MemoryUse::device,
                               i == 0 ? "input" : layers_[i - 1]->name() + " output");
+  uint64_t workspace_bytes = 0;  // one workspace, used by one layer at a time
+  for (size_t i = 0; i < layers_.size(); ++i)
+    workspace_bytes = std::max(workspace_bytes, layers_[i]->workspace_bytes(shapes_[i]));
+  if (workspace_bytes > 0)
+    workspace_ = std::make_unique<runtime::Buffer>(context_, workspace_bytes, runtime::MemoryUse::device, "workspace");
+  const runtime::BufferSlice workspace = workspace_ ? runtime::BufferSlice::whole(*workspace_) : runtime::BufferSlice{};
   descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
   auto sequence = std::make_unique<runtime::Sequence>(context_, timestamps_);
   for (size_t i = 0; i < layers_.size(); ++i) {
     layers_[i]->record(*sequence, *descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i]},
-                       {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]});
+                       {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]}, workspace);
   }
   sequence->finish();
   sequence_ = std::move(sequence);

@@ -11,10 +11,12 @@ namespace vkservo::network {
 namespace {
 
 constexpr uint32_t kLocalSize = 64;
+constexpr uint32_t kChannelsPerInvocation = 4;
+constexpr uint32_t kMaxSize = 63;  // the shaders unroll the window
 
-struct LrnPush {  // matches lrn.comp
-  uint32_t elements, channels, plane, size;
-  float alpha, beta, bias;
+struct LrnPush {  // matches shaders/include/lrn_main.glsl
+  uint32_t invocations, channels, plane;
+  float alpha_over_size, beta, bias;
 };
 
 }  // namespace
@@ -22,7 +24,9 @@ struct LrnPush {  // matches lrn.comp
 LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel)
     : Layer(context, std::move(name)), params_(params) {
   kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)");
-  if (params_.size == 0) fail("size must be positive");
+  if (params_.size == 0 || params_.size > kMaxSize)
+    fail("size " + std::to_string(params_.size) + " is outside 1-" + std::to_string(kMaxSize) +
+         " (the kernels unroll the window)");
   if (!std::isfinite(params_.alpha) || !std::isfinite(params_.beta) || !std::isfinite(params_.bias) ||
       params_.bias <= 0 || params_.alpha < 0)
     fail("alpha must be >= 0 and bias > 0 and all finite");
@@ -35,18 +39,22 @@ Shape4 LrnLayer::output_shape(const Shape4& input) const {
 }
 
 void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-                      const TensorView& output) const {
+                      const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == WindowKernel::texel;
+  const bool three_quarters = params_.beta == 0.75f;
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {texel ? shaders::ShaderId::lrn_texel : shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {},
+      {texel ? shaders::ShaderId::lrn_texel : shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1},
+       {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
        texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;
-  const LrnPush push{static_cast<uint32_t>(shape.elements()), shape.c, shape.h * shape.w, params_.size,
-                     params_.alpha, params_.beta, params_.bias};
+  const uint64_t invocations =
+      uint64_t{shape.n} * runtime::ceil_div(shape.c, kChannelsPerInvocation) * shape.h * shape.w;
+  const LrnPush push{static_cast<uint32_t>(invocations), shape.c, shape.h * shape.w,
+                     params_.alpha / static_cast<float>(params_.size), params_.beta, params_.bias};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
-                    runtime::linear_grid(shape.elements(), kLocalSize, context_.info()), {in}, {out}, name_);
+                    runtime::linear_grid(invocations, kLocalSize, context_.info()), {in}, {out}, name_);
 }
 
 double LrnLayer::flops(const Shape4& input) const { return static_cast<double>(input.elements()) * (2.0 * params_.size + 4); }

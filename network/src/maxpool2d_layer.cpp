@@ -11,9 +11,9 @@ namespace {
 
 constexpr uint32_t kLocalSize = 64;
 
-struct PoolPush {  // matches maxpool2d.comp
+struct PoolPush {  // matches shaders/include/maxpool2d_main.glsl
   uint32_t planes, in_height, in_width, out_height, out_width;
-  uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left;
+  uint32_t stride_h, stride_w, pad_top, pad_left;
 };
 
 }  // namespace
@@ -41,18 +41,17 @@ Shape4 MaxPool2dLayer::output_shape(const Shape4& input) const {
 }
 
 void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-                            const TensorView& output) const {
+                            const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const MaxPool2dParams& p = params_;
   const bool texel = kernel_ == WindowKernel::texel;
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {texel ? shaders::ShaderId::maxpool2d_texel : shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {},
-       texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
+      {texel ? shaders::ShaderId::maxpool2d_texel : shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1},
+       {p.kernel_h, p.kernel_w}, texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
-  const PoolPush push{i.n * i.c, i.h, i.w, o.h, o.w, p.kernel_h, p.kernel_w, p.stride_h, p.stride_w, p.pad_top,
-                      p.pad_left};
+  const PoolPush push{i.n * i.c, i.h, i.w, o.h, o.w, p.stride_h, p.stride_w, p.pad_top, p.pad_left};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                     runtime::linear_grid(o.elements(), kLocalSize, context_.info()), {in}, {out}, name_);
 }

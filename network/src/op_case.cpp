@@ -1,5 +1,7 @@
 #include "vkservo/network/op_case.hpp"
 
+#include <algorithm>
+
 #include "vkservo/network/window_size.hpp"
 
 namespace vkservo::network {
@@ -62,6 +64,29 @@ Shape4 output_shape(const OpParams& params, const Shape4& in) {
     Shape4 operator()(const DenseParams& p) const { return {in.n, p.out_features, 1, 1}; }
   } visitor{in};
   return std::visit(visitor, params);
+}
+
+namespace {
+
+uint64_t weight_count(const OpCase& op) {
+  if (const auto* c = std::get_if<Conv2dParams>(&op.params))
+    return uint64_t{c->out_channels} * (op.input.c / std::max(c->groups, 1u)) * c->kernel_h * c->kernel_w;
+  if (const auto* d = std::get_if<DenseParams>(&op.params)) return uint64_t{d->out_features} * op.input.features();
+  return 0;
+}
+
+}  // namespace
+
+double op_flops(const OpCase& op) {
+  const Shape4 out = output_shape(op.params, op.input);
+  if (const auto* c = std::get_if<Conv2dParams>(&op.params))
+    return 2.0 * double(out.elements()) * (op.input.c / std::max(c->groups, 1u)) * c->kernel_h * c->kernel_w;
+  if (std::holds_alternative<DenseParams>(op.params)) return 2.0 * double(op.input.features()) * double(out.elements());
+  return 0;
+}
+
+uint64_t op_bytes(const OpCase& op) {
+  return op.input.bytes() + output_shape(op.params, op.input).bytes() + weight_count(op) * sizeof(float);
 }
 
 }  // namespace vkservo::network

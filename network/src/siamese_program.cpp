@@ -106,23 +106,36 @@ void SiameseProgram::plan() {
   // Steps: 0 copies the images in, 1..K run the arm, K+1..K+M the head, K+M+1 copies out.
   // Arm tensor i (its input, then the intermediates) lives over [i, i+1]; tensor K is
   // where a single arm run lands when its feature slot cannot be bound directly.
+  // A layer's workspace (at batch 2, the largest it is recorded at) lives for its own step.
   const uint32_t k = static_cast<uint32_t>(arm_.size());
+  const uint32_t m = static_cast<uint32_t>(head_.size());
   std::vector<TensorLifetime> tensors;
   for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_shapes_[i].bytes(), i, i + 1});
   tensors.push_back({feature_bytes_, k, k + 1});
-  for (uint32_t j = 1; j < head_shapes_.size(); ++j) tensors.push_back({head_shapes_[j].bytes(), k + j, k + j + 1});
+  for (uint32_t j = 1; j <= m; ++j) tensors.push_back({head_shapes_[j].bytes(), k + j, k + j + 1});
+  for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_[i]->workspace_bytes(arm_shapes_[i]), i + 1, i + 1});
+  for (uint32_t j = 0; j < m; ++j) tensors.push_back({head_[j]->workspace_bytes(head_shapes_[j]), k + 1 + j, k + 1 + j});
   const uint64_t alignment = std::max<uint64_t>(
       {256, context_.info().min_storage_buffer_offset_alignment, context_.info().min_texel_buffer_offset_alignment});
   const ActivationPlan plan = plan_activations(tensors, alignment);
   arm_offsets_.assign(plan.offsets.begin(), plan.offsets.begin() + k + 1);
   head_offsets_ = {0};  // the head's input is the features buffer
-  head_offsets_.insert(head_offsets_.end(), plan.offsets.begin() + k + 1, plan.offsets.end());
+  head_offsets_.insert(head_offsets_.end(), plan.offsets.begin() + k + 1, plan.offsets.begin() + k + 1 + m);
+  for (uint32_t i = 0; i < k + m; ++i) {
+    const TensorLifetime& workspace = tensors[k + 1 + m + i];
+    workspaces_.push_back({plan.offsets[k + 1 + m + i], workspace.bytes});
+  }
 
   using runtime::MemoryUse;
   activations_ = std::make_unique<runtime::Buffer>(context_, plan.total_bytes, MemoryUse::device, "activations");
   features_ = std::make_unique<runtime::Buffer>(context_, 2 * feature_bytes_, MemoryUse::device, "features");
   staging_in_ = std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(), MemoryUse::upload, "images in");
   staging_out_ = std::make_unique<runtime::Buffer>(context_, head_shapes_.back().bytes(), MemoryUse::readback, "pose out");
+}
+
+runtime::BufferSlice SiameseProgram::workspace(const runtime::BufferSlice& arena, size_t layer) const {
+  const auto [offset, bytes] = workspaces_[layer];
+  return bytes == 0 ? runtime::BufferSlice{} : arena.sub(offset, bytes);
 }
 
 void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot,
@@ -138,7 +151,8 @@ void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uin
     const Shape4 in = with_batch(arm_shapes_[i], batch), out = with_batch(arm_shapes_[i + 1], batch);
     runtime::BufferSlice destination = arena.sub(arm_offsets_[i + 1], out.bytes());
     if (i + 1 == arm_.size() && direct) destination = features.sub(slot_offset, out.bytes());
-    arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes()), in}, {destination, out});
+    arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes()), in}, {destination, out},
+                    workspace(arena, i));
   }
   if (!direct)  // the slot's offset is not a legal binding offset on this device: copy instead
     sequence.copy(arena.sub(arm_offsets_.back(), feature_bytes_), features.sub(slot_offset, feature_bytes_),
@@ -151,7 +165,8 @@ void SiameseProgram::record_head(runtime::Sequence& sequence) {
     const Shape4 in = head_shapes_[j], out = head_shapes_[j + 1];
     const runtime::BufferSlice source =
         j == 0 ? runtime::BufferSlice::whole(*features_) : arena.sub(head_offsets_[j], in.bytes());
-    head_[j]->record(sequence, *descriptors_, {source, in}, {arena.sub(head_offsets_[j + 1], out.bytes()), out});
+    head_[j]->record(sequence, *descriptors_, {source, in}, {arena.sub(head_offsets_[j + 1], out.bytes()), out},
+                     workspace(arena, arm_.size() + j));
   }
   sequence.copy(arena.sub(head_offsets_.back(), head_shapes_.back().bytes()),
                 runtime::BufferSlice::whole(*staging_out_), "pose out");

@@ -24,14 +24,19 @@ class Conv2dLayer : public Layer {
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
   ConvKernel kernel() const { return kernel_; }
-  // Whether `kernel` can run on the device (automatic and portable always can).
-  static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device);
+  // Whether `kernel` computes layers of these parameters on any device (winograd takes 3x3
+  // stride-1 undilated kernels only; the others take every layer).
+  static bool takes(ConvKernel kernel, const Conv2dParams& params);
+  // Whether `kernel` can run this layer on the device (automatic and portable always can).
+  static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
-  uint32_t descriptor_buffers() const override { return 4; }
+  uint32_t descriptor_sets() const override { return kernel_ == ConvKernel::winograd ? 3 : 1; }
+  uint32_t descriptor_buffers() const override { return kernel_ == ConvKernel::winograd ? 8 : 4; }
+  uint64_t workspace_bytes(const Shape4& input) const override;
   void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-              const TensorView& output) const override;
+              const TensorView& output, const runtime::BufferSlice& workspace) const override;
   double flops(const Shape4& input) const override;
   uint64_t weight_bytes() const override { return weight_count_ * sizeof(float) + params_.out_channels * sizeof(float); }
 

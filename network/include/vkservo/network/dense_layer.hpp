@@ -37,7 +37,7 @@ class DenseLayer : public Layer {
   uint32_t descriptor_sets() const override { return static_cast<uint32_t>(chunks_.size()); }
   uint32_t descriptor_buffers() const override { return 4 * descriptor_sets(); }
   void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-              const TensorView& output) const override;
+              const TensorView& output, const runtime::BufferSlice& workspace) const override;
   double flops(const Shape4& input) const override;
   uint64_t weight_bytes() const override { return (uint64_t{in_features_} + 1) * params_.out_features * sizeof(float); }
 

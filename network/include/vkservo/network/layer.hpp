@@ -5,6 +5,9 @@
 //             layer, the shape and what was expected;
 //   record  - binds the given tensors (descriptor sets from the program's arena) and
 //             records its dispatches into a Sequence; barriers are the Sequence's job.
+//             A layer of several passes (Winograd) also gets a workspace for what its
+//             passes hand each other, sized by workspace_bytes() and planned by the
+//             program like an activation that lives for that one layer.
 // A layer keeps no per-shape state, so one layer (one copy of its weights) can be
 // recorded into several sequences: the Siamese arms at batch 2 and at batch 1.
 #include <cstdint>
@@ -36,8 +39,10 @@ class Layer {
   // What one record() takes from the descriptor arena.
   virtual uint32_t descriptor_sets() const { return 1; }
   virtual uint32_t descriptor_buffers() const = 0;
+  // Scratch device memory record() needs for an input shape (0: none).
+  virtual uint64_t workspace_bytes(const Shape4& /*input*/) const { return 0; }
   virtual void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-                      const TensorView& output) const = 0;
+                      const TensorView& output, const runtime::BufferSlice& workspace) const = 0;
 
   // Useful arithmetic for an input shape (2 per multiply-add), for benchmarks.
   virtual double flops(const Shape4& input) const = 0;
@@ -50,6 +55,8 @@ class Layer {
   // returns the slices trimmed to the tensors.
   std::pair<runtime::BufferSlice, runtime::BufferSlice> check_tensors(const TensorView& input,
                                                                       const TensorView& output) const;
+  // The first workspace_bytes(input) of `workspace`, or an error naming the layer when it is short.
+  runtime::BufferSlice check_workspace(const runtime::BufferSlice& workspace, const Shape4& input) const;
 
   runtime::Context& context_;
   std::string name_;

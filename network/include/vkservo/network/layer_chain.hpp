@@ -61,6 +61,7 @@ class LayerChain {
   std::vector<std::unique_ptr<Layer>> layers_;
   std::vector<Shape4> shapes_;  // shapes_[i] is the input of layer i; back() the output
   std::vector<runtime::Buffer> activations_;
+  std::unique_ptr<runtime::Buffer> workspace_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> sequence_;
 };

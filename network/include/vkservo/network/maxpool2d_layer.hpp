@@ -18,7 +18,7 @@ class MaxPool2dLayer : public Layer {
   Shape4 output_shape(const Shape4& input) const override;
   uint32_t descriptor_buffers() const override { return 2; }
   void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
-              const TensorView& output) const override;
+              const TensorView& output, const runtime::BufferSlice& workspace) const override;
   double flops(const Shape4& input) const override;
 
  private:

@@ -29,5 +29,9 @@ std::string op_kind(const OpParams& params);
 // The output shape of an op for an input shape (0 sizes when a window does not fit);
 // the layers add the checks against their weights.
 Shape4 output_shape(const OpParams& params, const Shape4& input);
+// Useful arithmetic of an op (2 per multiply-add; 0 for pooling and LRN) and the bytes it
+// must move at least (input, output and weights once), from its shape alone.
+double op_flops(const OpCase& op);
+uint64_t op_bytes(const OpCase& op);
 
 }  // namespace vkservo::network

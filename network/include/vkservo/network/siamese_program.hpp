@@ -87,6 +87,8 @@ class SiameseProgram {
   void plan();
   void record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot, uint32_t feature_slot);
   void record_head(runtime::Sequence& sequence);
+  // The workspace of layer `layer` (arm, then head) in the activation buffer; none for most.
+  runtime::BufferSlice workspace(const runtime::BufferSlice& arena, size_t layer) const;
   void check_image(std::span<const float> image, const char* role) const;
   PoseVector read_output() const;
   // Slot 0 of the features holds the image the head reads first.
@@ -99,6 +101,7 @@ class SiameseProgram {
   std::vector<std::unique_ptr<Layer>> arm_, head_;
   std::vector<Shape4> arm_shapes_, head_shapes_;  // inputs of each layer, then the output (pair recording)
   std::vector<uint64_t> arm_offsets_, head_offsets_;  // of those tensors in the activation buffer
+  std::vector<std::pair<uint64_t, uint64_t>> workspaces_;  // offset and bytes per layer, arm then head
   uint64_t feature_bytes_ = 0;  // one image's features
   std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;

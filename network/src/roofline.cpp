@@ -1,5 +1,6 @@
-#include "roofline.hpp"
+#include "vkservo/network/roofline.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
@@ -9,7 +10,7 @@
 #include "vkservo/runtime/sequence.hpp"
 #include "vkservo/runtime/transfer.hpp"
 
-namespace vkservo::bench {
+namespace vkservo::network {
 namespace {
 constexpr uint32_t kLocal = 1024;
 constexpr uint32_t kIterations = 2048;
@@ -63,4 +64,20 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   return {sequence.total_milliseconds(), 0, double(kCopyBytes)};
 }
 
-}  // namespace vkservo::bench
+Roofline Roofline::measure(runtime::Context& context) {
+  const RooflineSample fma = measure_peak_flops(context);
+  const RooflineSample copy = measure_copy_bandwidth(context);
+  const RooflineSample texel = measure_texel_read_bandwidth(context);
+  Roofline roofline;
+  roofline.gflops = fma.flops / fma.milliseconds * 1e-6;
+  roofline.gb_per_s = std::max(copy.bytes / copy.milliseconds, texel.bytes / texel.milliseconds) * 1e-6;
+  return roofline;
+}
+
+double Roofline::share(const OpCase& op, double milliseconds) const {
+  if (gflops <= 0 || gb_per_s <= 0 || milliseconds <= 0) return 0;
+  const double least_ms = std::max(op_flops(op) / gflops, static_cast<double>(op_bytes(op)) / gb_per_s) * 1e-6;
+  return least_ms / milliseconds;
+}
+
+}  // namespace vkservo::network

@@ -1,0 +1,144 @@
+#include "conv2d_winograd.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "vkservo/runtime/context.hpp"
+#include "vkservo/runtime/descriptor_arena.hpp"
+#include "vkservo/runtime/pipeline.hpp"
+#include "vkservo/runtime/sequence.hpp"
+
+namespace vkservo::network::winograd {
+namespace {
+
+constexpr uint32_t kPositions = 16;      // the 4x4 transformed tile
+constexpr uint32_t kChannelVecs = 2;     // output channels / 4 per product invocation
+constexpr uint32_t kBlockChannels = 4 * kChannelVecs;
+constexpr uint32_t kMaxTilesPerInvocation = 8;
+constexpr uint32_t kWorkgroup = 64;
+constexpr uint64_t kTexelBytes = 16;     // RGBA32F
+
+// What the three passes need to know of one input shape.
+struct Geometry {
+  uint32_t tiles_y, tiles_x, tiles;   // 2x2 output tiles, every image of the batch
+  uint32_t quads;                     // input channels of a group / 4, rounded up
+  uint32_t blocks_per_group, blocks;  // output channel blocks
+  uint64_t transformed_bytes, product_offset, product_bytes;
+};
+
+Geometry geometry(runtime::Context& context, const Conv2dParams& p, uint32_t in_per_group, const Shape4& input,
+                  const Shape4& output) {
+  Geometry g{};
+  g.tiles_y = runtime::ceil_div(output.h, 2);
+  g.tiles_x = runtime::ceil_div(output.w, 2);
+  g.tiles = input.n * g.tiles_y * g.tiles_x;
+  g.quads = runtime::ceil_div(in_per_group, 4);
+  g.blocks_per_group = runtime::ceil_div(p.out_channels / p.groups, kBlockChannels);
+  g.blocks = p.groups * g.blocks_per_group;
+  g.transformed_bytes = uint64_t{kPositions} * p.groups * g.quads * g.tiles * kTexelBytes;
+  const runtime::DeviceInfo& device = context.info();
+  const uint64_t alignment = std::max<uint64_t>(
+      {kTexelBytes, device.min_storage_buffer_offset_alignment, device.min_texel_buffer_offset_alignment});
+  g.product_offset = (g.transformed_bytes + alignment - 1) / alignment * alignment;
+  g.product_bytes = uint64_t{kPositions} * g.tiles * g.blocks * kChannelVecs * kTexelBytes;
+  return g;
+}
+
+struct InputPush {  // matches shaders/winograd_input.comp
+  uint32_t in_channels, in_height, in_width;
+  uint32_t tiles_y, tiles_x, tiles;
+  uint32_t pad_top, pad_left;
+  uint32_t groups;
+};
+struct ProductPush {  // matches shaders/winograd_gemm.comp
+  uint32_t tiles, tile_blocks, blocks, blocks_per_group;
+};
+struct OutputPush {  // matches shaders/winograd_output.comp
+  uint32_t out_channels, out_height, out_width;
+  uint32_t tiles_y, tiles_x, tiles;
+  uint32_t blocks, blocks_per_group, groups;
+};
+
+}  // namespace
+
+bool applies(const Conv2dParams& p) {
+  return p.kernel_h == 3 && p.kernel_w == 3 && p.stride_h == 1 && p.stride_w == 1 && p.dilation_h == 1 &&
+         p.dilation_w == 1;
+}
+
+std::vector<float> transform_weights(const std::vector<float>& weight, const Conv2dParams& p, uint32_t in_per_group) {
+  // G = [1 0 0; 1/2 1/2 1/2; 1/2 -1/2 1/2; 0 0 1]
+  constexpr float G[4][3] = {{1, 0, 0}, {0.5f, 0.5f, 0.5f}, {0.5f, -0.5f, 0.5f}, {0, 0, 1}};
+  const uint32_t out_per_group = p.out_channels / p.groups;
+  const uint32_t blocks_per_group = runtime::ceil_div(out_per_group, kBlockChannels);
+  const uint32_t blocks = p.groups * blocks_per_group;
+  const size_t channels = size_t{runtime::ceil_div(in_per_group, 4)} * 4;
+  std::vector<float> packed(size_t{kPositions} * blocks * channels * kBlockChannels, 0.0f);
+  for (uint32_t oc = 0; oc < p.out_channels; ++oc) {
+    const uint32_t in_group = oc % out_per_group;
+    const size_t block = size_t{oc / out_per_group} * blocks_per_group + in_group / kBlockChannels;
+    const uint32_t lane = in_group % kBlockChannels;  // channel vector x 4 + component
+    for (uint32_t ic = 0; ic < in_per_group; ++ic) {
+      const float* g = &weight[(size_t{oc} * in_per_group + ic) * 9];
+      float gg[4][3];  // G g
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j) gg[i][j] = G[i][0] * g[0 * 3 + j] + G[i][1] * g[1 * 3 + j] + G[i][2] * g[2 * 3 + j];
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+          const float u = gg[i][0] * G[j][0] + gg[i][1] * G[j][1] + gg[i][2] * G[j][2];  // (G g) G^T
+          const size_t xi = size_t(i) * 4 + j;
+          packed[((xi * blocks + block) * channels + ic) * kBlockChannels + lane] = u;
+        }
+    }
+  }
+  return packed;
+}
+
+uint64_t workspace_bytes(runtime::Context& context, const Conv2dParams& params, uint32_t in_per_group,
+                         const Shape4& input, const Shape4& output) {
+  const Geometry g = geometry(context, params, in_per_group, input, output);
+  return g.product_offset + g.product_bytes;
+}
+
+void record(runtime::Context& context, runtime::Sequence& sequence, runtime::DescriptorArena& arena,
+            const Conv2dParams& p, uint32_t in_per_group, const Shape4& i, const Shape4& o, const Bindings& b,
+            const std::string& layer) {
+  const Geometry g = geometry(context, p, in_per_group, i, o);
+  const runtime::BufferSlice transformed = b.workspace.sub(0, g.transformed_bytes);
+  const runtime::BufferSlice product = b.workspace.sub(g.product_offset, g.product_bytes);
+  constexpr VkFormat r32 = VK_FORMAT_R32_SFLOAT, rgba32 = VK_FORMAT_R32G32B32A32_SFLOAT, storage = VK_FORMAT_UNDEFINED;
+  {
+    const runtime::ComputePipeline& pipeline = context.pipeline(
+        {shaders::ShaderId::winograd_input, 2, sizeof(InputPush), {kWorkgroup, 1, 1}, {in_per_group}, {r32, storage}});
+    const runtime::BufferSlice bindings[] = {b.input, transformed};
+    const InputPush push{i.c, i.h, i.w, g.tiles_y, g.tiles_x, g.tiles, p.pad_top, p.pad_left, p.groups};
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
+                      {runtime::ceil_div(g.tiles, kWorkgroup), p.groups * g.quads, 1}, {b.input}, {transformed},
+                      layer + " input transform");
+  }
+  {
+    // As few tiles per invocation as keep the blocks at ceil(tiles / 8): 49 tiles take 7 of 7.
+    const uint32_t per_invocation = runtime::ceil_div(g.tiles, runtime::ceil_div(g.tiles, kMaxTilesPerInvocation));
+    const uint32_t tile_blocks = runtime::ceil_div(g.tiles, per_invocation);
+    const runtime::ComputePipeline& pipeline =
+        context.pipeline({shaders::ShaderId::winograd_gemm, 3, sizeof(ProductPush), {kWorkgroup, 1, 1},
+                          {per_invocation, kChannelVecs, g.quads}, {rgba32, rgba32, storage}});
+    const runtime::BufferSlice bindings[] = {transformed, b.weight, product};
+    const ProductPush push{g.tiles, tile_blocks, g.blocks, g.blocks_per_group};
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
+                      {runtime::ceil_div(uint64_t{kPositions} * tile_blocks, kWorkgroup), g.blocks, 1},
+                      {transformed, b.weight}, {product}, layer + " product");
+  }
+  {
+    const runtime::ComputePipeline& pipeline =
+        context.pipeline({shaders::ShaderId::winograd_output, 3, sizeof(OutputPush), {kWorkgroup, 1, 1},
+                          {p.relu ? 1u : 0u, kChannelVecs}, {rgba32, storage, storage}});
+    const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
+    const OutputPush push{o.c, o.h, o.w, g.tiles_y, g.tiles_x, g.tiles, g.blocks, g.blocks_per_group, p.groups};
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
+                      {runtime::ceil_div(g.tiles, kWorkgroup), g.blocks * kChannelVecs, 1}, {product, b.bias},
+                      {b.output}, layer + " output transform");
+  }
+}
+
+}  // namespace vkservo::network::winograd
