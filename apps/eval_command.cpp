@@ -104,11 +104,13 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   command->add_option("--connectors", o->connectors, "connectors to evaluate")->delimiter(',');
   command->add_option("--held-out", o->held_out, "the connector left out of training (marked in the tables)");
-  command->add_option("--pairs", o->pairs, "largest number of test pairs per connector (n^2 from the first n samples)");
-  command->add_option("--trials", o->trials, "insertion trials per connector");
+  command->add_option("--pairs", o->pairs, "largest number of test pairs per connector (n^2 from the first n samples)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--trials", o->trials, "insertion trials per connector")->check(CLI::NonNegativeNumber);
   command->add_option("--offset-mm", o->offset_mm, "largest start offset of the iterative trials");
   command->add_option("--offset-deg", o->offset_deg, "largest start rotation of the iterative trials");
-  command->add_option("--hard-tests", o->hard_tests, "tests per difficulty of the hard cases (0: none)");
+  command->add_option("--hard-tests", o->hard_tests, "tests per difficulty of the hard cases (0: none)")
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--hard-connector", o->hard_connector, "connector of the hard cases");
   command->add_option("--seed", o->seed, "seed of the trials");
   command->add_flag("--one-order", o->one_order,
@@ -129,6 +131,18 @@ void add_eval_command(CLI::App& app) {
     // The coarse network alone is the paper's way; the known-tilt trials and hard cases
     // run the whole cascade (the coarse network alone when no other model is given).
     // Every model is loaded before anything is written.
+    // Every connector's test samples are read (and checked) before anything is written.
+    std::map<std::string, std::vector<servo::sim::Sample>> tests;
+    for (const std::string& name : o->connectors) {
+      const std::filesystem::path dir = std::filesystem::path(o->data) / name;
+      if (!std::filesystem::exists(dir / "labels.csv")) continue;  // reported in the table
+      std::vector<servo::sim::Sample>& test = tests[name];
+      for (const auto& s : servo::sim::read_labels(dir))
+        if (s.split == "test") test.push_back(s);
+      if (test.empty())
+        throw InputError((dir / "labels.csv").string() + ": no test samples (split 'test') for connector " + name +
+                         " (a dataset of at least 10 images has some)");
+    }
     const NetworkCascade cascade = make_network_cascade(context, o->models, !o->one_order);
     NetworkEstimator& estimator = *cascade.coarse;
     servo::PoseEstimator& tilt_estimator = *cascade.estimator;
@@ -156,9 +170,7 @@ void add_eval_command(CLI::App& app) {
         continue;
       }
       const bool held = name == o->held_out;
-      std::vector<servo::sim::Sample> test;
-      for (const auto& s : servo::sim::read_labels(dir))
-        if (s.split == "test") test.push_back(s);
+      const std::vector<servo::sim::Sample>& test = tests.at(name);
       const int n = std::min<int>(static_cast<int>(test.size()), static_cast<int>(std::sqrt(double(o->pairs))));
       std::vector<std::vector<float>> features;
       for (int i = 0; i < n; ++i)

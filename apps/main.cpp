@@ -1,4 +1,5 @@
 // vkservo: learned visual servoing on any Vulkan device.
+#include <exception>
 #include <iostream>
 
 #include "commands.hpp"
@@ -21,6 +22,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
   } catch (const vkservo::Error& error) {
+    std::cerr << "vkservo: " << error.what() << "\n";
+    return 1;
+  } catch (const std::exception& error) {
+    // OpenCV, the filesystem and the standard library report bad input this way too: a
+    // message and an exit status, never an abort.
     std::cerr << "vkservo: " << error.what() << "\n";
     return 1;
   }

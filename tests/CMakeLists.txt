@@ -158,6 +158,12 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.eval_wide_model_needs_known_tilt COMMAND vkservo_cli eval --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx
     --wide-model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   set_tests_properties(cli.eval_wide_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "take part in the known-tilt trials: add --known-tilt")
+  # A connector whose dataset has no test samples (5 images: none held out) is refused by
+  # name with exit status 1 (it was a SEGV), and no --out directory is made.
+  set(empty_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-no-test)
+  add_test(NAME cli.eval_connector_without_test_samples COMMAND sh -c "rm -rf '${empty_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${empty_dir}/data/A1' --connector A1 --count 5 > /dev/null 2>&1; '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${empty_dir}/data' --connectors A1 --out '${empty_dir}/out'; echo \"exit=$?\"; [ -e '${empty_dir}/out' ] || echo nothing-written")
+  set_tests_properties(cli.eval_connector_without_test_samples PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "A1/labels.csv: no test samples .split 'test'. for connector A1.*exit=1.*nothing-written")
 endif()
 
 # find_package(vkservo) as a user's project does it: the build installed into a fresh

@@ -1,6 +1,8 @@
 // ONNX models exported from PyTorch (tools/make_fixtures.py) against PyTorch's own
 // outputs, against OpenCV DNN as a second implementation, and malformed files.
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <onnx/onnx_pb.h>
 
 #include <fstream>
@@ -154,6 +156,16 @@ onnx::ModelProto load_fixture(const std::string& name) {
 
 TEST(OnnxErrors, MissingEmptyTruncatedAndCorruptFiles) {
   EXPECT_THROW(network::import_onnx("/nonexistent/model.onnx"), ModelError);
+  // Not regular files: refused at once instead of read until memory runs out.
+  for (const char* special : {"/dev/zero", "/tmp"}) {
+    try {
+      network::import_onnx(special);
+      ADD_FAILURE() << special << " was read as a model";
+    } catch (const ModelError& error) {
+      EXPECT_NE(std::string(error.what()).find(std::string(special) + ": not a regular file"), std::string::npos)
+          << error.what();
+    }
+  }
   expect_model_error("", "empty");
   const std::string bytes = file_bytes(fixture("paper_small.onnx"));
   ASSERT_GT(bytes.size(), 1000u);
@@ -226,6 +238,104 @@ TEST(OnnxErrors, AWeightWithTooFewBytesIsRefused) {
   for (auto& t : *model.mutable_graph()->mutable_initializer())
     if (t.name() == "arm.0.weight") t.set_raw_data(t.raw_data().substr(0, 100));
   expect_model_error(model.SerializeAsString(), "arm.0.weight");
+}
+
+// ---- values that would wrap, truncate or overflow (issue 17): refused naming the value
+
+// Sets attribute `name` of the first node of `op` (every arm's, where `all`) to `ints`.
+void set_ints(onnx::ModelProto& model, const std::string& op, const std::string& name, std::vector<int64_t> ints,
+              bool all = true) {
+  for (auto& node : *model.mutable_graph()->mutable_node()) {
+    if (node.op_type() != op) continue;
+    onnx::AttributeProto* attribute = nullptr;
+    for (auto& a : *node.mutable_attribute())
+      if (a.name() == name) attribute = &a;
+    if (!attribute) {
+      attribute = node.add_attribute();
+      attribute->set_name(name);
+    }
+    attribute->clear_ints();
+    if (ints.size() == 1 && (name == "group" || name == "size")) {
+      attribute->set_type(onnx::AttributeProto::INT);
+      attribute->set_i(ints[0]);
+    } else {
+      attribute->set_type(onnx::AttributeProto::INTS);
+      for (int64_t v : ints) attribute->add_ints(v);
+    }
+    if (!all) break;
+  }
+}
+
+TEST(OnnxBounds, AWeightWithNegativeDimensionsIsRefusedBeforeAnyCopy) {
+  onnx::ModelProto model = load_fixture("vsnet_small.onnx");
+  bool changed = false;
+  for (auto& t : *model.mutable_graph()->mutable_initializer())
+    if (t.dims_size() == 2 && !changed) {  // a dense weight: same element count, both dims negative
+      t.set_dims(0, -t.dims(0));
+      t.set_dims(1, -t.dims(1));
+      changed = true;
+    }
+  ASSERT_TRUE(changed);
+  expect_model_error(model.SerializeAsString(), "negative dimension");
+}
+
+TEST(OnnxBounds, AttributesOfTheWrongLengthOrPastUint32AreRefusedNamingThem) {
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "Conv", "strides", {2});
+    expect_model_error(model.SerializeAsString(), "attribute 'strides' has 1 values; a 2-D op takes 2");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "Conv", "strides", {(int64_t{1} << 32) + 4, 4});
+    expect_model_error(model.SerializeAsString(), "strides[0] = 4294967300 is outside [1, 4294967295]");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "Conv", "group", {(int64_t{1} << 32) + 1});
+    expect_model_error(model.SerializeAsString(), "group = 4294967297 is outside");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "Conv", "pads", {0, 0, -1, 0});
+    expect_model_error(model.SerializeAsString(), "pads[2] = -1 is outside [0,");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "LRN", "size", {-1});
+    expect_model_error(model.SerializeAsString(), "size = -1 is outside [1,");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    set_ints(model, "MaxPool", "strides", {1, 2, 3});
+    expect_model_error(model.SerializeAsString(), "attribute 'strides' has 3 values");
+  }
+}
+
+TEST(OnnxBounds, AnImageInputPastTheSizeLimitIsRefusedBeforeAnythingIsPlanned) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  for (auto& input : *model.mutable_graph()->mutable_input())
+    if (input.type().tensor_type().shape().dim_size() == 4)
+      input.mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim(2)->set_dim_value((int64_t{1} << 32) + 227);
+  expect_model_error(model.SerializeAsString(), "rows; at most 16384 are supported");
+}
+
+TEST(OnnxBounds, AGemmWithANonFiniteAlphaIsRefused) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  bool changed = false;
+  for (auto& node : *model.mutable_graph()->mutable_node())
+    if (node.op_type() == "Gemm" && !changed) {
+      onnx::AttributeProto* alpha = nullptr;
+      for (auto& a : *node.mutable_attribute())
+        if (a.name() == "alpha") alpha = &a;
+      if (!alpha) alpha = node.add_attribute();
+      alpha->set_name("alpha");
+      alpha->set_type(onnx::AttributeProto::FLOAT);
+      alpha->set_f(std::numeric_limits<float>::quiet_NaN());
+      changed = true;
+    }
+  ASSERT_TRUE(changed);
+  expect_model_error(model.SerializeAsString(), "alpha and beta must be finite");
 }
 
 }  // namespace

@@ -27,6 +27,14 @@ std::vector<float> random_image(const NetworkDesc& desc, uint32_t seed, float lo
   return image;
 }
 
+// n values uniform in [-1, 1): weights of the hand-made networks below.
+std::vector<float> uniform_values(std::mt19937& rng, size_t n) {
+  std::uniform_real_distribution<float> dist(-1, 1);
+  std::vector<float> v(n);
+  for (float& x : v) x = dist(rng);
+  return v;
+}
+
 class SiameseProgramTest : public VulkanTest {
  protected:
   // Runs `desc` as a pair and as encode + estimate, and checks both against the CPU.
@@ -72,26 +80,39 @@ TEST_F(SiameseProgramTest, FeaturesOfBFirstSwapTheImages) {
   EXPECT_LE(reference::relative_error(crossed, std::vector<double>(straight.begin(), straight.end())), 1e-6);
 }
 
+// One convolution per arm (3 input channels, size x size images), flattened, and one
+// dense layer to the pose, with random weights.
+NetworkDesc one_conv_network(uint32_t size, const network::Conv2dParams& conv, uint32_t seed) {
+  NetworkDesc desc;
+  desc.architecture = "one_conv";
+  desc.height = desc.width = size;
+  std::mt19937 rng(seed);
+  const size_t taps = size_t{conv.kernel_h} * conv.kernel_w;
+  desc.arm.push_back(
+      {"conv", conv, uniform_values(rng, conv.out_channels * 3 * taps), uniform_values(rng, conv.out_channels)});
+  const network::Shape4 features = network::output_shape(conv, desc.image_shape());
+  desc.head.push_back({"fc", network::DenseParams{7, false}, uniform_values(rng, 7 * 2 * features.features()),
+                       uniform_values(rng, 7)});
+  return desc;
+}
+
 TEST_F(SiameseProgramTest, FeatureSlotAtAnUnbindableOffsetIsCopied) {
   // 5 features per image (20 bytes): the second slot's offset is not a legal binding
   // offset, so the single-image recordings copy the arm's output into place.
-  NetworkDesc desc;
-  desc.architecture = "tiny";
-  desc.height = desc.width = 3;
   network::Conv2dParams conv;
   conv.out_channels = 5;
   conv.kernel_h = conv.kernel_w = 3;
   conv.relu = true;
-  std::mt19937 rng(seed());
-  std::uniform_real_distribution<float> dist(-1, 1);
-  auto random = [&](size_t n) {
-    std::vector<float> v(n);
-    for (float& x : v) x = dist(rng);
-    return v;
-  };
-  desc.arm.push_back({"conv", conv, random(5 * 27), random(5)});
-  desc.head.push_back({"fc", network::DenseParams{7, false}, random(7 * 10), random(7)});
-  check_network(desc, -1, 1);
+  check_network(one_conv_network(3, conv, seed()), -1, 1);
+}
+
+TEST_F(SiameseProgramTest, AOneLayerArmWithAWideOutputRuns) {
+  // A 1x1 convolution per arm, flattened (4 x 32 x 32 features), then a dense layer to
+  // the pose: valid for ONNX and OpenCV, and was refused as "range ... lies outside
+  // activations" when the batch-2 output was sliced from the one-image feature tensor.
+  network::Conv2dParams conv;
+  conv.out_channels = 4;
+  check_network(one_conv_network(32, conv, seed()), -1, 1);
 }
 
 TEST_F(SiameseProgramTest, EstimateWithoutAReferenceAndWrongImageSizesAreRefused) {

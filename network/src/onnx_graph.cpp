@@ -8,14 +8,31 @@ namespace vkservo::network::onnx_import {
 namespace {
 
 const std::vector<size_t> kNone;
+constexpr int64_t kMaxElements = int64_t{1} << 34;  // 64 GiB of float32: past any device
 
-int64_t element_count(const onnx::TensorProto& t) {
-  int64_t count = 1;
-  for (int64_t d : t.dims()) count *= d;
-  return count;
+std::string dims_text(const onnx::TensorProto& t) {
+  std::string text = "[";
+  for (int i = 0; i < t.dims_size(); ++i) text += (i ? ", " : "") + std::to_string(t.dims(i));
+  return text + "]";
 }
 
 }  // namespace
+
+int64_t GraphIndex::element_count(const onnx::TensorProto& t, const onnx::NodeProto* user) const {
+  int64_t count = 1;
+  for (int64_t d : t.dims()) {
+    const std::string why = d < 0                       ? "has a negative dimension"
+                            : d > 0 && count > kMaxElements / d ? "has more than 2^34 elements"
+                                                                : "";
+    if (!why.empty()) {
+      const std::string what = "tensor '" + t.name() + "' of shape " + dims_text(t) + " " + why;
+      if (user) fail(*user, what);
+      fail(what);
+    }
+    count *= d;
+  }
+  return count;
+}
 
 GraphIndex::GraphIndex(const onnx::GraphProto& graph, std::string source) : graph_(graph), source_(std::move(source)) {
   for (const auto& t : graph_.initializer()) initializers_[t.name()] = &t;
@@ -57,7 +74,7 @@ std::vector<float> GraphIndex::floats(const std::string& tensor, const onnx::Nod
   if (t->data_type() != onnx::TensorProto::FLOAT)
     fail(user, "weight '" + tensor + "' has ONNX data type " + std::to_string(t->data_type()) +
                    "; vkservo reads float32 weights");
-  const int64_t count = element_count(*t);
+  const int64_t count = element_count(*t, &user);
   std::vector<float> values;
   if (t->has_raw_data()) {
     const std::string& raw = t->raw_data();
@@ -65,7 +82,8 @@ std::vector<float> GraphIndex::floats(const std::string& tensor, const onnx::Nod
       fail(user, "weight '" + tensor + "' holds " + std::to_string(raw.size()) + " bytes but its shape needs " +
                      std::to_string(count * 4) + " (truncated file?)");
     values.resize(static_cast<size_t>(count));
-    std::memcpy(values.data(), raw.data(), raw.size());  // ONNX raw data is little-endian, as is every Vulkan host
+    // ONNX raw data is little-endian, as is every Vulkan host. (No memcpy from an empty one.)
+    if (!raw.empty()) std::memcpy(values.data(), raw.data(), raw.size());
   } else {
     if (t->float_data_size() != count)
       fail(user, "weight '" + tensor + "' holds " + std::to_string(t->float_data_size()) +
@@ -78,18 +96,21 @@ std::vector<float> GraphIndex::floats(const std::string& tensor, const onnx::Nod
 std::vector<int64_t> GraphIndex::dims(const std::string& tensor, const onnx::NodeProto& user) const {
   const onnx::TensorProto* t = constant(tensor);
   if (!t) fail(user, "input '" + tensor + "' must be an initializer");
+  element_count(*t, &user);
+  for (int64_t d : t->dims())
+    if (d == 0) fail(user, "weight '" + tensor + "' of shape " + dims_text(*t) + " is empty");
   return {t->dims().begin(), t->dims().end()};
 }
 
 std::vector<int64_t> GraphIndex::ints(const std::string& tensor, const onnx::NodeProto& user) const {
   const onnx::TensorProto* t = constant(tensor);
   if (!t || t->data_type() != onnx::TensorProto::INT64) fail(user, "input '" + tensor + "' must be an int64 constant");
-  const int64_t count = element_count(*t);
+  const int64_t count = element_count(*t, &user);
   std::vector<int64_t> values;
   if (t->has_raw_data()) {
     if (t->raw_data().size() != static_cast<size_t>(count) * sizeof(int64_t)) fail(user, "constant '" + tensor + "' is truncated");
     values.resize(static_cast<size_t>(count));
-    std::memcpy(values.data(), t->raw_data().data(), t->raw_data().size());
+    if (count > 0) std::memcpy(values.data(), t->raw_data().data(), t->raw_data().size());
   } else {
     values.assign(t->int64_data().begin(), t->int64_data().end());
   }
@@ -98,7 +119,9 @@ std::vector<int64_t> GraphIndex::ints(const std::string& tensor, const onnx::Nod
 
 std::optional<float> GraphIndex::scalar(const std::string& tensor) const {
   const onnx::TensorProto* t = constant(tensor);
-  if (!t || t->data_type() != onnx::TensorProto::FLOAT || element_count(*t) != 1) return std::nullopt;
+  if (!t || t->data_type() != onnx::TensorProto::FLOAT || t->dims_size() > 4) return std::nullopt;
+  for (int64_t d : t->dims())
+    if (d != 1) return std::nullopt;
   if (t->has_raw_data() && t->raw_data().size() == sizeof(float)) {
     float v;
     std::memcpy(&v, t->raw_data().data(), sizeof v);
@@ -106,6 +129,25 @@ std::optional<float> GraphIndex::scalar(const std::string& tensor) const {
   }
   if (t->float_data_size() == 1) return t->float_data(0);
   return std::nullopt;
+}
+
+uint32_t GraphIndex::to_u32(const onnx::NodeProto& node, int64_t value, const std::string& what, int64_t minimum) const {
+  if (value < minimum || value > int64_t{UINT32_MAX})
+    fail(node, what + " = " + std::to_string(value) + " is outside [" + std::to_string(minimum) + ", " +
+                   std::to_string(UINT32_MAX) + "]");
+  return static_cast<uint32_t>(value);
+}
+
+std::vector<uint32_t> GraphIndex::axis_attribute(const onnx::NodeProto& node, const std::string& name, size_t count,
+                                                 uint32_t fallback, int64_t minimum) const {
+  const std::vector<int64_t> values = ints_attribute(node, name);
+  if (values.empty()) return std::vector<uint32_t>(count, fallback);
+  if (values.size() != count)
+    fail(node, "attribute '" + name + "' has " + std::to_string(values.size()) + " values; a 2-D op takes " +
+                   std::to_string(count));
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i < count; ++i) out.push_back(to_u32(node, values[i], name + "[" + std::to_string(i) + "]", minimum));
+  return out;
 }
 
 std::string GraphIndex::describe(const onnx::NodeProto& n) const {

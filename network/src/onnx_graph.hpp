@@ -35,6 +35,14 @@ class GraphIndex {
   // A one-element float constant.
   std::optional<float> scalar(const std::string& tensor) const;
 
+  // `value` of an attribute or a dimension as uint32, or an error naming the node, `what`
+  // and the value when it lies outside [minimum, 2^32 - 1] (never silently truncated).
+  uint32_t to_u32(const onnx::NodeProto& node, int64_t value, const std::string& what, int64_t minimum) const;
+  // A per-axis attribute (strides, dilations: 2 values; pads: 4) checked for its length and
+  // range; `fallback` for every axis when it is absent.
+  std::vector<uint32_t> axis_attribute(const onnx::NodeProto& node, const std::string& name, size_t count,
+                                       uint32_t fallback, int64_t minimum) const;
+
   void mark_used(size_t node) { used_.insert(node); }
   bool used(size_t node) const { return used_.count(node) > 0; }
 
@@ -44,6 +52,10 @@ class GraphIndex {
   [[noreturn]] void fail(const std::string& what) const;
 
  private:
+  // The element count of a constant; an error naming it for a negative dimension or a
+  // count past 2^34 (checked before anything is allocated from it).
+  int64_t element_count(const onnx::TensorProto& tensor, const onnx::NodeProto* user) const;
+
   const onnx::GraphProto& graph_;
   std::string source_;
   std::map<std::string, const onnx::TensorProto*> initializers_, constants_;

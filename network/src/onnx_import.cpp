@@ -2,9 +2,11 @@
 
 #include <onnx/checker.h>
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <tuple>
 
 #include "onnx_graph.hpp"
 #include "vkservo/core/error.hpp"
@@ -51,41 +53,34 @@ Conv2dParams conv_params(const GraphIndex& g, const onnx::NodeProto& n, const st
   const std::string pad_mode = string_attribute(n, "auto_pad", "NOTSET");
   if (pad_mode != "NOTSET" && pad_mode != "VALID") g.fail(n, "auto_pad=" + pad_mode + " is not supported (use explicit pads)");
   Conv2dParams p;
-  p.out_channels = static_cast<uint32_t>(w_dims[0]);
-  p.kernel_h = static_cast<uint32_t>(w_dims[2]);
-  p.kernel_w = static_cast<uint32_t>(w_dims[3]);
+  p.out_channels = g.to_u32(n, w_dims[0], "the weight's output channels", 1);
+  p.kernel_h = g.to_u32(n, w_dims[2], "the weight's kernel height", 1);
+  p.kernel_w = g.to_u32(n, w_dims[3], "the weight's kernel width", 1);
   const auto kernel = ints_attribute(n, "kernel_shape");
   if (!kernel.empty() && (kernel.size() != 2 || kernel[0] != w_dims[2] || kernel[1] != w_dims[3]))
     g.fail(n, "kernel_shape does not match the weight's shape");
-  const auto strides = ints_attribute(n, "strides"), pads = ints_attribute(n, "pads"), dil = ints_attribute(n, "dilations");
-  if (!strides.empty()) p.stride_h = static_cast<uint32_t>(strides.at(0)), p.stride_w = static_cast<uint32_t>(strides.at(1));
-  if (!dil.empty()) p.dilation_h = static_cast<uint32_t>(dil.at(0)), p.dilation_w = static_cast<uint32_t>(dil.at(1));
-  if (!pads.empty()) {
-    if (pads.size() != 4) g.fail(n, "pads must have 4 values");
-    p.pad_top = static_cast<uint32_t>(pads[0]), p.pad_left = static_cast<uint32_t>(pads[1]);
-    p.pad_bottom = static_cast<uint32_t>(pads[2]), p.pad_right = static_cast<uint32_t>(pads[3]);
-  }
-  p.groups = static_cast<uint32_t>(int_attribute(n, "group", 1));
+  const auto strides = g.axis_attribute(n, "strides", 2, 1, 1), dilations = g.axis_attribute(n, "dilations", 2, 1, 1),
+             pads = g.axis_attribute(n, "pads", 4, 0, 0);
+  std::tie(p.stride_h, p.stride_w) = std::tie(strides[0], strides[1]);
+  std::tie(p.dilation_h, p.dilation_w) = std::tie(dilations[0], dilations[1]);
+  std::tie(p.pad_top, p.pad_left, p.pad_bottom, p.pad_right) = std::tie(pads[0], pads[1], pads[2], pads[3]);
+  p.groups = g.to_u32(n, int_attribute(n, "group", 1), "group", 1);
   return p;
 }
 
 MaxPool2dParams pool_params(const GraphIndex& g, const onnx::NodeProto& n) {
-  const auto kernel = ints_attribute(n, "kernel_shape"), strides = ints_attribute(n, "strides"),
-             pads = ints_attribute(n, "pads"), dil = ints_attribute(n, "dilations");
-  if (kernel.size() != 2) g.fail(n, "only 2-D max pooling is supported");
-  for (int64_t d : dil)
+  if (ints_attribute(n, "kernel_shape").size() != 2) g.fail(n, "only 2-D max pooling is supported");
+  for (uint32_t d : g.axis_attribute(n, "dilations", 2, 1, 1))
     if (d != 1) g.fail(n, "dilated max pooling is not supported");
   if (string_attribute(n, "auto_pad", "NOTSET") != "NOTSET") g.fail(n, "auto_pad is not supported (use explicit pads)");
   if (int_attribute(n, "storage_order", 0) != 0) g.fail(n, "storage_order=1 is not supported");
   if (n.output_size() > 1 && !g.consumers(n.output(1)).empty()) g.fail(n, "the indices output is not supported");
   MaxPool2dParams p;
-  p.kernel_h = static_cast<uint32_t>(kernel[0]), p.kernel_w = static_cast<uint32_t>(kernel[1]);
-  if (!strides.empty()) p.stride_h = static_cast<uint32_t>(strides.at(0)), p.stride_w = static_cast<uint32_t>(strides.at(1));
-  if (!pads.empty()) {
-    if (pads.size() != 4) g.fail(n, "pads must have 4 values");
-    p.pad_top = static_cast<uint32_t>(pads[0]), p.pad_left = static_cast<uint32_t>(pads[1]);
-    p.pad_bottom = static_cast<uint32_t>(pads[2]), p.pad_right = static_cast<uint32_t>(pads[3]);
-  }
+  const auto kernel = g.axis_attribute(n, "kernel_shape", 2, 1, 1), strides = g.axis_attribute(n, "strides", 2, 1, 1),
+             pads = g.axis_attribute(n, "pads", 4, 0, 0);
+  std::tie(p.kernel_h, p.kernel_w) = std::tie(kernel[0], kernel[1]);
+  std::tie(p.stride_h, p.stride_w) = std::tie(strides[0], strides[1]);
+  std::tie(p.pad_top, p.pad_left, p.pad_bottom, p.pad_right) = std::tie(pads[0], pads[1], pads[2], pads[3]);
   p.ceil_mode = int_attribute(n, "ceil_mode", 0) != 0;
   return p;
 }
@@ -144,7 +139,7 @@ std::optional<Step> match_torch_lrn(GraphIndex& g, const std::string& x, std::st
   g.mark_used(divide);
   out = div.output(0);
   // PyTorch multiplies the window's mean by alpha: the same as ONNX's alpha / size on the sum.
-  LayerDesc layer{node_name(div), LrnParams{static_cast<uint32_t>(size), *alpha, *beta, *bias}, {}, {}};
+  LayerDesc layer{node_name(div), LrnParams{g.to_u32(div, size, "the window size", 1), *alpha, *beta, *bias}, {}, {}};
   return Step{divide, "LRN|torch|" + std::to_string(size), layer, false};
 }
 
@@ -183,7 +178,7 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
       step.relu = true;
     } else if (op == "LRN") {
       step.layer = LayerDesc{node_name(n),
-                             LrnParams{static_cast<uint32_t>(int_attribute(n, "size", 0)), float_attribute(n, "alpha", 1e-4f),
+                             LrnParams{g.to_u32(n, int_attribute(n, "size", 0), "size", 1), float_attribute(n, "alpha", 1e-4f),
                                        float_attribute(n, "beta", 0.75f), float_attribute(n, "bias", 1.0f)},
                              {}, {}};
     } else if (op == "MaxPool") {
@@ -257,8 +252,10 @@ LayerDesc dense_layer(GraphIndex& g, const onnx::NodeProto& n, std::string& t) {
   } else {
     transposed = false;  // MatMul: x [N, in] times W [in, out]
   }
-  const uint32_t out = static_cast<uint32_t>(transposed ? w_dims[0] : w_dims[1]);
+  // dims() has checked the dimensions positive and their product against the data.
+  const uint32_t out = g.to_u32(n, transposed ? w_dims[0] : w_dims[1], "the weight's output features", 1);
   const uint64_t in = static_cast<uint64_t>(transposed ? w_dims[1] : w_dims[0]);
+  if (!std::isfinite(alpha) || !std::isfinite(beta)) g.fail(n, "alpha and beta must be finite");
   if (!transposed) {
     std::vector<float> t_w(w.size());
     for (uint64_t i = 0; i < in; ++i)
@@ -381,6 +378,12 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
     for (int d = 1; d < 4; ++d) {
       if (!shape.dim(d).has_dim_value() || shape.dim(d).dim_value() <= 0)
         g.fail("input '" + image->name() + "' needs a fixed channel count, height and width");
+      // An image past 16384 pixels a side (or 64 channels) is no camera frame: refused
+      // before anything is sized from it.
+      const int64_t limit = d == 1 ? 64 : 16384;
+      if (shape.dim(d).dim_value() > limit)
+        g.fail("input '" + image->name() + "' has " + std::to_string(shape.dim(d).dim_value()) + " " +
+               (d == 1 ? "channels" : d == 2 ? "rows" : "columns") + "; at most " + std::to_string(limit) + " are supported");
       dims[d - 1] = static_cast<uint32_t>(shape.dim(d).dim_value());
     }
     if (image == images[0]) std::tie(desc.channels, desc.height, desc.width) = std::tie(dims[0], dims[1], dims[2]);
@@ -411,6 +414,16 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
 }
 
 NetworkDesc import_onnx(const std::filesystem::path& file) {
+  // A device, a FIFO or /dev/zero would be read until memory runs out: regular files only,
+  // and no larger than protobuf can parse.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error))
+    throw ModelError(file.string() + (std::filesystem::exists(file, error) ? ": not a regular file" : ": no such file"));
+  const uintmax_t size = std::filesystem::file_size(file, error);
+  if (error || size > kMaxModelBytes)
+    throw ModelError(file.string() + ": " + (error ? error.message() : std::to_string(size) + " bytes, over the " +
+                                                                          std::to_string(kMaxModelBytes >> 20) +
+                                                                          " MiB a model may have"));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ModelError(file.string() + ": cannot open the model file");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -149,8 +149,11 @@ void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uin
   const runtime::BufferSlice features = runtime::BufferSlice::whole(*features_);
   for (size_t i = 0; i < arm_.size(); ++i) {
     const Shape4 in = with_batch(arm_shapes_[i], batch), out = with_batch(arm_shapes_[i + 1], batch);
-    runtime::BufferSlice destination = arena.sub(arm_offsets_[i + 1], out.bytes());
-    if (i + 1 == arm_.size() && direct) destination = features.sub(slot_offset, out.bytes());
+    // The last layer writes the feature slot itself where it can be bound (the planned
+    // tensor K holds one image's features only, so it is not sliced at batch 2).
+    const runtime::BufferSlice destination = i + 1 == arm_.size() && direct
+                                                 ? features.sub(slot_offset, out.bytes())
+                                                 : arena.sub(arm_offsets_[i + 1], out.bytes());
     arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes()), in}, {destination, out},
                     workspace(arena, i));
   }

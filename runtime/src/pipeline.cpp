@@ -43,7 +43,8 @@ std::string PipelineDesc::key() const {
   return key;
 }
 
-ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc) : device_(context.device()), desc_(desc) {
+ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc)
+    : device_(context.device()), desc_(desc), set_layout_(device_), layout_(device_), pipeline_(device_) {
   check_limits(context.info(), desc);
   const std::string shader(shaders::name(desc.shader));
 
@@ -53,24 +54,24 @@ ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc) : d
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = desc.bindings;
   set_info.pBindings = bindings.data();
-  context.check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout_),
+  context.check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, set_layout_.replace()),
                 ("vkCreateDescriptorSetLayout (" + shader + ")").c_str());
 
   VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
   VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &set_layout_;
+  layout_info.pSetLayouts = set_layout_.address();
   layout_info.pushConstantRangeCount = desc.push_constant_bytes > 0 ? 1 : 0;
   layout_info.pPushConstantRanges = &push;
-  context.check(vkCreatePipelineLayout(device_, &layout_info, nullptr, &layout_),
+  context.check(vkCreatePipelineLayout(device_, &layout_info, nullptr, layout_.replace()),
                 ("vkCreatePipelineLayout (" + shader + ")").c_str());
 
   const std::span<const uint32_t> words = shaders::spirv(desc.shader);
   VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   module_info.codeSize = words.size_bytes();
   module_info.pCode = words.data();
-  VkShaderModule module = VK_NULL_HANDLE;
-  context.check(vkCreateShaderModule(device_, &module_info, nullptr, &module),
+  DeviceHandle<VkShaderModule, vkDestroyShaderModule> module(device_);
+  context.check(vkCreateShaderModule(device_, &module_info, nullptr, module.replace()),
                 ("vkCreateShaderModule (" + shader + ")").c_str());
 
   std::vector<uint32_t> values(desc.local_size.begin(), desc.local_size.end());
@@ -84,24 +85,16 @@ ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc) : d
   VkComputePipelineCreateInfo pipeline_info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   pipeline_info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   pipeline_info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pipeline_info.stage.module = module;
+  pipeline_info.stage.module = module.get();
   pipeline_info.stage.pName = "main";
   pipeline_info.stage.pSpecializationInfo = &specialization;
-  pipeline_info.layout = layout_;
+  pipeline_info.layout = layout_.get();
   const VkResult result = vkCreateComputePipelines(device_, context.pipeline_cache().handle(), 1, &pipeline_info,
-                                                   nullptr, &pipeline_);
-  vkDestroyShaderModule(device_, module, nullptr);
-  if (result != VK_SUCCESS) {
-    vkDestroyPipelineLayout(device_, layout_, nullptr);
-    vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
+                                                   nullptr, pipeline_.replace());
+  if (result != VK_SUCCESS)
     throw ShaderError("vkCreateComputePipelines (" + shader + ") failed: " + result_name(result));
-  }
 }
 
-ComputePipeline::~ComputePipeline() {
-  vkDestroyPipeline(device_, pipeline_, nullptr);
-  vkDestroyPipelineLayout(device_, layout_, nullptr);
-  vkDestroyDescriptorSetLayout(device_, set_layout_, nullptr);
-}
+ComputePipeline::~ComputePipeline() = default;
 
 }  // namespace vkservo::runtime

@@ -21,12 +21,18 @@ std::filesystem::path cache_file(const std::filesystem::path& directory, const D
 
 // The driver checks the header too, but a file from another driver must not even reach it.
 bool header_matches(const std::vector<char>& data, const DeviceInfo& info) {
-  VkPipelineCacheHeaderVersionOne header{};
+  // Read as plain words (the layout of VkPipelineCacheHeaderVersionOne): a corrupt file's
+  // version is not a valid value of the enum, so it is never loaded as one.
+  struct {
+    uint32_t size, version, vendor, device;
+    uint8_t uuid[VK_UUID_SIZE];
+  } header{};
+  static_assert(sizeof(header) == sizeof(VkPipelineCacheHeaderVersionOne));
   if (data.size() < sizeof(header)) return false;
   std::memcpy(&header, data.data(), sizeof(header));
-  return header.headerVersion == VK_PIPELINE_CACHE_HEADER_VERSION_ONE && header.headerSize >= sizeof(header) &&
-         header.vendorID == info.vendor_id && header.deviceID == info.device_id &&
-         std::memcmp(header.pipelineCacheUUID, info.pipeline_cache_uuid.data(), VK_UUID_SIZE) == 0;
+  return header.version == uint32_t{VK_PIPELINE_CACHE_HEADER_VERSION_ONE} && header.size >= sizeof(header) &&
+         header.vendor == info.vendor_id && header.device == info.device_id &&
+         std::memcmp(header.uuid, info.pipeline_cache_uuid.data(), VK_UUID_SIZE) == 0;
 }
 
 }  // namespace

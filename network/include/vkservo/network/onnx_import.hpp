@@ -14,6 +14,7 @@
 // Everything else is a ModelError naming the file, the node, its op and what is
 // supported. Metadata keys written by tools/export_onnx.py (vkservo.preprocess,
 // vkservo.channel_order, vkservo.label_convention) set preprocessing and convention.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -21,6 +22,10 @@
 #include "vkservo/network/network_desc.hpp"
 
 namespace vkservo::network {
+
+// Protobuf parses messages of up to 2 GiB; a model file past that (or not a regular
+// file: a device, a FIFO) is refused before it is read.
+inline constexpr uintmax_t kMaxModelBytes = uintmax_t{2} << 30;
 
 NetworkDesc import_onnx(const std::filesystem::path& file);
 // The same from bytes in memory; `source` names them in error messages.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vkservo/runtime/device_handle.hpp"
 #include "vkservo/shaders/shader_id.hpp"
 
 namespace vkservo::runtime {
@@ -46,17 +47,18 @@ class ComputePipeline {
   ComputePipeline& operator=(const ComputePipeline&) = delete;
 
   const PipelineDesc& desc() const { return desc_; }
-  VkPipeline handle() const { return pipeline_; }
-  VkPipelineLayout layout() const { return layout_; }
-  VkDescriptorSetLayout set_layout() const { return set_layout_; }
+  VkPipeline handle() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
+  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
   std::string_view name() const { return shaders::name(desc_.shader); }
 
  private:
   VkDevice device_;
   PipelineDesc desc_;
-  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  // In creation order: destroyed in the reverse, also when the constructor throws.
+  DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> set_layout_;
+  DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout> layout_;
+  DeviceHandle<VkPipeline, vkDestroyPipeline> pipeline_;
 };
 
 }  // namespace vkservo::runtime
