@@ -34,7 +34,8 @@ void add_tune_command(CLI::App& app) {
               << std::fixed << std::setprecision(1) << "roofline of this device: " << roofline.gflops
               << " GFLOP/s (FMA shader), " << roofline.gb_per_s << " GB/s (the faster of storage copy and texel read)\n"
               << std::left << std::setw(name_width) << "layer" << std::setw(11) << "op" << std::setw(16) << "input"
-              << std::setw(10) << "fastest" << std::right << std::setw(10) << "ms" << std::setw(10) << "GFLOP/s"
+              << std::setw(10) << "fastest" << std::setw(24) << "tile" << std::right << std::setw(10) << "ms"
+              << std::setw(10) << "GFLOP/s"
               << std::setw(11) << "% roofline" << "   every variant (ms)\n";
     double total = 0;
     for (const network::OpCase& op : ops) {
@@ -43,7 +44,9 @@ void add_tune_command(CLI::App& app) {
       total += result.milliseconds;
       std::cout << std::left << std::setw(name_width) << op.name << std::setw(11) << network::op_kind(op.params)
                 << std::setw(16) << op.input.str() << std::setw(10)
-                << (result.variant.empty() ? "(none ran)" : result.variant) << std::right << std::setprecision(3)
+                << (result.variant.empty() ? "(none ran)" : result.variant) << std::setw(24)
+                << (result.variant.empty() ? "-" : network::KernelTuner::tile(op, result.variant)) << std::right
+                << std::setprecision(3)
                 << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10);
       if (const double flops = network::op_flops(op); flops > 0)
         std::cout << flops / result.milliseconds * 1e-6;

@@ -59,7 +59,7 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.tune COMMAND vkservo_cli tune --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx)
   set_tests_properties(cli.tune PROPERTIES
     ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-tune-cache"
-    PASS_REGULAR_EXPRESSION "roofline of this device: [0-9.]+ GFLOP/s.*Conv2d +1x3x[0-9]+x[0-9]+ +(portable|subgroup|texel|texel16|winograd) +[0-9.]+ +[0-9.]+ +[0-9.]+%.*record: .*cli-tune-cache/kernels-"
+    PASS_REGULAR_EXPRESSION "roofline of this device: [0-9.]+ GFLOP/s.*Conv2d +1x3x[0-9]+x[0-9]+ +(portable|subgroup|texel|texel16|winograd) +[0-9]+ch x [0-9]+[a-z ]+[0-9x]* +[0-9.]+ +[0-9.]+ +[0-9.]+%.*record: .*cli-tune-cache/kernels-"
     FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME cli.bad_kernel_variable COMMAND vkservo_cli info --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx)
   set_tests_properties(cli.bad_kernel_variable PROPERTIES ENVIRONMENT "VKSERVO_CONV_KERNEL=fast;VKSERVO_CACHE_DIR=none"

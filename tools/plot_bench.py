@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-VARIANTS = ["portable", "subgroup", "texel", "texel16"]
+VARIANTS = ["portable", "subgroup", "texel", "texel16", "winograd"]
 
 
 def medians(path: Path) -> dict:
@@ -34,14 +34,14 @@ def main(results: Path, out: Path) -> None:
     for ax, (driver, path) in zip(axes[:, 0], drivers):
         rows = medians(path)
         layers = list(rows)
-        width = 0.2
+        width = 0.8 / len(VARIANTS)
         x = np.arange(len(layers))
         for i, variant in enumerate(VARIANTS + ["-"]):
             times = [rows[layer].get(variant, np.nan) for layer in layers]
             if all(np.isnan(times)):
                 continue
             label = "only kernel (LRN/pool: see table)" if variant == "-" else variant
-            ax.bar(x + (i - 1.5) * width, times, width, label=label)
+            ax.bar(x + (i - (len(VARIANTS) - 1) / 2) * width, times, width, label=label)
         ax.set_yscale("log")
         ax.set_xticks(x, layers, rotation=45)
         ax.set_ylabel("device ms (log)")

@@ -89,6 +89,21 @@ std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Co
 
 }  // namespace
 
+std::string Conv2dLayer::tile(ConvKernel kernel) {
+  auto tile = [](uint32_t channels, uint32_t pixels, const char* of) {
+    return std::to_string(channels) + "ch x " + std::to_string(pixels) + of;
+  };
+  switch (kernel) {
+    case ConvKernel::portable: return tile(kChannelsPerInvocation, kPixelsPerInvocation, "px");
+    case ConvKernel::subgroup: return tile(kSubgroupChannels, kSubgroupPixels, "px");
+    case ConvKernel::texel: return tile(8, kTexelMaxPixels, "px");
+    case ConvKernel::texel16: return tile(16, kTexelMaxPixels, "px");
+    case ConvKernel::winograd: return winograd::tile();
+    case ConvKernel::automatic: break;
+  }
+  return "-";
+}
+
 bool Conv2dLayer::takes(ConvKernel kernel, const Conv2dParams& params) {
   return kernel != ConvKernel::winograd || winograd::applies(params);
 }

@@ -36,6 +36,12 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
 
 }  // namespace
 
+std::string DenseLayer::tile(DenseKernel kernel) {
+  if (kernel == DenseKernel::texel) return "1 row";
+  if (kernel == DenseKernel::portable) return std::to_string(kRowsPerGroup) + " rows / " + std::to_string(kLocalSize);
+  return "-";
+}
+
 bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features) {
   return kernel != DenseKernel::texel || (device.texel_buffers && in_features % 4 == 0);
 }

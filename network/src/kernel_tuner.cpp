@@ -11,6 +11,7 @@
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
+#include "vkservo/network/lrn_layer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/shaders/shader_id.hpp"
 
@@ -129,6 +130,16 @@ std::string KernelTuner::key(const OpCase& op) {
         << c->dilation_h << "x" << c->dilation_w << " g " << c->groups << (c->relu ? " relu" : "");
   if (const auto* d = std::get_if<DenseParams>(&op.params)) key << " out " << d->out_features << (d->relu ? " relu" : "");
   return key.str();
+}
+
+std::string KernelTuner::tile(const OpCase& op, const std::string& variant) {
+  try {
+    if (std::holds_alternative<Conv2dParams>(op.params)) return Conv2dLayer::tile(parse_conv_kernel(variant, "variant"));
+    if (std::holds_alternative<DenseParams>(op.params)) return DenseLayer::tile(parse_dense_kernel(variant, "variant"));
+  } catch (const InputError&) {
+  }
+  if (std::holds_alternative<LrnParams>(op.params)) return LrnLayer::tile();
+  return "1px";  // max pooling: one output per invocation
 }
 
 const TuningResult* KernelTuner::recorded(const OpCase& op) const {

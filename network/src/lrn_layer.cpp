@@ -21,6 +21,8 @@ struct LrnPush {  // matches shaders/include/lrn_main.glsl
 
 }  // namespace
 
+std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
+
 LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel)
     : Layer(context, std::move(name)), params_(params) {
   kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)");

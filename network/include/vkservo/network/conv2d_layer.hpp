@@ -27,6 +27,8 @@ class Conv2dLayer : public Layer {
   // Whether `kernel` computes layers of these parameters on any device (winograd takes 3x3
   // stride-1 undilated kernels only; the others take every layer).
   static bool takes(ConvKernel kernel, const Conv2dParams& params);
+  // What one invocation of `kernel` computes (its register tile), for the tuner's table.
+  static std::string tile(ConvKernel kernel);
   // Whether `kernel` can run this layer on the device (automatic and portable always can).
   static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params);
   std::string variant() const override { return std::string(network::name(kernel_)); }

@@ -31,6 +31,8 @@ class DenseLayer : public Layer {
   DenseKernel kernel() const { return kernel_; }
   // Whether `kernel` can run on the device for `in_features` inputs.
   static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features);
+  // What one invocation (texel) or workgroup (portable) of `kernel` computes, for the tuner's table.
+  static std::string tile(DenseKernel kernel);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;

@@ -38,6 +38,8 @@ class KernelTuner {
   // Whether the layer has variants to choose from on this device.
   static bool tunable(const OpCase& op, const runtime::DeviceInfo& device);
   static std::string key(const OpCase& op);
+  // The register tile of `variant` of `op` ("8ch x 8px", ...), or "-".
+  static std::string tile(const OpCase& op, const std::string& variant);
 
   const TuningResult* recorded(const OpCase& op) const;
   // Times every variant of `op` on the device and records the fastest. A variant that

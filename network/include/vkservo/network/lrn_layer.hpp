@@ -12,6 +12,8 @@ class LrnLayer : public Layer {
            WindowKernel kernel = WindowKernel::automatic);
   std::string kind() const override { return "LRN"; }
   const LrnParams& params() const { return params_; }
+  // What one invocation computes (both variants), for the tuner's table.
+  static std::string tile();
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
