@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "network_estimator.hpp"
+#include "number_checks.hpp"
 #include "servo_report.hpp"
 #include "sim_options.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -59,14 +60,16 @@ void add_servo_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
   command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
-  command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation");
-  command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation");
+  command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation")
+      ->check(finite_in(0, 1000));
+  command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation")->check(finite_in(0, 180));
   command->add_option("--start-visible", o->start_visible,
                       "a hard case: start sideways from the reference where only this fraction (0-1] of the connector is in "
-                      "view (random direction, turned 5-10 deg)");
+                      "view (random direction, turned 5-10 deg)")
+      ->check(finite_in(0, 1));
   command->add_option("--seed", o->look.seed, "seed of the random start, lighting and oracle noise");
-  command->add_option("--noise-mm", o->noise_mm, "oracle noise per axis (uniform in +-)");
-  command->add_option("--noise-deg", o->noise_deg, "oracle noise per axis (uniform in +-)");
+  command->add_option("--noise-mm", o->noise_mm, "oracle noise per axis (uniform in +-)")->check(finite_in(0, 1000));
+  command->add_option("--noise-deg", o->noise_deg, "oracle noise per axis (uniform in +-)")->check(finite_in(0, 180));
   command->add_option("--gain", o->loop.gain, "fraction of each step taken far from the goal");
   command->add_option("--fine-gain", o->loop.fine_gain, "fraction taken near the goal (averages noise)");
   command->add_option("--max-iterations", o->loop.max_iterations, "give up after this many images");

@@ -1,5 +1,6 @@
 // `vkservo render` and `vkservo dataset`: the simulator on its own.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -24,6 +25,9 @@ void add_render_command(CLI::App& app) {
   command->add_option("--seed", look->seed, "seed of random lighting and noise");
   command->add_option("--out", *out, "PNG to write")->required();
   command->callback([scene, look, light, pose, out] {
+    // The format is known before anything is rendered (OpenCV picks it by extension).
+    if (std::filesystem::is_directory(*out) || !cv::haveImageWriter(*out))
+      throw InputError("--out " + *out + ": not an image file name OpenCV can write (e.g. render.png)");
     const servo::sim::Renderer renderer(scene->build(), light->build());
     const cv::Mat image = renderer.render(parse_pose(*pose), look->build());
     if (!cv::imwrite(*out, image)) throw InputError("cannot write " + *out);

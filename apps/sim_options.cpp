@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 
+#include "number_checks.hpp"
 #include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
@@ -12,8 +13,12 @@ namespace vkservo::apps {
 void SceneOptions::add_to(CLI::App* command) {
   command->add_option("--connector", connector, "A1 ... C3: shape A (blue), B (white), C (black), size 1-3");
   command->add_option("--texture", texture, "an image file as the scene instead of a connector")->check(CLI::ExistingFile);
-  command->add_option("--texture-size", texture_size, "the texture's width and height in mm")->expected(2);
-  command->add_option("--connector-offset", offset_mm, "move the connector on the sheet: x y in mm")->expected(2);
+  command->add_option("--texture-size", texture_size, "the texture's width and height in mm")
+      ->expected(2)
+      ->check(finite_in(1, 10000));
+  command->add_option("--connector-offset", offset_mm, "move the connector on the sheet: x y in mm")
+      ->expected(2)
+      ->check(finite_in(-1000, 1000));
 }
 
 servo::sim::SceneTexture SceneOptions::build() const {
@@ -25,12 +30,14 @@ servo::sim::SceneTexture SceneOptions::build() const {
 }
 
 void LookOptions::add_to(CLI::App* command) {
-  command->add_option("--gradient", render.gradient, "uneven lighting, 0-1");
-  command->add_option("--shadow", render.shadow, "darkness of the arm's shadow, 0-1");
-  command->add_option("--specular", render.specular, "brightness of a specular spot, 0-1");
-  command->add_option("--noise", render.noise_sigma, "sensor noise (standard deviation, 0-255 scale)");
-  command->add_option("--blur", render.blur_sigma, "blur in pixels");
-  command->add_option("--occlusion", render.occlusion, "fraction of the connector covered, 0-1");
+  command->add_option("--gradient", render.gradient, "uneven lighting, 0-1")->check(finite_in(0, 1));
+  command->add_option("--shadow", render.shadow, "darkness of the arm's shadow, 0-1")->check(finite_in(0, 1));
+  command->add_option("--specular", render.specular, "brightness of a specular spot, 0-1")->check(finite_in(0, 1));
+  command->add_option("--noise", render.noise_sigma, "sensor noise (standard deviation, 0-255 scale)")
+      ->check(finite_in(0, 255));
+  // Past 50 px a blur is a grey field; 1e5 ran for two minutes and 6.8 GB.
+  command->add_option("--blur", render.blur_sigma, "blur in pixels, 0-50")->check(finite_in(0, 50));
+  command->add_option("--occlusion", render.occlusion, "fraction of the connector covered, 0-1")->check(finite_in(0, 1));
   command->add_flag("--random-lighting", random, "draw lighting, noise and blur at random (from --seed)");
 }
 
@@ -49,8 +56,11 @@ servo::sim::RenderOptions LookOptions::build() const {
 
 void CameraLightOptions::add_to(CLI::App* command) {
   command->add_option("--ring-light", camera.ring_light, "share of the light from the camera's own LEDs, 0-1")
-      ->capture_default_str();
-  command->add_option("--gloss", camera.gloss, "peak of the LEDs' highlight on the scene, 0-1")->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0, 1));
+  command->add_option("--gloss", camera.gloss, "peak of the LEDs' highlight on the scene, 0-1")
+      ->capture_default_str()
+      ->check(finite_in(0, 1));
 }
 
 servo::sim::CameraModel CameraLightOptions::build() const {
@@ -69,8 +79,14 @@ Pose parse_pose(const std::string& text) {
     } catch (const std::exception&) {
       throw InputError("pose '" + text + "': '" + cell + "' is not a number");
     }
-    if (!std::isfinite(v[i])) throw InputError("pose '" + text + "': '" + cell + "' is not finite");
+    // A pose of the simulated arm: within a metre and a turn of the default.
+    const double limit = i < 3 ? 1000.0 : 360.0;
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > limit)
+      throw InputError("pose '" + text + "': '" + cell + "' is not a finite value within +-" +
+                       std::to_string(static_cast<int>(limit)) + (i < 3 ? " mm" : " deg"));
   }
+  if (std::getline(in, cell, ','))
+    throw InputError("pose '" + text + "': more than 6 values (x,y,z,roll,pitch,yaw in mm and degrees)");
   const double d = M_PI / 180.0;
   return pose_from_rpy({v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}, v[3] * d, v[4] * d, v[5] * d);
 }

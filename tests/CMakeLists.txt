@@ -74,10 +74,28 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.render_looking_away COMMAND vkservo_cli render --pose 0,0,0,0,80,0 --out ${sim_out}-away.png)
   set_tests_properties(cli.render_looking_away PROPERTIES PASS_REGULAR_EXPRESSION "nothing visible")
   add_test(NAME cli.render_nan_pose COMMAND vkservo_cli render --pose 0,nan,0,0,0,0 --out ${sim_out}-nan.png)
-  set_tests_properties(cli.render_nan_pose PROPERTIES PASS_REGULAR_EXPRESSION "not (finite|a number)")
+  set_tests_properties(cli.render_nan_pose PROPERTIES PASS_REGULAR_EXPRESSION "not (a )?(finite|number)")
   add_test(NAME cli.render_bad_texture COMMAND vkservo_cli render --texture ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden
     --texture-size 100 80 --out ${sim_out}-texture.png)
   set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "cannot read the image")
+  # Bad numbers and paths are refused by the parser or before any work: a message and an
+  # exit status of 1-127 (never a signal, whose status would be 128 and up).
+  function(vkservo_cli_refuses name regex)
+    string(REPLACE ";" "' '" quoted "${ARGN}")
+    add_test(NAME ${name} COMMAND sh -c "'$<TARGET_FILE:vkservo_cli>' '${quoted}'; s=$?; echo status=$s; [ $s -ge 1 ] && [ $s -lt 128 ] && echo refused-cleanly")
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none"
+      PASS_REGULAR_EXPRESSION "${regex}.*refused-cleanly")
+  endfunction()
+  vkservo_cli_refuses(cli.render_blur_inf "inf is outside \\[0" render --blur inf --out ${sim_out}-blur.png)
+  vkservo_cli_refuses(cli.render_blur_huge "1e5 is outside \\[0" render --blur 1e5 --out ${sim_out}-blur.png)
+  vkservo_cli_refuses(cli.render_texture_size_tiny "0.001 is outside" render --texture-size 300 0.001 --out ${sim_out}-t.png)
+  vkservo_cli_refuses(cli.render_out_without_extension "not an image file name" render --out ${sim_out}-no-extension)
+  vkservo_cli_refuses(cli.render_out_directory "not an image file name" render --out ${CMAKE_CURRENT_BINARY_DIR})
+  vkservo_cli_refuses(cli.render_seven_value_pose "more than 6 values" render --pose 0,0,0,0,0,0,7 --out ${sim_out}-7.png)
+  vkservo_cli_refuses(cli.render_huge_pose "within \\+-1000 mm" render --pose 1e308,0,0,0,0,0 --out ${sim_out}-far.png)
+  vkservo_cli_refuses(cli.servo_start_visible_nan "nan is outside" servo --sim --estimator oracle --start-visible nan --out ${sim_out}-sv)
+  vkservo_cli_refuses(cli.servo_negative_noise "-1 is outside" servo --sim --estimator oracle --noise-mm -1 --out ${sim_out}-nn)
+  vkservo_cli_refuses(cli.model_that_is_a_device "/dev/zero: not a regular file" info --model /dev/zero)
   add_test(NAME cli.servo_oracle COMMAND vkservo_cli servo --sim --estimator oracle --connector B2 --seed 3 --out ${sim_out}-servo)
   set_tests_properties(cli.servo_oracle PROPERTIES PASS_REGULAR_EXPRESSION "converged:.*insertion .*SUCCEEDS")
   # A hard case: 30% of the connector in the first image, ~70 mm away; the trust region
@@ -90,8 +108,10 @@ if(TARGET vkservo_cli)
   set_tests_properties(cli.dataset PROPERTIES PASS_REGULAR_EXPRESSION "wrote 30 samples")
   add_test(NAME cli.dataset_bad_min_visible COMMAND vkservo_cli dataset --out ${sim_out}-dataset-bad --min-visible 1.5 --count 5)
   set_tests_properties(cli.dataset_bad_min_visible PROPERTIES PASS_REGULAR_EXPRESSION "visible fraction .*must lie in \\[0, 1\\], not 1.5")
-  add_test(NAME cli.servo_bad_ring_light COMMAND vkservo_cli servo --sim --estimator oracle --ring-light 1.5 --out ${sim_out}-servo-bad)
-  set_tests_properties(cli.servo_bad_ring_light PROPERTIES PASS_REGULAR_EXPRESSION "ring light \\(--ring-light\\) must lie in \\[0, 1\\], not 1.5")
+  # The parser refuses it now (the library's own check, "ring light ... must lie in [0, 1]",
+  # is for callers of servo::sim::CameraModel).
+  vkservo_cli_refuses(cli.servo_bad_ring_light "--ring-light: 1.5 is outside \\[0, 1\\]" servo --sim --estimator oracle
+    --ring-light 1.5 --out ${sim_out}-servo-bad)
   add_test(NAME cli.dataset_existing_dir COMMAND vkservo_cli dataset --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --count 5)
   set_tests_properties(cli.dataset_existing_dir PROPERTIES PASS_REGULAR_EXPRESSION "not empty.*nothing was overwritten")
 endif()

@@ -2,6 +2,7 @@
 // datasets on disk, and bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <Eigen/Core>  // before OpenCV's Eigen bridge
 #include <opencv2/calib3d.hpp>
@@ -71,6 +72,20 @@ CameraModel unlit_camera() {
   CameraModel camera;
   camera.ring_light = camera.gloss = 0;
   return camera;
+}
+
+TEST(CameraModel, ALightOutsideZeroToOneIsRefusedNamingIt) {
+  for (const double bad : {1.5, -0.1, std::nan("")}) {
+    CameraModel camera;
+    camera.ring_light = bad;
+    try {
+      camera.validate();
+      ADD_FAILURE() << "ring light " << bad << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("ring light (--ring-light) must lie in [0, 1]"), std::string::npos)
+          << error.what();
+    }
+  }
 }
 
 TEST(Renderer, ScenePointsLandWhereProjectPointsPutsThem) {
