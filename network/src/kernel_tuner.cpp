@@ -136,7 +136,9 @@ std::string KernelTuner::tile(const OpCase& op, const std::string& variant) {
   try {
     if (std::holds_alternative<Conv2dParams>(op.params)) return Conv2dLayer::tile(parse_conv_kernel(variant, "variant"));
     if (std::holds_alternative<DenseParams>(op.params)) return DenseLayer::tile(parse_dense_kernel(variant, "variant"));
+    parse_window_kernel(variant, "variant");
   } catch (const InputError&) {
+    return "-";  // a name this build does not know
   }
   if (std::holds_alternative<LrnParams>(op.params)) return LrnLayer::tile();
   return "1px";  // max pooling: one output per invocation
