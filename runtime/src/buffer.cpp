@@ -116,8 +116,14 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
 }
 
 void Buffer::release() noexcept {
-  if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
-  if (memory_) vkFreeMemory(device_, memory_, nullptr);  // unmaps implicitly
+  if (buffer_ || memory_) {
+    auto destroy = [device = device_, buffer = buffer_, memory = memory_] {
+      if (buffer) vkDestroyBuffer(device, buffer, nullptr);
+      if (memory) vkFreeMemory(device, memory, nullptr);  // unmaps implicitly
+    };
+    if (context_) context_->retire(destroy);
+    else destroy();
+  }
   if (allocated_ && context_) context_->track_allocation(-static_cast<int64_t>(allocated_));
   allocated_ = 0;
   buffer_ = VK_NULL_HANDLE;

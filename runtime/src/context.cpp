@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <iostream>
 
 #include "vkservo/runtime/vk_check.hpp"
@@ -47,6 +48,26 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagB
   return VK_FALSE;
 }
 
+constexpr int64_t kMaxFenceTimeoutMs = 24LL * 3600 * 1000;
+
+std::chrono::milliseconds parse_timeout(const std::string& text) {
+  size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < 1 || value > kMaxFenceTimeoutMs)
+    throw InputError("VKSERVO_FENCE_TIMEOUT_MS='" + text + "' is not a whole number of milliseconds from 1 to " +
+                     std::to_string(kMaxFenceTimeoutMs));
+  return std::chrono::milliseconds(value);
+}
+
+uint64_t nanoseconds(std::chrono::milliseconds timeout) {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count());
+}
+
 }  // namespace
 
 ContextOptions ContextOptions::from_environment() {
@@ -55,6 +76,7 @@ ContextOptions ContextOptions::from_environment() {
   options.device = env("VKSERVO_DEVICE");
   options.subgroup_kernels = env("VKSERVO_SUBGROUP_KERNELS").value_or("1") != "0";
   options.pipeline_cache_dir = default_cache_dir();
+  if (auto timeout = env("VKSERVO_FENCE_TIMEOUT_MS")) options.fence_timeout = parse_timeout(*timeout);
   return options;
 }
 
@@ -92,6 +114,18 @@ Context::~Context() {
 }
 
 void Context::release() {
+  if (hung_fence_ && vkWaitForFences(device_, 1, &hung_fence_, VK_TRUE, nanoseconds(options_.fence_timeout)) == VK_TIMEOUT) {
+    // Freeing what the device still runs on crashes drivers (lavapipe's queue thread):
+    // leak it all instead; the process is about to give it back anyway.
+    std::cerr << "vkservo: work on '" << info_.name << "' still running " << options_.fence_timeout.count()
+              << " ms after it timed out; leaving its Vulkan objects undestroyed\n";
+    for (auto& entry : pipelines_) static_cast<void>(entry.second.release());
+    static_cast<void>(pipeline_cache_.release());
+    return;
+  }
+  hung_fence_ = VK_NULL_HANDLE;
+  for (auto& destroy : retired_) destroy();
+  retired_.clear();
   if (device_) vkDeviceWaitIdle(device_);
   pipelines_.clear();
   pipeline_cache_.reset();
@@ -204,16 +238,41 @@ void Context::submit_and_wait(VkCommandBuffer commands, VkFence fence) {
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &commands;
-  check(vkQueueSubmit(queue_, 1, &submit, fence), "vkQueueSubmit");
-  const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(options_.fence_timeout).count();
-  const VkResult result = vkWaitForFences(device_, 1, &fence, VK_TRUE, static_cast<uint64_t>(timeout_ns));
+  const VkResult injected = options_.inject_fault ? options_.inject_fault("vkQueueSubmit") : VK_SUCCESS;
+  check(injected != VK_SUCCESS ? injected : vkQueueSubmit(queue_, 1, &submit, fence), "vkQueueSubmit");
+  VkResult result = vkWaitForFences(device_, 1, &fence, VK_TRUE, nanoseconds(options_.fence_timeout));
+  if (options_.inject_fault && result == VK_SUCCESS) result = options_.inject_fault("vkWaitForFences");
   if (result == VK_TIMEOUT) {
-    lost_ = true;  // the queue still owns the work: nothing may be reused safely
+    // The queue may still own the work: nothing may be reused, and nothing it touches
+    // destroyed, until its fence signals (see retire()).
+    lost_ = true;
+    hung_fence_ = fence;
     throw DeviceError("GPU work did not finish within " + std::to_string(options_.fence_timeout.count()) +
                           " ms (vkWaitForFences on '" + info_.name + "'); the context is no longer usable",
                       VK_TIMEOUT);
   }
   check(result, "vkWaitForFences");
+}
+
+bool Context::work_in_flight() {
+  std::lock_guard lock(retired_mutex_);
+  if (hung_fence_ && vkGetFenceStatus(device_, hung_fence_) != VK_NOT_READY) hung_fence_ = VK_NULL_HANDLE;
+  return hung_fence_ != VK_NULL_HANDLE;
+}
+
+void Context::retire(std::function<void()> destroy) {
+  if (work_in_flight()) {
+    std::lock_guard lock(retired_mutex_);
+    retired_.push_back(std::move(destroy));
+    return;
+  }
+  std::vector<std::function<void()>> waiting;
+  {
+    std::lock_guard lock(retired_mutex_);
+    waiting.swap(retired_);
+  }
+  for (auto& earlier : waiting) earlier();
+  destroy();
 }
 
 void Context::track_allocation(int64_t delta) {

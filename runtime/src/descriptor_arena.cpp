@@ -45,8 +45,10 @@ DescriptorArena::DescriptorArena(Context& context, uint32_t max_sets, uint32_t m
 }
 
 DescriptorArena::~DescriptorArena() {
-  for (VkBufferView view : views_) vkDestroyBufferView(context_.device(), view, nullptr);
-  vkDestroyDescriptorPool(context_.device(), pool_, nullptr);
+  context_.retire([device = context_.device(), views = std::move(views_), pool = pool_] {
+    for (VkBufferView view : views) vkDestroyBufferView(device, view, nullptr);
+    vkDestroyDescriptorPool(device, pool, nullptr);
+  });
 }
 
 VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::span<const BufferSlice> bindings) {

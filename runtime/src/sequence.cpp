@@ -62,10 +62,12 @@ Sequence::Sequence(Context& context, bool timestamps)
     : context_(context), timestamps_(timestamps && context.info().timestamps) {}
 
 Sequence::~Sequence() {
-  VkDevice device = context_.device();
-  if (commands_) vkFreeCommandBuffers(device, context_.command_pool(), 1, &commands_);
-  if (fence_) vkDestroyFence(device, fence_, nullptr);
-  if (queries_) vkDestroyQueryPool(device, queries_, nullptr);
+  context_.retire([device = context_.device(), pool = context_.command_pool(), commands = commands_, fence = fence_,
+                    queries = queries_] {
+    if (commands) vkFreeCommandBuffers(device, pool, 1, &commands);
+    if (fence) vkDestroyFence(device, fence, nullptr);
+    if (queries) vkDestroyQueryPool(device, queries, nullptr);
+  });
 }
 
 void Sequence::dispatch(const ComputePipeline& pipeline, VkDescriptorSet set, std::span<const std::byte> push,

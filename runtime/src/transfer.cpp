@@ -33,6 +33,12 @@ void copy_once(Context& context, const Buffer& from, uint64_t from_offset, const
   VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence fence = VK_NULL_HANDLE;
   const VkResult fence_result = vkCreateFence(device, &fence_info, nullptr, &fence);
+  auto release = [&context, device, fence, commands] {
+    context.retire([device, pool = context.command_pool(), fence, commands] {
+      if (fence) vkDestroyFence(device, fence, nullptr);
+      vkFreeCommandBuffers(device, pool, 1, &commands);
+    });
+  };
   try {
     context.check(fence_result, "vkCreateFence");
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -54,12 +60,10 @@ void copy_once(Context& context, const Buffer& from, uint64_t from_offset, const
     context.check(vkEndCommandBuffer(commands), "vkEndCommandBuffer");
     context.submit_and_wait(commands, fence);
   } catch (...) {
-    if (fence) vkDestroyFence(device, fence, nullptr);
-    vkFreeCommandBuffers(device, context.command_pool(), 1, &commands);
+    release();
     throw;
   }
-  vkDestroyFence(device, fence, nullptr);
-  vkFreeCommandBuffers(device, context.command_pool(), 1, &commands);
+  release();
 }
 
 }  // namespace

@@ -44,8 +44,14 @@ struct ContextOptions {
   // Map device-local memory that is also host-visible (unified memory, lavapipe) so
   // uploads and downloads skip the staging copy. Off: always stage (as discrete GPUs do).
   bool map_device_memory = true;
-  // How long a submission may run before it is reported as hung.
+  // How long a submission may run before it is reported as hung, and how long the
+  // context's destructor then waits for that work before it leaks the device's objects
+  // rather than free memory the device may still be using. Defaults to
+  // VKSERVO_FENCE_TIMEOUT_MS (1 to 86400000), else 120 s.
   std::chrono::milliseconds fence_timeout{std::chrono::seconds(120)};
+  // For tests: asked before vkQueueSubmit and after vkWaitForFences with the call's name;
+  // a result other than VK_SUCCESS is taken as that call's (a submit is then not made).
+  std::function<VkResult(const char* call)> inject_fault;
 
   // The defaults above, read from the environment.
   static ContextOptions from_environment();
@@ -84,6 +90,13 @@ class Context {
   // Submits one command buffer and waits for it (bounded by fence_timeout).
   void submit_and_wait(VkCommandBuffer commands, VkFence fence);
 
+  // Destroys a device object now, or, while work that timed out may still be using the
+  // device's objects, keeps `destroy` until that work is done (run at the latest by
+  // ~Context, which leaks them if the work outlives its bounded wait).
+  void retire(std::function<void()> destroy);
+  // Whether work that timed out is still running on the device.
+  bool work_in_flight();
+
   // Memory held by this context's buffers now, and the most held at once (what a
   // program costs on the device: weights, activations, staging).
   uint64_t allocated_bytes() const { return allocated_; }
@@ -112,6 +125,11 @@ class Context {
   std::atomic<size_t> validation_messages_{0};
   std::mutex validation_mutex_;
   bool lost_ = false;
+  // The fence of a submission that timed out, until it signals, and the objects whose
+  // destruction waits for it.
+  VkFence hung_fence_ = VK_NULL_HANDLE;
+  std::vector<std::function<void()>> retired_;
+  std::mutex retired_mutex_;
   std::atomic<uint64_t> allocated_{0}, peak_allocated_{0};
 };
 
