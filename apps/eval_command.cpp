@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/known_tilt.hpp"
 #include "vkservo/servo/servo_loop.hpp"
@@ -38,7 +40,7 @@ namespace {
 
 struct EvalOptions {
   ModelFiles models;
-  std::string data, out = "eval";
+  std::string data, out;  // no --out: tables only
   std::vector<std::string> connectors{"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
   std::string held_out = "A2";
   int pairs = 2500, trials = 25;
@@ -123,10 +125,11 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--wide-model", o->models.wide,
                       "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
       ->check(CLI::ExistingFile);
-  command->add_option("--out", o->out, "directory for single_shot.csv and insertion.csv");
+  command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
   command->callback([o] {
     if ((!o->models.fine.empty() || !o->models.wide.empty()) && !o->known_tilt)
       throw InputError("--fine-model and --wide-model take part in the known-tilt trials: add --known-tilt (see servo --help)");
+    if (!o->out.empty()) check_output_directory(o->out);  // before any work: nothing is overwritten
     runtime::Context context;
     // The coarse network alone is the paper's way; the known-tilt trials and hard cases
     // run the whole cascade (the coarse network alone when no other model is given).
@@ -148,11 +151,10 @@ void add_eval_command(CLI::App& app) {
     servo::PoseEstimator& tilt_estimator = *cascade.estimator;
     network::SiameseProgram& program = estimator.program();
     const network::NetworkDesc& desc = program.desc();
-    std::filesystem::create_directories(o->out);
-    std::ofstream pairs_csv(std::filesystem::path(o->out) / "single_shot.csv");
+    std::ostringstream pairs_csv, trials_csv;  // written whole at the end
+
     pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
     pairs_csv << std::fixed << std::setprecision(4);  // 0.1 um and 0.0001 deg: far below any error here
-    std::ofstream trials_csv(std::filesystem::path(o->out) / "insertion.csv");
     trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
     std::cout << "model " << o->models.coarse << " (" << desc.architecture << ", " << desc.height << "x" << desc.width << ") on "
               << context.info().name << "\n\nsingle shot, test pairs (mean absolute error per axis):\n";
@@ -276,10 +278,16 @@ void add_eval_command(CLI::App& app) {
     }
     if (train_total.count) print_trials("training", train_total, o->known_tilt);
     if (held_total.count) print_trials("held out", held_total, o->known_tilt);
+    if (!o->out.empty()) {
+      create_output_directory(o->out);
+      write_file_atomically(std::filesystem::path(o->out) / "single_shot.csv", pairs_csv.str());
+      write_file_atomically(std::filesystem::path(o->out) / "insertion.csv", trials_csv.str());
+    }
     if (o->hard_tests > 0)  // with the prior (and fine model) when asked for: the method that inserts
       run_hard_cases({o->data, o->hard_connector, o->hard_tests, o->out, o->known_tilt}, tilt_estimator, rng);
-    std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
-              << " (plots: tools/plot_eval.py " << o->out << ")\n";
+    if (!o->out.empty())
+      std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (o->hard_tests > 0 ? ", hard_cases.csv" : "")
+                << " (plots: tools/plot_eval.py " << o->out << ")\n";
   });
 }
 

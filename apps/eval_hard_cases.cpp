@@ -2,10 +2,11 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <iostream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
@@ -25,7 +26,7 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
   if (test.empty()) throw InputError(dir.string() + ": no test samples for the hard cases");
   const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.connector)),
                                       servo::sim::read_dataset_camera(dir));
-  std::ofstream csv(std::filesystem::path(o.out) / "hard_cases.csv");
+  std::ostringstream csv;  // written whole at the end
   csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
   std::cout << "\nhard cases (" << o.connector << "; iterative from starts with part of the connector visible): "
             << (o.known_tilt ? "tilt known; " : "") << "images to converge, * = inserted\n";
@@ -62,6 +63,7 @@ void run_hard_cases(const HardCases& o, servo::PoseEstimator& estimator, std::mt
     }
     std::printf("  %d/%d\n", inserted_count, o.tests);
   }
+  if (!o.out.empty()) write_file_atomically(std::filesystem::path(o.out) / "hard_cases.csv", csv.str());
 }
 
 }  // namespace vkservo::apps

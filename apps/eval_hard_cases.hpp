@@ -14,7 +14,7 @@ struct HardCases {
   std::string data;       // holds one `vkservo dataset` directory per connector
   std::string connector;  // whose test poses are the references
   int tests = 3;          // per difficulty
-  std::string out;        // directory for hard_cases.csv
+  std::string out;        // directory for hard_cases.csv (empty: none written)
   bool known_tilt = false;  // run with the reference's tilt known (servo/known_tilt.hpp)
 };
 

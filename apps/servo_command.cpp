@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <sstream>
 
 #include "commands.hpp"
 #include "network_estimator.hpp"
@@ -15,6 +17,7 @@
 #include "sim_options.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
@@ -35,7 +38,7 @@ struct ServoCommandOptions {
   double start_visible = 0;  // > 0: a hard-case start with this fraction of the connector in view
   double noise_mm = 0.6, noise_deg = 0.4;
   bool known_tilt = false, one_order = false;
-  std::string out = "servo-run";
+  std::string out;  // no --out: nothing written
   servo::ServoOptions loop;
 };
 
@@ -80,9 +83,10 @@ void add_servo_command(CLI::App& app) {
   command->add_flag("--known-tilt", o->known_tilt,
                    "the base is level: take the reference's tilt from the arm's kinematics and leave x, y, z and yaw to "
                    "the image (servo/known_tilt.hpp)");
-  command->add_option("--out", o->out, "directory for strip.png, errors.png and iterations.csv");
+  command->add_option("--out", o->out, "new (or empty) directory for strip.png, errors.png and iterations.csv");
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
+    if (!o->out.empty()) check_output_directory(o->out);  // before any work: nothing is overwritten
     if (o->estimator == "network" && o->models.coarse.empty()) throw InputError("--estimator network needs --model M.onnx");
     if (!o->models.fine.empty() && !o->known_tilt)
       throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
@@ -146,21 +150,24 @@ void add_servo_command(CLI::App& app) {
                 e.pitch_deg, e.yaw_deg);
     std::printf("insertion (paper's tolerance table, largest axis errors %.3f mm, %.3f deg): %s\n", e.max_translation_mm(),
                 e.max_rotation_deg(), inserted ? "SUCCEEDS" : "FAILS");
-    std::filesystem::create_directories(o->out);
-    write_image_strip(result, reference_image, (std::filesystem::path(o->out) / "strip.png").string());
-    write_error_plot(result, (std::filesystem::path(o->out) / "errors.png").string());
-    FILE* csv = std::fopen((std::filesystem::path(o->out) / "iterations.csv").c_str(), "w");
-    if (!csv) throw InputError("cannot write " + o->out + "/iterations.csv");
-    std::fprintf(csv, "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg,model\n");
-    for (size_t k = 0; k < result.iterations.size(); ++k) {  // models[k]: on_iteration ran once per iteration
-      const servo::ServoIteration& it = result.iterations[k];
-      const Eigen::Vector3d t = it.pose.translation() * 1e3, r = roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
-      std::fprintf(csv, "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s\n", it.index, t.x(), t.y(), t.z(), r.x(),
-                   r.y(), r.z(), it.step_mm, it.step_deg, it.error->max_translation_mm(), it.error->max_rotation_deg(),
-                   models[k].c_str());
+    if (!o->out.empty()) {
+      const std::filesystem::path out(o->out);
+      create_output_directory(out);
+      write_image_strip(result, reference_image, out / "strip.png");
+      write_error_plot(result, out / "errors.png");
+      std::ostringstream csv;
+      csv << "iteration,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,step_mm,step_deg,error_mm,error_deg,model\n"
+          << std::fixed << std::setprecision(4);
+      for (size_t k = 0; k < result.iterations.size(); ++k) {  // models[k]: on_iteration ran once per iteration
+        const servo::ServoIteration& it = result.iterations[k];
+        const Eigen::Vector3d t = it.pose.translation() * 1e3, r = roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
+        csv << it.index << "," << t.x() << "," << t.y() << "," << t.z() << "," << r.x() << "," << r.y() << "," << r.z()
+            << "," << it.step_mm << "," << it.step_deg << "," << it.error->max_translation_mm() << ","
+            << it.error->max_rotation_deg() << "," << models[k] << "\n";
+      }
+      write_file_atomically(out / "iterations.csv", csv.str());
+      std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";
     }
-    std::fclose(csv);
-    std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";
     if (result.status != servo::ServoStatus::converged) throw Error("the servo loop " + servo::status_name(result.status));
   });
 }

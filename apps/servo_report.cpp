@@ -1,17 +1,13 @@
 #include "servo_report.hpp"
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/servo/sim/image_output.hpp"
 
 namespace vkservo::apps {
 namespace {
-
-void save(const std::string& path, const cv::Mat& image) {
-  if (!cv::imwrite(path, image)) throw InputError("cannot write " + path);
-}
 
 void label(cv::Mat& image, const std::string& text, cv::Point at, double scale = 0.45) {
   cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
@@ -20,7 +16,7 @@ void label(cv::Mat& image, const std::string& text, cv::Point at, double scale =
 
 }  // namespace
 
-void write_image_strip(const servo::ServoResult& result, const cv::Mat& reference, const std::string& path) {
+void write_image_strip(const servo::ServoResult& result, const cv::Mat& reference, const std::filesystem::path& path) {
   // The reference, then up to 9 iterations spread over the run.
   const int tile_w = 213, tile_h = 160, n = static_cast<int>(result.images.size());
   std::vector<int> picks;
@@ -43,10 +39,10 @@ void write_image_strip(const servo::ServoResult& result, const cv::Mat& referenc
     }
     place(result.images[picks[s]], static_cast<int>(s) + 1, text);
   }
-  save(path, strip);
+  servo::sim::write_image(path, strip);
 }
 
-void write_error_plot(const servo::ServoResult& result, const std::string& path) {
+void write_error_plot(const servo::ServoResult& result, const std::filesystem::path& path) {
   const int w = 720, h = 420, left = 70, right = 20, top = 30, bottom = 50;
   cv::Mat plot(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const int n = static_cast<int>(result.iterations.size()) + 1;  // + the final pose
@@ -82,7 +78,7 @@ void write_error_plot(const servo::ServoResult& result, const std::string& path)
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(plot, "iteration (last point: final pose)   green: 0.6 mm, tan: 0.25 deg", {left, h - 15},
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  save(path, plot);
+  servo::sim::write_image(path, plot);
 }
 
 }  // namespace vkservo::apps

@@ -8,6 +8,7 @@
 #include "sim_options.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/image_output.hpp"
 
 namespace vkservo::apps {
 
@@ -26,11 +27,12 @@ void add_render_command(CLI::App& app) {
   command->add_option("--out", *out, "PNG to write")->required();
   command->callback([scene, look, light, pose, out] {
     // The format is known before anything is rendered (OpenCV picks it by extension).
-    if (std::filesystem::is_directory(*out) || !cv::haveImageWriter(*out))
+    if (std::filesystem::is_directory(*out) || std::filesystem::path(*out).extension().empty() ||
+        !cv::haveImageWriter(*out))
       throw InputError("--out " + *out + ": not an image file name OpenCV can write (e.g. render.png)");
     const servo::sim::Renderer renderer(scene->build(), light->build());
     const cv::Mat image = renderer.render(parse_pose(*pose), look->build());
-    if (!cv::imwrite(*out, image)) throw InputError("cannot write " + *out);
+    servo::sim::write_image(*out, image);
     std::cout << "wrote " << *out << " (" << image.cols << "x" << image.rows << ")\n";
   });
 }
@@ -45,7 +47,8 @@ void add_dataset_command(CLI::App& app) {
   command->add_option("--out", *out, "new (or empty) directory for the PNGs and labels.csv")->required();
   light->add_to(command);
   command->add_option("--connector", *connector, "A1 ... C3");
-  command->add_option("--count", options->count, "samples")->check(CLI::PositiveNumber);
+  command->add_option("--count", options->count, "samples (at most 1000000)")
+      ->check(CLI::Range(1, servo::sim::kMaxDatasetImages));
   command->add_option("--seed", options->seed, "seed of the poses and lighting");
   command->add_flag("--no-augment", *plain, "plain lighting, no noise or blur");
   command->add_option("--group", options->group,
@@ -57,6 +60,9 @@ void add_dataset_command(CLI::App& app) {
   command->add_option("--height-mm", options->ranges.height_mm, "upwards range (paper: 10)");
   command->add_option("--tilt-deg", options->ranges.roll_pitch_deg, "roll and pitch range, +- (paper: 5)");
   command->add_option("--yaw-deg", options->ranges.yaw_deg, "yaw range, +- (paper: 10)");
+  command->add_flag("--resume", options->resume,
+                   "finish an interrupted run of the same command (its images are kept in the hidden .NAME.partial "
+                   "beside --out)");
   command->add_option("--min-visible", options->min_visible,
                       "redraw poses that see less than this fraction of the connector (0 ... 1; for wide ranges)");
   command->callback([options, connector, plain, light, out] {

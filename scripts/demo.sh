@@ -14,6 +14,7 @@ fine_model=${FINE_MODEL:-models/fine-w025.onnx}
 wide_model=${WIDE_MODEL:-models/wide-w025.onnx}
 "$build_dir/apps/vkservo" devices
 "$build_dir/apps/vkservo" smoke
+rm -rf "$build_dir/servo-demo"  # the demo's own output: servo never writes over a directory
 # The base is level (as in the paper's rig), so the tilt of the goal comes from the arm's
 # kinematics and the network's image evidence goes into x, y, z and yaw (--known-tilt);
 # the wide model answers while the goal is far, the fine model takes over for the last steps.

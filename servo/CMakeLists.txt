@@ -13,7 +13,8 @@ add_library(vkservo_servo
   sim/camera_model.cpp
   sim/scene.cpp
   sim/renderer.cpp
-  sim/dataset.cpp)
+  sim/dataset.cpp
+  sim/image_output.cpp)
 add_library(vkservo::servo ALIAS vkservo_servo)
 target_include_directories(vkservo_servo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

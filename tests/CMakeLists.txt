@@ -29,7 +29,7 @@ function(vkservo_servo_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 vkservo_servo_test(servo_tests servo_pose_test.cpp servo_loop_test.cpp servo_sim_test.cpp known_tilt_test.cpp
-  cascade_estimator_test.cpp)
+  cascade_estimator_test.cpp core_files_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS calib3d imgcodecs imgproc)
 target_link_libraries(servo_tests PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc)
 find_package(Protobuf REQUIRED)
@@ -115,12 +115,51 @@ if(TARGET vkservo_cli)
     --ring-light 1.5 --out ${sim_out}-servo-bad)
   add_test(NAME cli.dataset_existing_dir COMMAND vkservo_cli dataset --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --count 5)
   set_tests_properties(cli.dataset_existing_dir PROPERTIES PASS_REGULAR_EXPRESSION "not empty.*nothing was overwritten")
+  # Outputs are never written over, and an output that names a file is refused, before any work.
+  vkservo_cli_refuses(cli.servo_out_not_empty "fixtures exists and is not empty" servo --sim --estimator oracle
+    --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+  vkservo_cli_refuses(cli.servo_out_is_a_file "scene_ref.png exists and is not a directory" servo --sim --estimator oracle
+    --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png)
+  vkservo_cli_refuses(cli.eval_out_not_empty "fixtures exists and is not empty" eval
+    --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures
+    --out ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+  vkservo_cli_refuses(cli.dataset_count_past_the_limit "--count: Value 2000000000 not in range 1 to 1000000" dataset
+    --out ${sim_out}-dataset-huge --count 2000000000)
+  # An image whose header claims 2^31 x 2^31 pixels: refused by name before decoding.
+  vkservo_cli_refuses(cli.estimate_image_claiming_huge_size "huge_header.png: its header claims 2147483648x2147483648" estimate
+    --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/huge_header.png
+    ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png)
+  # A dataset killed (SIGKILL) part-way: no dataset directory, its images kept in the
+  # hidden staging one; a plain rerun is refused; --resume finishes it, and labels.csv
+  # then names exactly the images there.
+  set(killed ${CMAKE_CURRENT_BINARY_DIR}/dataset-killed)
+  add_test(NAME cli.dataset_killed_then_resumed COMMAND sh -c "rm -rf '${killed}' && mkdir -p '${killed}' && \
+'$<TARGET_FILE:vkservo_cli>' dataset --out '${killed}/B1' --connector B1 --count 300 --seed 4 >/dev/null 2>&1 & pid=$!; \
+i=0; while [ $(ls '${killed}/.B1.partial' 2>/dev/null | grep -c png) -lt 5 ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; \
+kill -9 $pid; wait $pid; [ -e '${killed}/B1' ] || echo no-dataset-after-kill; \
+'$<TARGET_FILE:vkservo_cli>' dataset --out '${killed}/B1' --connector B1 --count 300 --seed 4 2>&1 | tail -1; \
+'$<TARGET_FILE:vkservo_cli>' dataset --out '${killed}/B1' --connector B1 --count 300 --seed 4 --resume 2>/dev/null && \
+echo images=$(ls '${killed}/B1' | grep -c png) rows=$(grep -c png '${killed}/B1/labels.csv') \
+leftover=$(ls -A '${killed}' | grep -v '^B1$' | wc -l)")
+  set_tests_properties(cli.dataset_killed_then_resumed PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
+    "no-dataset-after-kill.*holds an interrupted run of this dataset: rerun with --resume.*wrote 300 samples.*images=300 rows=300 leftover=0")
+  # The pipeline cache's file replaced by a FIFO (which hung every command) or a directory:
+  # said and passed by, the command runs.
+  set(odd_cache ${CMAKE_CURRENT_BINARY_DIR}/odd-cache)
+  add_test(NAME cli.pipeline_cache_fifo_or_directory COMMAND sh -c "rm -rf '${odd_cache}' && \
+VKSERVO_CACHE_DIR='${odd_cache}' '$<TARGET_FILE:vkservo_cli>' info --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' >/dev/null && \
+f=$(ls '${odd_cache}'/pipelines-*.bin) && rm \"$f\" && mkfifo \"$f\" && \
+VKSERVO_CACHE_DIR='${odd_cache}' '$<TARGET_FILE:vkservo_cli>' info --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' 2>&1 | grep -E 'pipeline cache|planned' ; \
+rm \"$f\" && mkdir \"$f\" && \
+VKSERVO_CACHE_DIR='${odd_cache}' '$<TARGET_FILE:vkservo_cli>' info --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' 2>&1 | grep -E 'pipeline cache|planned'; echo status=$?")
+  set_tests_properties(cli.pipeline_cache_fifo_or_directory PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION
+    "not a regular file .a FIFO.*ignored.*planned.*not a regular file .a directory.*ignored.*planned.*pipeline cache not saved .*pipelines-.*Is a directory")
 endif()
 
 # Each library includes only what its layer may (DESIGN.md, "Layers of the house"): core
 # below everything, servo and its simulator beside the device code and never on it.
 set(include_rules
-  "core=vkservo/core/,Eigen/"
+  "core=vkservo/core/,Eigen/,sys/"
   "runtime=vkservo/core/,vkservo/runtime/,vkservo/shaders/,vulkan/"
   "network=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/shaders/,onnx/,google/protobuf/,opencv2/,Eigen/"
   "servo=vkservo/core/,vkservo/servo/,opencv2/,Eigen/")
@@ -195,3 +234,14 @@ add_test(NAME install.consumer_finds_and_runs_vkservo COMMAND ${CMAKE_COMMAND} -
   -DCURRENT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
 set_tests_properties(install.consumer_finds_and_runs_vkservo PROPERTIES TIMEOUT 300 ENVIRONMENT "VKSERVO_CACHE_DIR=none"
   PASS_REGULAR_EXPRESSION "consumer: translation_mm [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ on ")
+
+# Commands refuse to write over an output directory: every CLI test starts without the
+# ones they make (a rerun of the suite included).
+add_test(NAME cli.clean_outputs COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}'/sim-cli*")
+set_tests_properties(cli.clean_outputs PROPERTIES FIXTURES_SETUP cli_outputs)
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+foreach(test IN LISTS all_tests)
+  if(test MATCHES "^cli\\." AND NOT test STREQUAL "cli.clean_outputs")
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED cli_outputs)
+  endif()
+endforeach()

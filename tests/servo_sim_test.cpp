@@ -348,6 +348,95 @@ TEST(Dataset, WritesImagesAndLabelsAndRefusesToOverwrite) {
   EXPECT_EQ(pair_of(7, 3), (std::pair<int, int>{2, 1}));
 }
 
+// An interrupted dataset (here: one image cannot be written) leaves the directory
+// absent and its images in the staging directory; a rerun is refused unless it resumes
+// with the same options, and the resumed dataset is whole: every image labels.csv names
+// exists, none is left over, nothing of the staging remains.
+TEST(Dataset, AnInterruptedRunLeavesNoDatasetAndResumesToAWholeOne) {
+  const auto root = std::filesystem::temp_directory_path() / ("vkservo-dataset-resume-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(root);
+  DatasetOptions options;
+  options.directory = root / "A3";
+  options.connector = {'A', 3};
+  options.count = 12;
+  options.seed = 9;
+  const std::filesystem::path staging = staging_directory(options.directory);
+  EXPECT_EQ(staging, root / ".A3.partial");
+  // A staging directory no run of write_dataset made is not taken up.
+  std::filesystem::create_directories(staging);
+  try {
+    DatasetOptions first = options;
+    first.resume = true;
+    write_dataset(first);
+    ADD_FAILURE() << "a staging directory without options was taken up";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a vkservo dataset being written"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(staging);
+  // Start a run, and make one of its images impossible to write while it runs.
+  int planted = 0;
+  try {
+    write_dataset(options, [&](int, int) {
+      if (planted++ == 0) std::filesystem::create_directories(staging / "000011.png");
+    });
+    ADD_FAILURE() << "the run with an unwritable image succeeded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("000011.png"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--resume"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(options.directory));
+  EXPECT_TRUE(std::filesystem::exists(staging / "000000.png"));
+  std::filesystem::remove(staging / "000011.png");
+  // Not resuming: refused. Resuming with another seed: refused, naming both.
+  EXPECT_THROW(write_dataset(options), InputError);
+  DatasetOptions other = options;
+  other.resume = true;
+  other.seed = 10;
+  try {
+    write_dataset(other);
+    ADD_FAILURE() << "resumed with other options";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other options"), std::string::npos) << e.what();
+  }
+  // Resuming with the same options: the same dataset an uninterrupted run writes.
+  options.resume = true;
+  const std::vector<Sample> resumed = write_dataset(options);
+  EXPECT_FALSE(std::filesystem::exists(staging));
+  const std::vector<Sample> labels = read_labels(options.directory);
+  ASSERT_EQ(labels.size(), 12u);
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(options.directory)) {
+    ++files;
+    EXPECT_TRUE(entry.path().filename() == "labels.csv" || entry.path().extension() == ".png") << entry.path();
+  }
+  EXPECT_EQ(files, 13u);  // 12 images and labels.csv: no temporary, no options file
+  DatasetOptions fresh = options;
+  fresh.resume = false;
+  fresh.directory = root / "fresh";
+  const std::vector<Sample> uninterrupted = write_dataset(fresh);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(options.directory / labels[i].file));
+    EXPECT_LT((labels[i].t_d2e.matrix() - uninterrupted[i].t_d2e.matrix()).norm(), 1e-7);
+    const cv::Mat a = cv::imread((options.directory / labels[i].file).string());
+    const cv::Mat b = cv::imread((fresh.directory / labels[i].file).string());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << labels[i].file;
+  }
+  std::filesystem::remove_all(root);
+}
+
+TEST(Dataset, ACountPastTheLimitIsRefusedBeforeAnythingIsDrawn) {
+  DatasetOptions options;
+  options.directory = std::filesystem::temp_directory_path() / "vkservo-never-written";
+  options.count = kMaxDatasetImages + 1;
+  try {
+    write_dataset(options);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1000001 is over the 1000000"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(options.directory));
+}
+
 // A dataset records the light its camera carried, and its images show it: the same pose
 // and look as an unlit dataset, but brightest at the camera's foot.
 TEST(Dataset, RecordsTheCamerasLightSoTrialsCanMatchIt) {

@@ -23,6 +23,7 @@ import struct
 import sys
 from pathlib import Path
 
+import cv2
 import numpy as np
 import torch
 import torch.nn as nn
@@ -65,6 +66,13 @@ def write_golden(net: vkservo_models.Siamese, arch: str, path: Path, seed: int) 
             f.write(a.tobytes() + b.tobytes() + pose.tobytes())
 
 
+def write_huge_header_png(path: Path) -> None:
+    """A 4x4 PNG whose IHDR claims 2^31 x 2^31 pixels: decoders must refuse it unread."""
+    data = bytearray(cv2.imencode(".png", np.full((4, 4), 7, np.uint8))[1].tobytes())
+    data[16:24] = struct.pack(">II", 1 << 31, 1 << 31)
+    path.write_bytes(bytes(data))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "tests" / "fixtures")
@@ -79,6 +87,7 @@ def main() -> None:
     vsnet = export_onnx.build("vsnet", 0.125, (120, 160), seed=12)
     export_onnx.export(vsnet, "vsnet", args.out / "vsnet_small.onnx")
     write_golden(vsnet, "vsnet", args.out / "vsnet_small.golden", seed=22)
+    write_huge_header_png(args.out / "huge_header.png")
     for f in sorted(args.out.iterdir()):
         print(f"{f.name}: {f.stat().st_size / 1e6:.2f} MB")
 

@@ -4,10 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
@@ -17,6 +18,8 @@
 
 namespace vkservo::network {
 namespace {
+
+constexpr uint64_t kMaxRecordBytes = uint64_t{16} << 20;  // thousands of lines; a record is ~100 lines
 
 }  // namespace
 
@@ -103,7 +106,14 @@ std::string record_name(const runtime::DeviceInfo& device) {
 KernelTuner::KernelTuner(runtime::Context& context, std::filesystem::path directory) : context_(context) {
   if (directory.empty()) return;
   file_ = directory / record_name(context.info());
-  std::ifstream in(file_);
+  std::string text;
+  try {
+    text = read_regular_file(file_, kMaxRecordBytes, "tuning record");
+  } catch (const InputError& error) {
+    // Missing is usual (nothing measured yet); anything else is said once, and measured anew.
+    if (std::filesystem::exists(std::filesystem::symlink_status(file_))) std::cerr << "vkservo: " << error.what() << "; ignored\n";
+  }
+  std::istringstream in(text);
   std::string line;
   // key \t variant \t milliseconds; anything else makes the line be ignored.
   while (std::getline(in, line)) {
@@ -189,18 +199,13 @@ void KernelTuner::save() const {
   if (!changed_ || file_.empty()) return;
   std::error_code error;
   std::filesystem::create_directories(file_.parent_path(), error);
-  // A name of this process's own, renamed over the record: readers see the old or the new.
-  const std::filesystem::path temporary = file_.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    for (const auto& [key, result] : results_) out << key << "\t" << result.variant << "\t" << result.milliseconds << "\n";
-    if (!out.flush()) {
-      std::filesystem::remove(temporary, error);
-      return;  // a record is an optimisation: without it the next run measures again
-    }
+  std::ostringstream text;
+  for (const auto& [key, result] : results_) text << key << "\t" << result.variant << "\t" << result.milliseconds << "\n";
+  try {
+    write_file_atomically(file_, text.str());  // readers see the old record or the new one
+  } catch (const InputError& failure) {
+    std::cerr << "vkservo: tuning record not saved (the next run measures again): " << failure.what() << "\n";
   }
-  std::filesystem::rename(temporary, file_, error);
-  if (error) std::filesystem::remove(temporary, error);
 }
 
 }  // namespace vkservo::network

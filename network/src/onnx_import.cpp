@@ -10,6 +10,7 @@
 
 #include "onnx_graph.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -416,17 +417,12 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
 NetworkDesc import_onnx(const std::filesystem::path& file) {
   // A device, a FIFO or /dev/zero would be read until memory runs out: regular files only,
   // and no larger than protobuf can parse.
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error))
-    throw ModelError(file.string() + (std::filesystem::exists(file, error) ? ": not a regular file" : ": no such file"));
-  const uintmax_t size = std::filesystem::file_size(file, error);
-  if (error || size > kMaxModelBytes)
-    throw ModelError(file.string() + ": " + (error ? error.message() : std::to_string(size) + " bytes, over the " +
-                                                                          std::to_string(kMaxModelBytes >> 20) +
-                                                                          " MiB a model may have"));
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ModelError(file.string() + ": cannot open the model file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes;
+  try {
+    bytes = read_regular_file(file, kMaxModelBytes, "model");
+  } catch (const InputError& error) {
+    throw ModelError(error.what());
+  }
   return import_onnx_bytes(bytes, file.string());
 }
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/image_file.hpp"
 
 namespace vkservo::network {
 
@@ -51,8 +52,15 @@ std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, 
 }
 
 cv::Mat read_image(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw InputError(path + ": cannot read the image (missing, or not a format OpenCV decodes)");
+  const std::string bytes = read_image_file(path);
+  cv::Mat image;
+  try {
+    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+                         cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& error) {
+    throw InputError(path + ": cannot read the image: " + error.msg);
+  }
+  if (image.empty()) throw InputError(path + ": cannot read the image (not a format OpenCV decodes, or damaged)");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }

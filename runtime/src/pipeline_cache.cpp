@@ -1,15 +1,17 @@
 #include "vkservo/runtime/pipeline_cache.hpp"
 
 #include <cstring>
-#include <fstream>
-#include <iterator>
+#include <iostream>
 #include <sstream>
 #include <vector>
 
+#include "vkservo/core/files.hpp"
 #include "vkservo/runtime/vk_check.hpp"
 
 namespace vkservo::runtime {
 namespace {
+
+constexpr uint64_t kMaxCacheBytes = uint64_t{256} << 20;  // lavapipe's for the paper network: ~2 MB
 
 std::filesystem::path cache_file(const std::filesystem::path& directory, const DeviceInfo& info) {
   std::ostringstream name;
@@ -42,8 +44,13 @@ PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, std::files
   std::vector<char> data;
   if (!directory.empty()) {
     file_ = cache_file(directory, info);
-    std::ifstream in(file_, std::ios::binary);
-    if (in) data.assign(std::istreambuf_iterator<char>(in), {});
+    try {
+      const std::string bytes = read_regular_file(file_, kMaxCacheBytes, "pipeline cache");
+      data.assign(bytes.begin(), bytes.end());
+    } catch (const InputError& error) {
+      // Missing is usual (the first start); a directory or FIFO there is said, and passed by.
+      if (std::filesystem::exists(std::filesystem::symlink_status(file_))) std::cerr << "vkservo: " << error.what() << "; ignored\n";
+    }
     if (!header_matches(data, info)) data.clear();
   }
   VkPipelineCacheCreateInfo create{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
@@ -71,14 +78,11 @@ void PipelineCache::save() const {
   check(vkGetPipelineCacheData(device_, cache_, &size, data.data()), "vkGetPipelineCacheData");
   std::error_code error;
   std::filesystem::create_directories(file_.parent_path(), error);
-  const std::filesystem::path temporary = file_.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(data.data(), static_cast<std::streamsize>(size));
-    if (!out) throw InputError("cannot write the pipeline cache " + temporary.string());
+  try {
+    write_file_atomically(file_, std::string_view(data.data(), size));
+  } catch (const InputError& failure) {
+    throw InputError(std::string("pipeline cache not saved (the next start compiles again): ") + failure.what());
   }
-  std::filesystem::rename(temporary, file_, error);
-  if (error) throw InputError("cannot write the pipeline cache " + file_.string() + ": " + error.message());
 }
 
 }  // namespace vkservo::runtime

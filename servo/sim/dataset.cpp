@@ -5,6 +5,8 @@
 #include <mutex>
 #include <opencv2/core/utility.hpp>
 #include <fstream>
+#include "vkservo/core/files.hpp"
+#include "vkservo/servo/sim/image_output.hpp"
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -14,6 +16,41 @@
 namespace vkservo::servo::sim {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
+// Beside labels.csv while a dataset is being written: the header its options give, so
+// that a resumed run can tell it continues the same dataset.
+constexpr const char* kStagingHeader = "options.txt";
+
+// Makes the staging directory, or takes up an interrupted one when resuming the same
+// options; refuses one left by an interrupted run otherwise.
+void open_staging(const std::filesystem::path& staging, const std::string& header, bool resume) {
+  std::error_code error;
+  if (std::filesystem::exists(std::filesystem::symlink_status(staging))) {
+    if (!resume)
+      throw InputError(staging.string() + " holds an interrupted run of this dataset: rerun with --resume and the same "
+                       "options to finish it, or delete it");
+    std::string earlier;
+    try {
+      earlier = read_regular_file(staging / kStagingHeader, 1 << 20, "dataset options");
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + ": " + staging.string() + " is not a vkservo dataset being written");
+    }
+    if (earlier != header)
+      throw InputError("--resume: " + staging.string() + " was started with other options:\n  " + earlier + "this run:\n  " +
+                       header + "rerun with the same options, or delete it");
+    // A writer killed mid-image leaves its temporary; the image itself is then redone.
+    for (const auto& entry : std::filesystem::directory_iterator(staging))
+      if (is_atomic_write_temporary(entry.path().filename().string())) std::filesystem::remove(entry.path(), error);
+    return;
+  }
+  std::filesystem::create_directories(staging, error);
+  if (error) throw InputError("cannot create " + staging.string() + ": " + error.message());
+  write_file_atomically(staging / kStagingHeader, header);
+}
+
+}  // namespace
+
+std::filesystem::path staging_directory(const std::filesystem::path& directory) {
+  return directory.parent_path() / ("." + directory.filename().string() + ".partial");
 }
 
 Pose sample_pose(std::mt19937& rng, const SampleRanges& r) {
@@ -76,32 +113,32 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
     throw InputError("dataset sampling ranges must not be negative");
   if (!(o.min_visible >= 0 && o.min_visible <= 1))
     throw InputError("dataset: the smallest visible fraction (min_visible) must lie in [0, 1], not " + std::to_string(o.min_visible));
-  std::error_code error;
-  if (std::filesystem::exists(o.directory)) {
-    if (!std::filesystem::is_directory(o.directory))
-      throw InputError(o.directory.string() + " exists and is not a directory; nothing was written");
-    if (!std::filesystem::is_empty(o.directory))
-      throw InputError(o.directory.string() + " exists and is not empty; choose a new directory (nothing was overwritten)");
-  }
-  std::filesystem::create_directories(o.directory, error);
-  if (error) throw InputError("cannot create " + o.directory.string() + ": " + error.message());
+  if (o.count > kMaxDatasetImages)
+    throw InputError("dataset count " + std::to_string(o.count) + " is over the " + std::to_string(kMaxDatasetImages) +
+                     " images one dataset may hold");
+  const std::filesystem::path directory = o.directory.filename().empty() ? o.directory.parent_path() : o.directory;
+  // Nothing is overwritten, and the directory appears only once complete: the images
+  // and labels are written into a hidden staging directory beside it, renamed at the end.
+  check_output_directory(directory);
+  const std::filesystem::path staging = staging_directory(directory);
 
   const Renderer renderer(connector_scene(o.connector), o.camera);
   std::mt19937 rng(o.seed);
   std::vector<Sample> samples;
-  std::ofstream labels(o.directory / "labels.csv");
+  std::ostringstream header;
   const CameraModel& camera = renderer.camera();
-  labels << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
+  header << "# vkservo dataset v1; connector=" << o.connector.name() << "; seed=" << o.seed << "; count=" << o.count
          << "; camera=" << camera.width << "x" << camera.height << " fov=" << camera.horizontal_fov_deg
          << "deg height=" << camera.height_above_connector_m << "m; augment=" << (o.augment ? 1 : 0);
-  if (camera.lit_from_camera()) labels << "; ring_light=" << camera.ring_light << " gloss=" << camera.gloss;
+  if (camera.lit_from_camera()) header << "; ring_light=" << camera.ring_light << " gloss=" << camera.gloss;
   if (r != SampleRanges{} || o.min_visible > 0)
-    labels << "; ranges=" << r.radius_mm << "mm," << r.height_mm << "mm," << r.roll_pitch_deg << "deg," << r.yaw_deg
+    header << "; ranges=" << r.radius_mm << "mm," << r.height_mm << "mm," << r.roll_pitch_deg << "deg," << r.yaw_deg
            << "deg min_visible=" << o.min_visible;
-  if (o.group > 1) labels << "; group=" << o.group << " group_mm=" << o.group_mm << " group_deg=" << o.group_deg;
-  labels << "\n"
-         << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n"
-         << std::setprecision(9);
+  if (o.group > 1) header << "; group=" << o.group << " group_mm=" << o.group_mm << " group_deg=" << o.group_deg;
+  header << "\n";
+  open_staging(staging, header.str(), o.resume);
+  std::ostringstream labels;
+  labels << header.str() << "file,split,x_m,y_m,z_m,qw,qx,qy,qz\n" << std::setprecision(9);
   // Poses and looks are drawn in order (the seed fixes the dataset), images rendered
   // and written in parallel.
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -135,27 +172,41 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   if (o.augment)
     for (RenderOptions& look : looks) look = RenderOptions::random(rng);
   const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
-  std::atomic<int> done{0}, failed{-1};
-  std::mutex progress_mutex;
+  std::atomic<int> done{0};
+  std::mutex mutex;  // progress calls and the first failure
+  std::string failure;
   cv::parallel_for_(cv::Range(0, o.count), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
-      if (!cv::imwrite((o.directory / samples[i].file).string(), renderer.render(samples[i].t_d2e, looks[i]), png))
-        failed = i;
+      const std::filesystem::path file = staging / samples[i].file;
+      try {
+        // Written whole or not at all, so an image already there (a resumed run) is complete.
+        if (!std::filesystem::is_regular_file(file)) write_image(file, renderer.render(samples[i].t_d2e, looks[i]), png);
+      } catch (const std::exception& error) {
+        std::lock_guard lock(mutex);
+        if (failure.empty()) failure = error.what();
+        return;
+      }
       const int finished = ++done;
       if (progress) {
-        std::lock_guard lock(progress_mutex);
+        std::lock_guard lock(mutex);
         progress(finished, o.count);
       }
     }
   });
-  if (failed >= 0) throw InputError("cannot write " + (o.directory / samples[failed].file).string());
+  if (!failure.empty())
+    throw InputError(failure + "; the images written so far are kept in " + staging.string() +
+                     " (rerun with --resume to finish)");
   for (const Sample& s : samples) {
     const PoseVector7 v = to_vector(s.t_d2e);
     labels << s.file << "," << s.split;
     for (double x : v) labels << "," << x;
     labels << "\n";
   }
-  if (!labels) throw InputError("cannot write " + (o.directory / "labels.csv").string());
+  write_file_atomically(staging / "labels.csv", labels.str());
+  std::filesystem::remove(staging / kStagingHeader);
+  std::error_code error;
+  std::filesystem::rename(staging, directory, error);  // over the empty directory, if one is there
+  if (error) throw InputError("cannot move " + staging.string() + " to " + directory.string() + ": " + error.message());
   return samples;
 }
 

@@ -73,15 +73,28 @@ struct DatasetOptions {
   // yaw, no tilt. A group stays within one split.
   int group = 1;
   double group_mm = 3.0, group_deg = 1.5;
+  // Finish a run that was interrupted (its staging directory, staging_directory()),
+  // keeping the images it wrote; the options must be the same.
+  bool resume = false;
 };
+
+// More than any training set here needs (1000 per connector), few enough to plan.
+inline constexpr int kMaxDatasetImages = 1000000;
+
+// Where write_dataset puts the images until the dataset is complete: a hidden directory
+// beside `directory` ("d/.A1.partial" for "d/A1").
+std::filesystem::path staging_directory(const std::filesystem::path& directory);
 
 // The split of sample i of n.
 std::string split_of(int index, int count);
 
 // Writes the images and labels.csv. InputError, with nothing written, when the
-// directory exists and is not empty, the count is not positive, or the group size does
-// not divide the count, or min_visible is outside [0, 1]. `progress` is called
-// after each sample with (done, count).
+// directory exists and is not empty, the count is not positive or over
+// kMaxDatasetImages, the group size does not divide the count, min_visible is outside
+// [0, 1], or an interrupted run's staging directory is there and `resume` is off. The
+// directory appears only once complete (written into staging_directory() and renamed),
+// so an interrupted run leaves it absent. `progress` is called after each sample with
+// (done, count).
 std::vector<Sample> write_dataset(const DatasetOptions& options,
                                   const std::function<void(int, int)>& progress = {});
 

@@ -1,0 +1,167 @@
+// Files in and out (core/files.hpp, core/image_file.hpp): whole writes or none, inputs
+// that are not regular files refused without blocking, image headers judged before a
+// decoder allocates for them.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
+#include "vkservo/core/image_file.hpp"
+
+namespace vkservo {
+namespace {
+
+namespace fs = std::filesystem;
+
+class FilesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vkservo-files-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string read(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  size_t entries() const { return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), {})); }
+  fs::path dir_;
+};
+
+TEST_F(FilesTest, AWriteReplacesTheWholeFileAndLeavesNoTemporary) {
+  write_file_atomically(dir_ / "a.csv", "first\n");
+  write_file_atomically(dir_ / "a.csv", "second, longer\n");
+  EXPECT_EQ(read(dir_ / "a.csv"), "second, longer\n");
+  EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(FilesTest, AFailedWriteChangesNothing) {
+  write_file_atomically(dir_ / "cache.bin", "old");
+  // A file-size limit fails the write part-way, as a full disk does (EFBIG for ENOSPC).
+  struct rlimit saved {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto previous = signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = saved;
+  small.rlim_cur = 1000;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  try {
+    write_file_atomically(dir_ / "cache.bin", std::string(5000, 'x'));
+    ADD_FAILURE() << "a write past the limit succeeded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cache.bin: File too large (nothing was changed there)"), std::string::npos)
+        << e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &saved);
+  signal(SIGXFSZ, previous);
+  EXPECT_EQ(read(dir_ / "cache.bin"), "old");
+  EXPECT_EQ(entries(), 1u);  // the temporary is gone too
+}
+
+TEST_F(FilesTest, ALinkAtTheTargetIsReplacedNotFollowed) {
+  write_file_atomically(dir_ / "victim", "precious");
+  fs::create_symlink(dir_ / "victim", dir_ / "cache.bin");
+  write_file_atomically(dir_ / "cache.bin", "cache");
+  EXPECT_EQ(read(dir_ / "victim"), "precious");
+  EXPECT_FALSE(fs::is_symlink(dir_ / "cache.bin"));
+  EXPECT_EQ(read(dir_ / "cache.bin"), "cache");
+}
+
+TEST_F(FilesTest, ADirectoryAtTheTargetIsAnErrorNamingIt) {
+  fs::create_directories(dir_ / "out.csv");
+  try {
+    write_file_atomically(dir_ / "out.csv", "x");
+    ADD_FAILURE() << "wrote over a directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("out.csv: Is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(dir_ / "out.csv"));
+  EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(FilesTest, ReadingRefusesWhatIsNotARegularFileWithoutBlocking) {
+  ASSERT_EQ(mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  fs::create_directories(dir_ / "dir");
+  for (const char* name : {"fifo", "dir"}) {
+    try {
+      read_regular_file(dir_ / name, 1 << 20, "model");
+      ADD_FAILURE() << name << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(name) + ": not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(read_regular_file(dir_ / "missing", 1 << 20, "model"), InputError);
+  write_file_atomically(dir_ / "big", std::string(3000, 'x'));
+  EXPECT_EQ(read_regular_file(dir_ / "big", 3000, "record").size(), 3000u);
+  try {
+    read_regular_file(dir_ / "big", 2999, "record");
+    ADD_FAILURE() << "read past the limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("3000 bytes, over the"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(FilesTest, OutputDirectoriesAreNewOrEmpty) {
+  EXPECT_NO_THROW(check_output_directory(dir_ / "new"));
+  EXPECT_FALSE(fs::exists(dir_ / "new"));
+  create_output_directory(dir_ / "new" / "deeper");
+  EXPECT_TRUE(fs::is_directory(dir_ / "new" / "deeper"));
+  EXPECT_NO_THROW(check_output_directory(dir_ / "new" / "deeper"));  // empty
+  EXPECT_THROW(check_output_directory(dir_ / "new"), InputError);    // holds "deeper"
+  write_file_atomically(dir_ / "file", "x");
+  EXPECT_THROW(create_output_directory(dir_ / "file"), InputError);
+}
+
+// Real encoders' headers, at fresh random sizes: the header reader agrees with them.
+TEST_F(FilesTest, ImageHeadersGiveTheEncodedSize) {
+  std::mt19937 rng(std::random_device{}());
+  std::uniform_int_distribution<int> side(1, 300);
+  for (const char* extension : {".png", ".jpg"}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const cv::Mat image(side(rng), side(rng), CV_8UC3, cv::Scalar(20, 80, 140));
+      std::vector<unsigned char> bytes;
+      ASSERT_TRUE(cv::imencode(extension, image, bytes));
+      const auto extent = image_extent_from_header(std::string_view(reinterpret_cast<char*>(bytes.data()), bytes.size()));
+      ASSERT_TRUE(extent.has_value()) << extension;
+      EXPECT_EQ(extent->width, uint64_t(image.cols)) << extension;
+      EXPECT_EQ(extent->height, uint64_t(image.rows)) << extension;
+    }
+  }
+  EXPECT_FALSE(image_extent_from_header("P6\n3 2\n255\n").has_value());  // PPM: the decoder judges it
+  EXPECT_FALSE(image_extent_from_header(std::string("\xFF\xD8\xFF", 3)).has_value());
+}
+
+TEST_F(FilesTest, AnImageClaimingTooManyPixelsIsRefusedBeforeDecoding) {
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(4, 4, CV_8UC1, cv::Scalar(7)), png));
+  // IHDR width and height (big-endian at 16 and 20): 2^31 x 2^31 (OpenCV throws past
+  // 2^30 pixels), then 20000 x 10 (OpenCV would decode 200 000 pixels).
+  for (const auto& [width, height] : {std::pair<uint32_t, uint32_t>{1u << 31, 1u << 31}, {20000, 10}}) {
+    for (int i = 0; i < 4; ++i) {
+      png[16 + i] = static_cast<unsigned char>(width >> (24 - 8 * i));
+      png[20 + i] = static_cast<unsigned char>(height >> (24 - 8 * i));
+    }
+    write_file_atomically(dir_ / "huge.png", std::string_view(reinterpret_cast<char*>(png.data()), png.size()));
+    try {
+      read_image_file(dir_ / "huge.png");
+      ADD_FAILURE() << width << "x" << height << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("claims " + std::to_string(width) + "x" + std::to_string(height)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vkservo
