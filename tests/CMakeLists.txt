@@ -48,9 +48,6 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.info COMMAND vkservo_cli info --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/vsnet_small.onnx)
   set_tests_properties(cli.info PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
     PASS_REGULAR_EXPRESSION "planned from lifetimes" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
-  add_test(NAME cli.estimate_missing_image COMMAND vkservo_cli estimate
-    --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx /nonexistent.png /nonexistent.png)
-  set_tests_properties(cli.estimate_missing_image PROPERTIES WILL_FAIL TRUE)
   add_test(NAME cli.estimate_corrupt_model COMMAND vkservo_cli estimate --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden ${images})
   set_tests_properties(cli.estimate_corrupt_model PROPERTIES PASS_REGULAR_EXPRESSION "not an ONNX model")
 endif()
@@ -97,6 +94,12 @@ if(TARGET vkservo_cli)
   vkservo_cli_refuses(cli.servo_start_visible_nan "nan is outside" servo --sim --estimator oracle --start-visible nan --out ${sim_out}-sv)
   vkservo_cli_refuses(cli.servo_negative_noise "-1 is outside" servo --sim --estimator oracle --noise-mm -1 --out ${sim_out}-nn)
   vkservo_cli_refuses(cli.model_that_is_a_device "/dev/zero: not a regular file" info --model /dev/zero)
+  # A malformed driver manifest: the no-driver help naming it (the loader says "out of host memory").
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/malformed_icd.json "{ \"file_format_version\": ")
+  vkservo_cli_refuses(cli.malformed_driver_manifest "no Vulkan device.*malformed driver manifest: check VK_ICD_FILENAMES=.*malformed_icd.json" devices)
+  set_property(TEST cli.malformed_driver_manifest APPEND PROPERTY ENVIRONMENT "VK_ICD_FILENAMES=${CMAKE_CURRENT_BINARY_DIR}/malformed_icd.json")
+  vkservo_cli_refuses(cli.estimate_missing_image "image /nonexistent.png: No such file or directory" estimate
+    --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx /nonexistent.png /nonexistent.png)
   add_test(NAME cli.servo_oracle COMMAND vkservo_cli servo --sim --estimator oracle --connector B2 --seed 3 --out ${sim_out}-servo)
   set_tests_properties(cli.servo_oracle PROPERTIES PASS_REGULAR_EXPRESSION "converged:.*insertion .*SUCCEEDS")
   # A hard case: 30% of the connector in the first image, ~70 mm away; the trust region

@@ -2,6 +2,8 @@
 // outputs, against OpenCV DNN as a second implementation, and malformed files.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <limits>
 #include <onnx/onnx_pb.h>
 
@@ -336,6 +338,39 @@ TEST(OnnxBounds, AGemmWithANonFiniteAlphaIsRefused) {
     }
   ASSERT_TRUE(changed);
   expect_model_error(model.SerializeAsString(), "alpha and beta must be finite");
+}
+
+// Puts `value` into element `index` of the weight of the first node of `op`.
+void poison_weight(onnx::ModelProto& model, const std::string& op, size_t index, float value) {
+  std::string weight;
+  for (const auto& node : model.graph().node())
+    if (node.op_type() == op && weight.empty()) weight = node.input(1);
+  for (auto& tensor : *model.mutable_graph()->mutable_initializer()) {
+    if (tensor.name() != weight) continue;
+    if (!tensor.raw_data().empty()) {
+      ASSERT_LT(index * sizeof(float), tensor.raw_data().size());
+      std::memcpy(tensor.mutable_raw_data()->data() + index * sizeof(float), &value, sizeof(float));
+    } else {
+      ASSERT_LT(int(index), tensor.float_data_size());
+      tensor.set_float_data(int(index), value);
+    }
+    return;
+  }
+  FAIL() << "no initializer for the weight of " << op;
+}
+
+// A NaN weight was reported as "the arms differ" (NaN != NaN); an infinite one ran.
+TEST(OnnxBounds, ANonFiniteWeightIsRefusedNamingTheLayerAndElement) {
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    poison_weight(model, "Conv", 5, std::numeric_limits<float>::quiet_NaN());
+    expect_model_error(model.SerializeAsString(), "weight holds nan at element 5 (every weight must be a finite number)");
+  }
+  {
+    onnx::ModelProto model = load_fixture("paper_small.onnx");
+    poison_weight(model, "Gemm", 17, -std::numeric_limits<float>::infinity());
+    expect_model_error(model.SerializeAsString(), "weight holds -inf at element 17");
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <onnx/checker.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -198,7 +199,22 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
   }
 }
 
+// A NaN or infinite weight would make every pose NaN (and, as NaN != NaN, the arms
+// look different): refused naming the layer and the first such value.
+void check_finite(const GraphIndex& g, const LayerDesc& layer) {
+  for (const auto* values : {&layer.weight, &layer.bias}) {
+    const auto bad = std::find_if(values->begin(), values->end(), [](float v) { return !std::isfinite(v); });
+    if (bad != values->end())
+      g.fail("layer '" + layer.name + "': its " + (values == &layer.weight ? "weight" : "bias") + " holds " +
+             std::to_string(*bad) + " at element " + std::to_string(bad - values->begin()) +
+             " (every weight must be a finite number)");
+  }
+}
+
 void check_same_arms(const GraphIndex& g, const Branch& a, const Branch& b) {
+  for (const Branch* arm : {&a, &b})
+    for (const Step& step : arm->steps)
+      if (step.layer) check_finite(g, *step.layer);
   const size_t steps = std::min(a.steps.size(), b.steps.size());
   for (size_t i = 0; i <= steps; ++i) {
     if (i == steps) {
@@ -405,6 +421,7 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
   if (desc.arm.empty()) g.fail("the arms have no layers");
   walk_head(g, concat.output(0), desc.head);
   if (desc.head.empty()) g.fail(concat, "is not followed by a dense layer (Gemm or MatMul)");
+  for (const LayerDesc& layer : desc.head) check_finite(g, layer);
   const auto* last = std::get_if<DenseParams>(&desc.head.back().params);
   if (!last || last->out_features != 7)
     g.fail("the last dense layer '" + desc.head.back().name + "' has " +

@@ -180,8 +180,7 @@ void Context::create_instance() {
   create.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   create.ppEnabledExtensionNames = extensions.data();
   const VkResult result = vkCreateInstance(&create, nullptr, &instance_);
-  if (result == VK_ERROR_INCOMPATIBLE_DRIVER) throw DeviceError(kNoDeviceHelp, result);
-  vkservo::check(result, "vkCreateInstance");
+  check_instance_result(result);
 
   if (options_.validation) {
     auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -130,6 +131,19 @@ std::vector<DeviceInfo> query_devices(VkInstance instance) {
   return devices;
 }
 
+void check_instance_result(VkResult result) {
+  if (result == VK_ERROR_INCOMPATIBLE_DRIVER) throw DeviceError(kNoDeviceHelp, result);
+  if (result == VK_ERROR_OUT_OF_HOST_MEMORY) {
+    // What the loader returns for a driver manifest it cannot parse, long before memory runs out.
+    std::string where = "the JSON files in /usr/share/vulkan/icd.d";
+    for (const char* variable : {"VK_DRIVER_FILES", "VK_ICD_FILENAMES", "VK_ADD_DRIVER_FILES"})
+      if (const char* value = std::getenv(variable); value && *value) where = std::string(variable) + "=" + value;
+    throw DeviceError(std::string(kNoDeviceHelp) + ". vkCreateInstance returned VK_ERROR_OUT_OF_HOST_MEMORY, as the Vulkan "
+                      "loader does for a malformed driver manifest: check " + where, result);
+  }
+  check(result, "vkCreateInstance");
+}
+
 std::vector<DeviceInfo> list_devices() {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.apiVersion = VK_API_VERSION_1_2;
@@ -137,8 +151,7 @@ std::vector<DeviceInfo> list_devices() {
   create.pApplicationInfo = &app;
   VkInstance instance = VK_NULL_HANDLE;
   const VkResult result = vkCreateInstance(&create, nullptr, &instance);
-  if (result == VK_ERROR_INCOMPATIBLE_DRIVER) throw DeviceError(kNoDeviceHelp, result);
-  check(result, "vkCreateInstance");
+  check_instance_result(result);
   std::vector<DeviceInfo> devices;
   try {
     devices = query_devices(instance);

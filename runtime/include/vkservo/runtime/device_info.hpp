@@ -12,6 +12,9 @@ namespace vkservo::runtime {
 
 // What to tell a user who has no Vulkan device: how to install lavapipe.
 extern const char* const kNoDeviceHelp;
+// vkCreateInstance's result: no driver, or a driver manifest the loader cannot parse,
+// becomes a DeviceError with kNoDeviceHelp; other failures as vkservo::check.
+void check_instance_result(VkResult result);
 
 struct DeviceInfo {
   uint32_t index = 0;  // position in vkEnumeratePhysicalDevices
