@@ -22,6 +22,16 @@ vkservo_test(shipped_model_tests shipped_model_test.cpp)
 target_link_libraries(shipped_model_tests PRIVATE vkservo_servo)
 target_compile_definitions(shipped_model_tests PRIVATE VKSERVO_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 
+# Without a device the device tests skip with a message, and under VKSERVO_REQUIRE_DEVICE=1
+# (.ci/run) they fail: a CI machine without lavapipe or the validation layer cannot pass.
+add_test(NAME device.missing_skips COMMAND runtime_tests --gtest_filter=SequenceTest.ReplayUsesTheNewInput)
+set_tests_properties(device.missing_skips PROPERTIES ENVIRONMENT "VK_ICD_FILENAMES=/nonexistent.json;VKSERVO_REQUIRE_DEVICE=0"
+  PASS_REGULAR_EXPRESSION "no Vulkan device: .*1 test.*SKIPPED")
+add_test(NAME device.missing_fails_when_required COMMAND sh -c "VK_ICD_FILENAMES=/nonexistent.json VKSERVO_REQUIRE_DEVICE=1 \
+'$<TARGET_FILE:runtime_tests>' --gtest_filter=SequenceTest.ReplayUsesTheNewInput; echo status=$?")
+set_tests_properties(device.missing_fails_when_required PROPERTIES
+  PASS_REGULAR_EXPRESSION "VKSERVO_REQUIRE_DEVICE=1, but no Vulkan device.*1 FAILED TEST.*status=1")
+
 # servo/ tests: no Vulkan device, no network.
 function(vkservo_servo_test name)
   add_executable(${name} ${ARGN})

@@ -98,7 +98,7 @@ class DenseSplit : public ::testing::Test {
     try {
       context = std::make_unique<runtime::Context>(options);
     } catch (const DeviceError& error) {
-      GTEST_SKIP() << "no Vulkan device: " << error.what();
+      VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
     }
     EXPECT_EQ(context->info().max_storage_buffer_range, range);
     const reference::OpData data = reference::random_op_data(op, 0x5eed + static_cast<uint32_t>(range));
@@ -130,7 +130,7 @@ TEST_F(DenseSplit, ARowLargerThanTheLimitIsRefused) {
   try {
     context = std::make_unique<runtime::Context>(options);
   } catch (const DeviceError& error) {
-    GTEST_SKIP() << "no Vulkan device: " << error.what();
+    VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
   }
   network::WeightArena weights(*context);
   try {

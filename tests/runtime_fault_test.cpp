@@ -75,7 +75,7 @@ class FaultTest : public ::testing::Test {
 
 TEST_F(FaultTest, AFenceTimeoutMarksTheContextLostAndTeardownIsClean) {
   auto opts = options();
-  if (!skip_.empty()) GTEST_SKIP() << skip_;
+  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
   opts.inject_fault = [](const char* call) { return std::strcmp(call, "vkWaitForFences") ? VK_SUCCESS : VK_TIMEOUT; };
   {
     CopyWork work(opts, 4096, 2);
@@ -93,7 +93,7 @@ TEST_F(FaultTest, AFenceTimeoutMarksTheContextLostAndTeardownIsClean) {
 
 TEST_F(FaultTest, ADeviceLostAtSubmissionIsADeviceError) {
   auto opts = options();
-  if (!skip_.empty()) GTEST_SKIP() << skip_;
+  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
   opts.inject_fault = [](const char* call) {
     return std::strcmp(call, "vkQueueSubmit") ? VK_SUCCESS : VK_ERROR_DEVICE_LOST;
   };
@@ -111,7 +111,7 @@ constexpr int kLongCopies = 40;
 
 TEST_F(FaultTest, WorkOutlivingItsTimeoutIsDestroyedOnlyOnceItEnds) {
   auto opts = options();
-  if (!skip_.empty()) GTEST_SKIP() << skip_;
+  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
   opts.fence_timeout = std::chrono::milliseconds(1);
   auto work = std::make_unique<CopyWork>(opts, kLongFloats, kLongCopies);
   EXPECT_EQ(run_expecting_error(*work).result(), VK_TIMEOUT);
@@ -129,7 +129,7 @@ TEST_F(FaultTest, WorkOutlivingItsTimeoutIsDestroyedOnlyOnceItEnds) {
 
 TEST_F(FaultTest, AContextDestroyedWhileItsWorkRunsLeaksInsteadOfCrashing) {
   auto opts = options();
-  if (!skip_.empty()) GTEST_SKIP() << skip_;
+  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
   opts.fence_timeout = std::chrono::milliseconds(1);
   auto work = std::make_unique<CopyWork>(opts, kLongFloats, kLongCopies);
   EXPECT_EQ(run_expecting_error(*work).result(), VK_TIMEOUT);

@@ -51,7 +51,7 @@ TEST_F(PipelineCacheTest, SavedOnCloseAndLoadedOnTheNextStart) {
   std::filesystem::path file;
   {
     auto context = make_context();
-    if (!context) GTEST_SKIP() << "no Vulkan device";
+    if (!context) VKSERVO_SKIP_WITHOUT_DEVICE("the context could not be made");
     EXPECT_EQ(context->pipeline_cache().loaded_bytes(), 0u);
     context->pipeline(kCopy);
     file = context->pipeline_cache().file();
@@ -68,7 +68,7 @@ TEST_F(PipelineCacheTest, ACorruptFileIsIgnored) {
   std::filesystem::path file;
   {
     auto context = make_context();
-    if (!context) GTEST_SKIP() << "no Vulkan device";
+    if (!context) VKSERVO_SKIP_WITHOUT_DEVICE("the context could not be made");
     file = context->pipeline_cache().file();
   }
   {
@@ -100,6 +100,21 @@ TEST_F(PipelineTest, LocalSizeOverTheLimitIsAShaderError) {
     FAIL();
   } catch (const ShaderError& error) {
     EXPECT_NE(std::string(error.what()).find("roofline_copy"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(PipelineTest, SharedMemoryOverTheLimitIsAShaderError) {
+  runtime::PipelineDesc desc{shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}};
+  desc.shared_memory_bytes = context().info().max_compute_shared_memory_size + 4;
+  try {
+    context().pipeline(desc);
+    FAIL() << "accepted";
+  } catch (const ShaderError& error) {
+    EXPECT_NE(std::string(error.what()).find("bytes of shared memory per workgroup exceed " +
+                                             std::to_string(context().info().max_compute_shared_memory_size) +
+                                             " (maxComputeSharedMemorySize)"),
+              std::string::npos)
+        << error.what();
   }
 }
 

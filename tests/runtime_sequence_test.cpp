@@ -26,7 +26,7 @@ class SequenceTest : public VulkanTest {
  protected:
   void SetUp() override {
     VulkanTest::SetUp();
-    if (IsSkipped()) return;
+    if (IsSkipped() || HasFatalFailure()) return;
     pipeline_ = &context().pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}});
     arena_ = std::make_unique<runtime::DescriptorArena>(context(), 16, 32);
     for (int i = 0; i < 4; ++i)
@@ -161,7 +161,7 @@ TEST(StagedTransfer, UploadAndDownloadThroughStaging) {
   try {
     context = std::make_unique<runtime::Context>(options);
   } catch (const DeviceError& error) {
-    GTEST_SKIP() << error.what();
+    VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
   }
   runtime::Buffer buffer(*context, 1 << 20, MemoryUse::device, "staged");
   EXPECT_EQ(buffer.mapped(), nullptr);

@@ -133,6 +133,36 @@ TEST_F(SiameseProgramTest, AHeadThatDoesNotEndInSevenIsAModelError) {
   EXPECT_THROW(SiameseProgram(context(), desc), ModelError);
 }
 
+// A device with only the workgroup limits Vulkan guarantees (128 invocations, 16 KiB of
+// shared memory), and one below them (64, 2 KiB): the kernels adapt their workgroups
+// (the portable dense kernel's 256 lanes and 16 KiB included) and the network still
+// matches the reference.
+TEST(SmallWorkgroupLimits, TheNetworkAdaptsItsKernelsAndMatchesTheReference) {
+  for (const auto& [invocations, shared] : {std::pair<uint32_t, uint32_t>{128, 16384}, {64, 2048}}) {
+    SCOPED_TRACE(std::to_string(invocations) + " invocations, " + std::to_string(shared) + " bytes shared");
+    std::vector<std::string> messages;
+    runtime::ContextOptions options = validated_options(&messages);
+    options.max_workgroup_invocations = invocations;
+    options.max_shared_memory_bytes = shared;
+    std::unique_ptr<runtime::Context> context;
+    try {
+      context = std::make_unique<runtime::Context>(options);
+    } catch (const DeviceError& error) {
+      VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
+    }
+    ASSERT_EQ(context->info().max_compute_workgroup_invocations, invocations);
+    for (const network::DenseKernel dense : {network::DenseKernel::portable, network::DenseKernel::automatic}) {
+      network::KernelPolicy policy;
+      policy.dense = dense;
+      const NetworkDesc desc = network::paper_network(0.125f);
+      const auto a = random_image(desc, 31, -120, 130), b = random_image(desc, 32, -120, 130);
+      SiameseProgram program(*context, desc, false, policy);
+      EXPECT_LE(reference::relative_error(program.run_pair(a, b), reference::run_network(desc, a, b)), kNetworkTolerance);
+    }
+    for (const std::string& message : messages) ADD_FAILURE() << message;
+  }
+}
+
 // Full size, random weights made here: the paper's network at 227x227 ...
 TEST_F(SiameseProgramTest, FullPaperNetworkMatchesTheReference) {
   check_network(network::paper_network(1.0f), -120.0f, 130.0f);
@@ -147,7 +177,7 @@ TEST(FullVsnet, MatchesTheReferenceWithinOneAndAHalfTimesTheWeightsOfMemory) {
   try {
     context = std::make_unique<runtime::Context>(validated_options(&messages));
   } catch (const DeviceError& error) {
-    GTEST_SKIP() << "no Vulkan device: " << error.what();
+    VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
   }
   const NetworkDesc desc = network::vsnet_network(1.0f);
   const auto a = random_image(desc, 11, 0, 1), b = random_image(desc, 12, 0, 1);

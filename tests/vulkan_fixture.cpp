@@ -7,6 +7,11 @@
 
 namespace vkservo::testing {
 
+bool device_required() {
+  const char* value = std::getenv("VKSERVO_REQUIRE_DEVICE");
+  return value && std::string(value) != "0" && *value;
+}
+
 runtime::ContextOptions validated_options(std::vector<std::string>* sink) {
   runtime::ContextOptions options = runtime::ContextOptions::from_environment();
   options.validation = true;
@@ -27,7 +32,7 @@ void VulkanTest::SetUpTestSuite() {
 void VulkanTest::TearDownTestSuite() {}
 
 void VulkanTest::SetUp() {
-  if (!context_) GTEST_SKIP() << "no Vulkan device: " << unavailable_;
+  if (!context_) VKSERVO_SKIP_WITHOUT_DEVICE(unavailable_);
   messages_.clear();
 }
 

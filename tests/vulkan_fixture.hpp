@@ -2,7 +2,7 @@
 // Tests that touch Vulkan share one Context per test program, created with the
 // Khronos validation layer (synchronisation validation included). Any validation
 // message during a test fails it. Without a Vulkan device the tests skip with a
-// message; CI always has lavapipe, so there nothing is skipped.
+// message, or fail under VKSERVO_REQUIRE_DEVICE=1 (CI, which always has lavapipe).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -13,6 +13,15 @@
 #include "vkservo/runtime/context.hpp"
 
 namespace vkservo::testing {
+
+// VKSERVO_REQUIRE_DEVICE=1 (set by .ci/run): a missing device or validation layer fails
+// the tests that need one instead of skipping them, so such a machine cannot pass.
+bool device_required();
+#define VKSERVO_SKIP_WITHOUT_DEVICE(why)                                                              \
+  do {                                                                                                \
+    if (::vkservo::testing::device_required()) FAIL() << "VKSERVO_REQUIRE_DEVICE=1, but no Vulkan device: " << (why); \
+    GTEST_SKIP() << "no Vulkan device: " << (why);                                                    \
+  } while (0)
 
 // Options for a validated context whose messages land in `sink`.
 runtime::ContextOptions validated_options(std::vector<std::string>* sink);

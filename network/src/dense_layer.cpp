@@ -23,6 +23,20 @@ struct TexelDensePush {  // matches dense_texel.comp
   uint32_t out_features, row_begin, row_count;
 };
 
+// The portable kernel's workgroup: kLocalSize invocations where the device allows, else
+// the largest power of two its invocation, size and shared-memory limits take (the
+// shared partial sums are ROWS x BATCH floats per invocation; Vulkan guarantees only 128
+// invocations and 16 KiB).
+uint32_t portable_local_size(const runtime::DeviceInfo& info, uint32_t batch) {
+  auto fits = [&](uint32_t local) {
+    return local <= info.max_compute_workgroup_invocations && local <= info.max_compute_workgroup_size[0] &&
+           uint64_t{local} * kRowsPerGroup * batch * sizeof(float) <= info.max_compute_shared_memory_size;
+  };
+  uint32_t local = kLocalSize;
+  while (local > 1 && !fits(local)) local /= 2;
+  return local;
+}
+
 DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
                           const std::string& layer) {
   const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features);
@@ -99,12 +113,14 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
                         const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == DenseKernel::texel;
+  const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
       texel ? context_.pipeline({shaders::ShaderId::dense_texel, 4, sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
                                  {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {kLocalSize, 1, 1},
-                                 {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}});
+            : context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
+                                 {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}, {},
+                                 static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);
   const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];
   for (size_t i = 0; i < chunks_.size(); ++i) {

@@ -12,28 +12,37 @@
 
 namespace vkservo::network {
 namespace {
-constexpr uint32_t kLocal = 1024;
+constexpr uint32_t kLocal = 1024;  // where the device takes it: the fewest workgroups to schedule
 constexpr uint32_t kIterations = 2048;
 constexpr uint32_t kInvocations = 1 << 16;
 constexpr uint64_t kCopyBytes = 64ull << 20;
+// The largest power of two up to kLocal that the device's workgroup limits take.
+uint32_t local_size(const runtime::DeviceInfo& info) {
+  uint32_t local = kLocal;
+  while (local > 1 && (local > info.max_compute_workgroup_invocations || local > info.max_compute_workgroup_size[0]))
+    local /= 2;
+  return local;
+}
 }  // namespace
 
 RooflineSample measure_peak_flops(runtime::Context& context) {
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, 1, 0, {kLocal, 1, 1}, {kIterations}});
+  const uint32_t local = local_size(context.info());
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, 1, 0, {local, 1, 1}, {kIterations}});
   runtime::Buffer out(context, uint64_t{kInvocations} * 16, runtime::MemoryUse::device, "fma out");
   runtime::DescriptorArena arena(context, 1, 1);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(out)};
   runtime::Sequence sequence(context, true);
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), std::span<const std::byte>{},
-                    {kInvocations / kLocal, 1, 1}, {}, {bindings[0]}, "peak fma");
+                    {kInvocations / local, 1, 1}, {}, {bindings[0]}, "peak fma");
   sequence.run();
   sequence.run();
   return {sequence.total_milliseconds(), double{kInvocations} * kIterations * 8 * 4 * 2, 0};
 }
 
 RooflineSample measure_copy_bandwidth(runtime::Context& context) {
+  const uint32_t local = local_size(context.info());
   const auto& pipeline =
-      context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {kLocal, 1, 1}, {}});
+      context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {local, 1, 1}, {}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "copy in");
   runtime::Buffer out(context, kCopyBytes, runtime::MemoryUse::device, "copy out");
   runtime::DescriptorArena arena(context, 1, 2);
@@ -41,16 +50,17 @@ RooflineSample measure_copy_bandwidth(runtime::Context& context) {
   runtime::Sequence sequence(context, true);
   const uint32_t count = static_cast<uint32_t>(kCopyBytes / 16);
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), count,
-                    runtime::linear_grid(count, kLocal, context.info()), {bindings[0]}, {bindings[1]}, "copy");
+                    runtime::linear_grid(count, local, context.info()), {bindings[0]}, {bindings[1]}, "copy");
   sequence.run();  // first touch of fresh memory is not bandwidth
   sequence.run();
   return {sequence.total_milliseconds(), 0, 2.0 * kCopyBytes};
 }
 
 RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
+  const uint32_t local = local_size(context.info());
   constexpr uint32_t kTexelsPerInvocation = 64;
   const uint32_t invocations = static_cast<uint32_t>(kCopyBytes / 16 / kTexelsPerInvocation);
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, 2, 0, {kLocal, 1, 1},
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, 2, 0, {local, 1, 1},
                                            {kTexelsPerInvocation}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "texel in");
   runtime::Buffer out(context, uint64_t{invocations} * 16, runtime::MemoryUse::device, "texel sums");
@@ -58,7 +68,7 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
   runtime::Sequence sequence(context, true);
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), std::span<const std::byte>{},
-                    {invocations / kLocal, 1, 1}, {bindings[0]}, {bindings[1]}, "texel read");
+                    {invocations / local, 1, 1}, {bindings[0]}, {bindings[1]}, "texel read");
   sequence.run();  // first touch of fresh memory is not bandwidth
   sequence.run();
   return {sequence.total_milliseconds(), 0, double(kCopyBytes)};

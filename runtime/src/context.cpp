@@ -93,6 +93,13 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
       info_.max_storage_buffer_range = std::min(info_.max_storage_buffer_range, *options_.max_storage_buffer_range);
     if (options_.max_texel_buffer_elements)
       info_.max_texel_buffer_elements = std::min(info_.max_texel_buffer_elements, *options_.max_texel_buffer_elements);
+    if (options_.max_workgroup_invocations) {
+      info_.max_compute_workgroup_invocations =
+          std::min(info_.max_compute_workgroup_invocations, *options_.max_workgroup_invocations);
+      info_.max_compute_workgroup_size[0] = std::min(info_.max_compute_workgroup_size[0], *options_.max_workgroup_invocations);
+    }
+    if (options_.max_shared_memory_bytes)
+      info_.max_compute_shared_memory_size = std::min(info_.max_compute_shared_memory_size, *options_.max_shared_memory_bytes);
     if (!options_.subgroup_kernels) info_.subgroup_broadcast = false;
     create_device();
     pipeline_cache_ = std::make_unique<PipelineCache>(device_, info_, options_.pipeline_cache_dir);

@@ -20,6 +20,10 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
   if (invocations > info.max_compute_workgroup_invocations)
     throw ShaderError("shader " + shader + ": " + std::to_string(invocations) + " invocations per workgroup exceed " +
                       std::to_string(info.max_compute_workgroup_invocations) + " (maxComputeWorkGroupInvocations)");
+  if (desc.shared_memory_bytes > info.max_compute_shared_memory_size)
+    throw ShaderError("shader " + shader + ": " + std::to_string(desc.shared_memory_bytes) +
+                      " bytes of shared memory per workgroup exceed " + std::to_string(info.max_compute_shared_memory_size) +
+                      " (maxComputeSharedMemorySize)");
   if (desc.push_constant_bytes > info.max_push_constants_size)
     throw ShaderError("shader " + shader + ": " + std::to_string(desc.push_constant_bytes) +
                       " bytes of push constants exceed " + std::to_string(info.max_push_constants_size));

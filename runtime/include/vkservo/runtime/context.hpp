@@ -38,6 +38,10 @@ struct ContextOptions {
   std::optional<uint64_t> max_storage_buffer_range;
   // Likewise a lower maxTexelBufferElements (tests of texel-buffer splitting).
   std::optional<uint64_t> max_texel_buffer_elements;
+  // Likewise lower workgroup limits (maxComputeWorkGroupInvocations and Size[0],
+  // maxComputeSharedMemorySize): how a kernel adapts to a small device is tested here.
+  std::optional<uint32_t> max_workgroup_invocations;
+  std::optional<uint32_t> max_shared_memory_bytes;
   // Use the kernels that need subgroup broadcast (conv2d_subgroup.comp) where the device
   // has it. Off: the portable kernels everywhere. Defaults to VKSERVO_SUBGROUP_KERNELS=1.
   bool subgroup_kernels = true;

@@ -26,6 +26,9 @@ struct PipelineDesc {
   // Per binding: VK_FORMAT_UNDEFINED for a storage buffer, else the format of a uniform
   // texel buffer (textureBuffer). Empty: every binding is a storage buffer.
   std::vector<VkFormat> texel_formats;
+  // Shared (workgroup) memory the shader declares at this local size and these constants;
+  // checked against maxComputeSharedMemorySize when the pipeline is made.
+  uint32_t shared_memory_bytes = 0;
 
   bool is_texel(uint32_t binding) const {
     return binding < texel_formats.size() && texel_formats[binding] != VK_FORMAT_UNDEFINED;
