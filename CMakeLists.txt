@@ -13,6 +13,8 @@ endif()
 option(VKSERVO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VKSERVO_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(VKSERVO_BUILD_APPS "Build the vkservo command-line tool" ON)
+option(VKSERVO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VKSERVO_FUZZ "Build the libFuzzer targets (clang; implies VKSERVO_SANITIZE)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -22,6 +24,18 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # Vulkan structs are initialised as {sType} by design: the rest is zero.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(VKSERVO_SANITIZE OR VKSERVO_FUZZ)
+  # Any undefined behaviour ends the process (a test or fuzz run then fails), as a memory error does.
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${sanitizers})
+  add_link_options(${sanitizers})
+endif()
+if(VKSERVO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VKSERVO_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer, in every library
+endif()
 
 add_subdirectory(core)
 add_subdirectory(shaders)

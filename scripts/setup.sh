@@ -14,6 +14,7 @@ packages=(
   libonnx-dev libprotobuf-dev protobuf-compiler
   python3-numpy python3-onnx python3-opencv python3-torch python3-tqdm python3-matplotlib
   libtcmalloc-minimal4
+  clang libclang-rt-14-dev llvm-14
 )
 
 missing=()

@@ -1,5 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+if(VKSERVO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 add_library(vkservo_test_support STATIC vulkan_fixture.cpp)
 target_link_libraries(vkservo_test_support PUBLIC vkservo_network vkservo_reference GTest::gtest)

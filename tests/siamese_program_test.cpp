@@ -2,6 +2,9 @@
 // versions of both architectures, the cached-reference path, and the memory it takes.
 #include <gtest/gtest.h>
 
+#include <malloc.h>
+
+#include <cmath>
 #include <random>
 
 #include "cpu_network.hpp"
@@ -131,6 +134,55 @@ TEST_F(SiameseProgramTest, AHeadThatDoesNotEndInSevenIsAModelError) {
   NetworkDesc desc = network::paper_network(0.125f);
   desc.head.pop_back();
   EXPECT_THROW(SiameseProgram(context(), desc), ModelError);
+}
+
+// Host memory in use by the allocator now (glibc's count; 0 where a sanitizer replaces
+// the allocator: LeakSanitizer checks the same program at exit there).
+#if defined(__SANITIZE_ADDRESS__)
+#define VKSERVO_REPLACED_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VKSERVO_REPLACED_ALLOCATOR 1
+#endif
+#endif
+size_t heap_in_use() {
+#ifdef VKSERVO_REPLACED_ALLOCATOR
+  return 0;
+#else
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;
+#endif
+}
+
+// A robot runs estimates for hours: with validation off (as deployed), 200 estimates
+// after a warm-up leave the heap where it was (within 64 KiB: the allocator's own
+// bookkeeping), and destroying the program gives every byte of device memory back.
+TEST(RepeatedEstimates, LeakNoHostOrDeviceMemory) {
+  runtime::ContextOptions options = runtime::ContextOptions::from_environment();
+  options.validation = false;
+  options.pipeline_cache_dir.clear();
+  std::unique_ptr<runtime::Context> context;
+  try {
+    context = std::make_unique<runtime::Context>(options);
+  } catch (const DeviceError& error) {
+    VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
+  }
+  const uint64_t device_before = context->allocated_bytes();
+  {
+    const NetworkDesc desc = network::paper_network(0.125f);
+    const auto a = random_image(desc, 41, -120, 130), b = random_image(desc, 42, -120, 130);
+    SiameseProgram program(*context, desc);
+    program.encode_reference(a);
+    for (int i = 0; i < 20; ++i) program.estimate(b);
+    const size_t heap_before = heap_in_use();
+    network::PoseVector last{};
+    for (int i = 0; i < 200; ++i) last = program.estimate(b);
+    const size_t heap_after = heap_in_use();
+    EXPECT_LE(heap_after, heap_before + (64u << 10)) << "the heap grew by " << heap_after - heap_before << " bytes";
+    EXPECT_TRUE(std::isfinite(last[0]));
+    EXPECT_GT(context->allocated_bytes(), device_before);
+  }
+  EXPECT_EQ(context->allocated_bytes(), device_before);
 }
 
 // A device with only the workgroup limits Vulkan guarantees (128 invocations, 16 KiB of

@@ -56,13 +56,20 @@ std::optional<ImageExtent> image_extent_from_header(std::string_view bytes) {
   return jpeg_extent(bytes);
 }
 
-std::string read_image_file(const std::filesystem::path& path, std::string_view what) {
-  std::string bytes = read_regular_file(path, kMaxImageFileBytes, what);
+void check_image_bytes(std::string_view bytes, std::string_view what) {
+  if (bytes.size() > kMaxImageFileBytes)
+    throw InputError(std::string(what) + ": " + std::to_string(bytes.size()) + " bytes, over the " +
+                     std::to_string(kMaxImageFileBytes >> 20) + " MiB an image may have");
   if (const auto extent = image_extent_from_header(bytes);
       extent && (extent->width > kMaxImageSide || extent->height > kMaxImageSide))
-    throw InputError(std::string(what) + " " + path.string() + ": its header claims " + std::to_string(extent->width) +
-                     "x" + std::to_string(extent->height) + " pixels, over the " + std::to_string(kMaxImageSide) +
+    throw InputError(std::string(what) + ": its header claims " + std::to_string(extent->width) + "x" +
+                     std::to_string(extent->height) + " pixels, over the " + std::to_string(kMaxImageSide) +
                      " per side vkservo decodes");
+}
+
+std::string read_image_file(const std::filesystem::path& path, std::string_view what) {
+  std::string bytes = read_regular_file(path, kMaxImageFileBytes, what);
+  check_image_bytes(bytes, std::string(what) + " " + path.string());
   return bytes;
 }
 

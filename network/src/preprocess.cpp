@@ -51,18 +51,21 @@ std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, 
   return tensor;
 }
 
-cv::Mat read_image(const std::string& path) {
-  const std::string bytes = read_image_file(path);
+cv::Mat decode_image(std::string_view bytes, const std::string& what) {
+  check_image_bytes(bytes, what);
+  if (bytes.empty()) throw InputError(what + ": cannot read the image (the file is empty)");
   cv::Mat image;
   try {
     image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
                          cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& error) {
-    throw InputError(path + ": cannot read the image: " + error.msg);
+    throw InputError(what + ": cannot read the image: " + error.msg);
   }
-  if (image.empty()) throw InputError(path + ": cannot read the image (not a format OpenCV decodes, or damaged)");
+  if (image.empty()) throw InputError(what + ": cannot read the image (not a format OpenCV decodes, or damaged)");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }
+
+cv::Mat read_image(const std::string& path) { return decode_image(read_image_file(path), path); }
 
 }  // namespace vkservo::network

@@ -2,16 +2,15 @@
 
 #include <atomic>
 #include <cmath>
+#include <iomanip>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
-#include <fstream>
-#include "vkservo/core/files.hpp"
-#include "vkservo/servo/sim/image_output.hpp"
-#include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
+#include "vkservo/servo/sim/image_output.hpp"
 
 namespace vkservo::servo::sim {
 namespace {
@@ -210,11 +209,23 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   return samples;
 }
 
-CameraModel read_dataset_camera(const std::filesystem::path& directory) {
+namespace {
+
+// labels.csv of a dataset directory, read whole (a dataset's is ~100 bytes a sample).
+std::string labels_text(const std::filesystem::path& directory) {
   const std::filesystem::path path = directory / "labels.csv";
-  std::ifstream in(path);
-  std::string header;
-  if (!in || !std::getline(in, header)) throw InputError(path.string() + ": cannot open (not a vkservo dataset directory?)");
+  try {
+    return read_regular_file(path, uint64_t{kMaxDatasetImages} * 1024, "dataset labels");
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (not a vkservo dataset directory?)");
+  }
+}
+
+}  // namespace
+
+CameraModel parse_dataset_camera(std::string_view text, const std::string& path) {
+  const std::string header(text.substr(0, text.find('\n')));
+  if (header.empty()) throw InputError(path + ": empty (not a vkservo dataset?)");
   CameraModel camera;
   auto value_of = [&](const std::string& key, double& value) {
     const size_t at = header.find(" " + key + "=");
@@ -225,7 +236,7 @@ CameraModel read_dataset_camera(const std::filesystem::path& directory) {
     try {
       value = std::stod(header.substr(at + key.size() + 2));
     } catch (const std::exception&) {
-      throw InputError(path.string() + ":1: '" + key + "' is not a number");
+      throw InputError(path + ":1: '" + key + "' is not a number");
     }
   };
   value_of("ring_light", camera.ring_light);
@@ -233,24 +244,27 @@ CameraModel read_dataset_camera(const std::filesystem::path& directory) {
   try {
     camera.validate();
   } catch (const InputError& e) {
-    throw InputError(path.string() + ":1: " + e.what());
+    throw InputError(path + ":1: " + e.what());
   }
   return camera;
 }
 
-std::vector<Sample> read_labels(const std::filesystem::path& directory) {
-  const std::filesystem::path path = directory / "labels.csv";
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open (not a vkservo dataset directory?)");
+CameraModel read_dataset_camera(const std::filesystem::path& directory) {
+  return parse_dataset_camera(labels_text(directory), (directory / "labels.csv").string());
+}
+
+std::vector<Sample> parse_labels(std::string_view text, const std::string& path) {
+  std::istringstream in{std::string(text)};
   std::vector<Sample> samples;
   std::string line;
   int number = 0;
   bool header = false;
+  auto fail = [&](const std::string& what) { throw InputError(path + ":" + std::to_string(number) + ": " + what); };
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
-      if (line.rfind("file,split,", 0) != 0) throw InputError(path.string() + ":" + std::to_string(number) + ": expected the header line");
+      if (line.rfind("file,split,", 0) != 0) fail("expected the header line");
       header = true;
       continue;
     }
@@ -258,20 +272,31 @@ std::vector<Sample> read_labels(const std::filesystem::path& directory) {
     Sample s;
     std::getline(fields, s.file, ',');
     std::getline(fields, s.split, ',');
+    // A file name, not a path: a label may not point outside its dataset.
+    if (s.file.empty() || s.file.find('/') != std::string::npos || s.file == "." || s.file == "..")
+      fail("'" + s.file + "' is not the name of an image in the dataset");
     PoseVector7 v{};
     std::string cell;
     for (double& x : v) {
-      if (!std::getline(fields, cell, ',')) throw InputError(path.string() + ":" + std::to_string(number) + ": expected 9 columns");
+      if (!std::getline(fields, cell, ',')) fail("expected 9 columns");
+      size_t used = 0;
       try {
-        x = std::stod(cell);
+        x = std::stod(cell, &used);
       } catch (const std::exception&) {
-        throw InputError(path.string() + ":" + std::to_string(number) + ": '" + cell + "' is not a number");
+        used = 0;
       }
+      if (used == 0 || !std::isfinite(x)) fail("'" + cell + "' is not a finite number");
     }
+    const Eigen::Vector4d q(v[3], v[4], v[5], v[6]);
+    if (std::abs(q.norm() - 1) > 1e-3) fail("the quaternion (" + std::to_string(q.norm()) + " long) is not a unit one");
     s.t_d2e = from_vector(v);
     samples.push_back(s);
   }
   return samples;
+}
+
+std::vector<Sample> read_labels(const std::filesystem::path& directory) {
+  return parse_labels(labels_text(directory), (directory / "labels.csv").string());
 }
 
 }  // namespace vkservo::servo::sim

@@ -22,6 +22,10 @@ struct ImageExtent {
 // does not say (the decoder then judges it).
 std::optional<ImageExtent> image_extent_from_header(std::string_view bytes);
 
+// Refuses (InputError naming `what`) bytes over kMaxImageFileBytes or whose header claims
+// more than kMaxImageSide pixels a side.
+void check_image_bytes(std::string_view bytes, std::string_view what);
+
 // A file's bytes, ready for cv::imdecode: a regular file of at most kMaxImageFileBytes
 // whose header claims at most kMaxImageSide pixels per side. InputError otherwise,
 // naming `what` ("image", "texture") and the path.

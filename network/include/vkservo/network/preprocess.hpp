@@ -8,6 +8,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vkservo/network/preprocess_spec.hpp"
@@ -17,7 +18,11 @@ namespace vkservo::network {
 std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, uint32_t channels, uint32_t height,
                               uint32_t width, const std::string& what = "image");
 
-// cv::imread with an error that names the file when it cannot be read.
+// An image file's bytes decoded (any format OpenCV reads; 16-bit channels scaled to 8),
+// with an InputError naming `what` when they are not an image or claim more than
+// kMaxImageSide pixels a side (checked before decoding, core/image_file.hpp).
+cv::Mat decode_image(std::string_view bytes, const std::string& what);
+// The file at `path` (a regular file of at most kMaxImageFileBytes), decoded.
 cv::Mat read_image(const std::string& path);
 
 }  // namespace vkservo::network

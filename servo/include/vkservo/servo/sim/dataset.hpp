@@ -16,6 +16,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vkservo/core/pose.hpp"
@@ -100,10 +101,14 @@ std::vector<Sample> write_dataset(const DatasetOptions& options,
 
 // Reads labels.csv back; InputError naming the file and line when it is malformed.
 std::vector<Sample> read_labels(const std::filesystem::path& directory);
+// The same from the text of a labels.csv (`path` names it in messages): a file name of
+// the dataset, a split and 7 finite numbers (a unit quaternion) per line.
+std::vector<Sample> parse_labels(std::string_view text, const std::string& path);
 // The camera a dataset was recorded with, from the header of its labels.csv (the light it
 // carried; the rest is the default camera), so that trials rendered against its test
 // poses look like its images. InputError naming the file when it cannot be read.
 CameraModel read_dataset_camera(const std::filesystem::path& directory);
+CameraModel parse_dataset_camera(std::string_view labels_text, const std::string& path);
 
 // Pair k of n samples (k < n^2): (reference, current) indices.
 inline std::pair<int, int> pair_of(long long k, int n) { return {static_cast<int>(k / n), static_cast<int>(k % n)}; }
