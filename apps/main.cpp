@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    // --help and --version end here too (status 0); a bad command line is status 2, as
+    // for any Unix tool (CLI11's own codes run past 100).
+    return app.exit(error) == 0 ? 0 : 2;
   } catch (const vkservo::Error& error) {
     std::cerr << "vkservo: " << error.what() << "\n";
     return 1;

@@ -59,14 +59,15 @@ void add_estimate_command(CLI::App& app) {
   command->add_option("current", *current, "image taken at the current pose (image B)")->required();
   command->add_option("--repeat", *repeat, "runs to time (the median is printed)")->check(CLI::Range(1, 1000));
   command->callback([options, reference, current, repeat] {
-    network::NetworkDesc desc = options->load();
+    // The network is checked and planned on the device before any image is resized to its input.
+    runtime::Context context;
+    network::SiameseProgram program(context, options->load(), /*timestamps=*/true, cli_kernel_policy());
+    const network::NetworkDesc& desc = program.desc();
     const auto image_a = network::preprocess(network::read_image(*reference), desc.preprocess, desc.channels,
                                              desc.height, desc.width, *reference);
     const auto image_b = network::preprocess(network::read_image(*current), desc.preprocess, desc.channels,
                                              desc.height, desc.width, *current);
     const LabelConvention convention = desc.convention;
-    runtime::Context context;
-    network::SiameseProgram program(context, std::move(desc), /*timestamps=*/true, cli_kernel_policy());
     network::PoseVector raw{};
     std::vector<double> pair_ms, device_ms, cached_ms;
     using clock = std::chrono::steady_clock;

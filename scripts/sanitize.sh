@@ -11,5 +11,11 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILE
   -DVKSERVO_FUZZ=ON -DVKSERVO_BUILD_BENCH=OFF
 cmake --build "$build_dir" -j "$(nproc)"
 source scripts/sanitizer_env.sh
+# The Vulkan loader unloads the driver and the validation layer when an instance goes:
+# what they keep for the process's life then looks leaked, from "<unknown module>"
+# (320 bytes in 3 blocks in every device test, ~0.5-1 MB where LLVM compiled shaders).
+# Loaded from the start they stay, their memory stays reachable, and LeakSanitizer
+# reports nothing of theirs: vkservo's own allocations are checked in full.
+export LD_PRELOAD="libvulkan_lvp.so libVkLayer_khronos_validation.so"
 ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure
 BUILD_DIR="$build_dir" bash scripts/fuzz.sh

@@ -90,10 +90,10 @@ if(TARGET vkservo_cli)
     --texture-size 100 80 --out ${sim_out}-texture.png)
   set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "cannot read the image")
   # Bad numbers and paths are refused by the parser or before any work: a message and an
-  # exit status of 1-127 (never a signal, whose status would be 128 and up).
+  # exit status of 1 (a bad input) or 2 (a bad command line), never a signal (128 and up).
   function(vkservo_cli_refuses name regex)
     string(REPLACE ";" "' '" quoted "${ARGN}")
-    add_test(NAME ${name} COMMAND sh -c "'$<TARGET_FILE:vkservo_cli>' '${quoted}'; s=$?; echo status=$s; [ $s -ge 1 ] && [ $s -lt 128 ] && echo refused-cleanly")
+    add_test(NAME ${name} COMMAND sh -c "'$<TARGET_FILE:vkservo_cli>' '${quoted}'; s=$?; echo status=$s; [ $s -ge 1 ] && [ $s -le 2 ] && echo refused-cleanly")
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none"
       PASS_REGULAR_EXPRESSION "${regex}.*refused-cleanly")
   endfunction()

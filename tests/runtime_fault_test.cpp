@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <thread>
 
 #include "vkservo/core/error.hpp"
@@ -66,6 +67,10 @@ class FaultTest : public ::testing::Test {
     ADD_FAILURE() << "the run did not fail";
     return DeviceError("none");
   }
+  // A fault injected into every call named `call`.
+  static std::function<VkResult(const char*)> fault_at(const char* call, VkResult result) {
+    return [call, result](const char* made) { return std::strcmp(made, call) ? VK_SUCCESS : result; };
+  }
   void TearDown() override {
     for (const std::string& message : messages_) ADD_FAILURE() << message;
   }
@@ -76,7 +81,7 @@ class FaultTest : public ::testing::Test {
 TEST_F(FaultTest, AFenceTimeoutMarksTheContextLostAndTeardownIsClean) {
   auto opts = options();
   if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
-  opts.inject_fault = [](const char* call) { return std::strcmp(call, "vkWaitForFences") ? VK_SUCCESS : VK_TIMEOUT; };
+  opts.inject_fault = fault_at("vkWaitForFences", VK_TIMEOUT);
   {
     CopyWork work(opts, 4096, 2);
     const DeviceError error = run_expecting_error(work);
@@ -94,9 +99,7 @@ TEST_F(FaultTest, AFenceTimeoutMarksTheContextLostAndTeardownIsClean) {
 TEST_F(FaultTest, ADeviceLostAtSubmissionIsADeviceError) {
   auto opts = options();
   if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
-  opts.inject_fault = [](const char* call) {
-    return std::strcmp(call, "vkQueueSubmit") ? VK_SUCCESS : VK_ERROR_DEVICE_LOST;
-  };
+  opts.inject_fault = fault_at("vkQueueSubmit", VK_ERROR_DEVICE_LOST);
   CopyWork work(opts, 4096, 2);
   const DeviceError error = run_expecting_error(work);
   EXPECT_EQ(error.result(), VK_ERROR_DEVICE_LOST);

@@ -126,8 +126,17 @@ void Context::release() {
     // leak it all instead; the process is about to give it back anyway.
     std::cerr << "vkservo: work on '" << info_.name << "' still running " << options_.fence_timeout.count()
               << " ms after it timed out; leaving its Vulkan objects undestroyed\n";
-    for (auto& entry : pipelines_) static_cast<void>(entry.second.release());
-    static_cast<void>(pipeline_cache_.release());
+    // Kept reachable from a global, so a leak checker sees a deliberate abandonment (with
+    // the handles through which the driver's own memory is reached), not a leak.
+    struct Abandoned {
+      std::map<std::string, std::unique_ptr<ComputePipeline>> pipelines;
+      std::unique_ptr<PipelineCache> cache;
+      std::vector<std::function<void()>> retired;
+      VkInstance instance;
+      VkDevice device;
+    };
+    static auto* const abandoned = new std::vector<Abandoned>;
+    abandoned->push_back({std::move(pipelines_), std::move(pipeline_cache_), std::move(retired_), instance_, device_});
     return;
   }
   hung_fence_ = VK_NULL_HANDLE;

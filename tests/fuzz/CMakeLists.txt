@@ -3,6 +3,8 @@
 # libraries are built with -fsanitize=fuzzer-no-link (top-level CMakeLists.txt) so the
 # fuzzer sees their coverage; ASan and UBSan turn memory and arithmetic errors into findings.
 find_package(OpenCV REQUIRED COMPONENTS core)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
 function(vkservo_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
