@@ -14,8 +14,13 @@ source scripts/sanitizer_env.sh
 # The Vulkan loader unloads the driver and the validation layer when an instance goes:
 # what they keep for the process's life then looks leaked, from "<unknown module>"
 # (320 bytes in 3 blocks in every device test, ~0.5-1 MB where LLVM compiled shaders).
-# Loaded from the start they stay, their memory stays reachable, and LeakSanitizer
-# reports nothing of theirs: vkservo's own allocations are checked in full.
+# Loaded from the start they stay and the driver's memory stays reachable; what the
+# validation layer itself leaks is suppressed (tests/lsan.supp, with the evidence).
+# vkservo's own allocations are checked in full.
 export LD_PRELOAD="libvulkan_lvp.so libVkLayer_khronos_validation.so"
-ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure
+# One test abandons in-flight work to the driver on purpose (its context goes first): the
+# driver's memory for that work is left, so that test runs without the leak check.
+abandons=FaultTest.AContextDestroyedWhileItsWorkRunsLeaksInsteadOfCrashing
+ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure -E "^$abandons\$"
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir "$build_dir" --output-on-failure -R "^$abandons\$"
 BUILD_DIR="$build_dir" bash scripts/fuzz.sh

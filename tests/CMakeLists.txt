@@ -244,12 +244,15 @@ endif()
 
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
 # prefix, a consumer configured, built and run against it (the shipped model, two images).
+# Not in a sanitizer build, whose static libraries need the sanitizer runtimes to link.
+if(NOT VKSERVO_SANITIZE AND NOT VKSERVO_FUZZ)
 add_test(NAME install.consumer_finds_and_runs_vkservo COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR}
   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-consumer
   -DMODEL=${CMAKE_SOURCE_DIR}/models/paper-w025.onnx -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
   -DCURRENT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
 set_tests_properties(install.consumer_finds_and_runs_vkservo PROPERTIES TIMEOUT 300 ENVIRONMENT "VKSERVO_CACHE_DIR=none"
   PASS_REGULAR_EXPRESSION "consumer: translation_mm [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ on ")
+endif()
 
 # Commands refuse to write over an output directory: every CLI test starts without the
 # ones they make (a rerun of the suite included).

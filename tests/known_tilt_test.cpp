@@ -114,8 +114,10 @@ TEST(KnownTilt, TheServoLoopInsertsDespiteALookAlikeErrorOnlyWithTheTiltKnown) {
   int inserted_blind = 0, inserted_known = 0, trials = 20;
   for (int trial = 0; trial < trials; ++trial) {
     const Pose reference = sim::sample_pose(rng);
-    const Eigen::Matrix3d turn = (Eigen::AngleAxisd(angle(rng) * kDeg, Eigen::Vector3d::UnitX()) *
-                                  Eigen::AngleAxisd(angle(rng) * kDeg, Eigen::Vector3d::UnitY()))
+    const double about_y = angle(rng);  // one draw a statement, in the order the bounds were set with
+    const double about_x = angle(rng);
+    const Eigen::Matrix3d turn = (Eigen::AngleAxisd(about_x * kDeg, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(about_y * kDeg, Eigen::Vector3d::UnitY()))
                                      .toRotationMatrix();
     const Pose start = sim::random_start_offset(rng, 30, 20) * reference;
     const double slide_mm = 150.0 * std::tan(Eigen::AngleAxisd(turn).angle());

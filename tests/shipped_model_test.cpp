@@ -93,8 +93,11 @@ TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
   const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     const Pose a = servo::sim::sample_pose(rng);
-    const Pose b = pose_from_rpy(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.5e-3, 0, 0, 0) * a *
-                          pose_from_rpy({0, 0, 0}, 0, 0, unit(rng) * 1.5 * M_PI / 180);
+    // One draw a statement (yaw, then z, y, x: the order these bounds were set with).
+    const double yaw = unit(rng);
+    Eigen::Vector3d move;
+    for (int axis = 2; axis >= 0; --axis) move[axis] = unit(rng);
+    const Pose b = pose_from_rpy(move * 2.5e-3, 0, 0, 0) * a * pose_from_rpy({0, 0, 0}, 0, 0, yaw * 1.5 * M_PI / 180);
     return std::pair(a, b);
   });
   const int n = s.pairs;

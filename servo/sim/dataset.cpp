@@ -65,9 +65,20 @@ Pose sample_pose(std::mt19937& rng, const SampleRanges& r) {
 Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, double min_fraction) {
   std::normal_distribution<double> n(0, 1);
   std::uniform_real_distribution<double> u(min_fraction, 1.0);
-  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), 0.3 * n(rng)).normalized();
-  const Eigen::Vector3d axis = Eigen::Vector3d(0.3 * n(rng), 0.3 * n(rng), n(rng)).normalized();
-  return make_pose(dir * max_mm * u(rng) * 1e-3, Eigen::Quaterniond(Eigen::AngleAxisd(max_deg * u(rng) * kDeg, axis)));
+  // Draws in statements of their own: in one call their order is the compiler's (GCC
+  // right to left, clang left to right) and a seed would give other data. This is the
+  // order GCC gave, which every recorded figure and test seed was made with.
+  Eigen::Vector3d dir, axis;
+  dir.z() = 0.3 * n(rng);
+  dir.y() = n(rng);
+  dir.x() = n(rng);
+  axis.z() = n(rng);
+  axis.y() = 0.3 * n(rng);
+  axis.x() = 0.3 * n(rng);
+  const double turn = u(rng);
+  const double move = u(rng);
+  return make_pose(dir.normalized() * max_mm * move * 1e-3,
+                   Eigen::Quaterniond(Eigen::AngleAxisd(max_deg * turn * kDeg, axis.normalized())));
 }
 
 Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference, double fraction, double direction_rad,
@@ -161,7 +172,11 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
       s.t_d2e = draw();
     } else {
       if (i % o.group == 0) centre = draw();
-      const Eigen::Vector3d move = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * o.group_mm * 1e-3;
+      Eigen::Vector3d move;  // z, y, x: the order of every recorded dataset (random_start_offset)
+      move.z() = unit(rng);
+      move.y() = unit(rng);
+      move.x() = unit(rng);
+      move = move * o.group_mm * 1e-3;
       const double yaw = unit(rng) * o.group_deg * kDeg;
       s.t_d2e = pose_from_rpy(move, 0, 0, 0) * centre * pose_from_rpy({0, 0, 0}, 0, 0, yaw);
     }

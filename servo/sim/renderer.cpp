@@ -158,7 +158,9 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   }
   if (o.shadow > 0) {  // the arm's shadow: a soft band across part of the view
     cv::Mat band(image.size(), CV_32F, cv::Scalar(0));
-    const cv::Point2d c(w * u(rng), h * u(rng));
+    cv::Point2d c;  // y, then x: one draw a statement (in one call the order is the compiler's)
+    c.y = h * u(rng);
+    c.x = w * u(rng);
     const double a = M_PI * u(rng), len = w + h;
     const cv::Point2d d(std::cos(a) * len, std::sin(a) * len);
     cv::line(band, c - d, c + d, cv::Scalar(1.0), static_cast<int>(w * (0.15 + 0.25 * u(rng))), cv::LINE_AA);
@@ -183,7 +185,10 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   value = value.mul(light3);
   if (o.specular > 0) {
     cv::Mat spot(image.size(), CV_32F, cv::Scalar(0));
-    cv::circle(spot, cv::Point(int(w * (0.2 + 0.6 * u(rng))), int(h * (0.2 + 0.6 * u(rng)))), int(w * 0.03),
+    cv::Point centre;  // y, then x, as the shadow's centre
+    centre.y = int(h * (0.2 + 0.6 * u(rng)));
+    centre.x = int(w * (0.2 + 0.6 * u(rng)));
+    cv::circle(spot, centre, int(w * 0.03),
                cv::Scalar(255.0 * o.specular), cv::FILLED, cv::LINE_AA);
     cv::GaussianBlur(spot, spot, cv::Size(0, 0), w * 0.03);
     cv::Mat spot3;

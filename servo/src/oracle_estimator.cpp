@@ -11,8 +11,12 @@ Pose OracleEstimator::estimate(const cv::Mat&) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double t = options_.translation_noise_mm * 1e-3, r = options_.rotation_noise_deg * M_PI / 180.0;
   const Eigen::Vector3d rpy = roll_pitch_yaw(scaled.linear());
-  return pose_from_rpy(scaled.translation() + Eigen::Vector3d(t * unit(rng_), t * unit(rng_), t * unit(rng_)),
-                       rpy.x() + r * unit(rng_), rpy.y() + r * unit(rng_), rpy.z() + r * unit(rng_));
+  // Each draw a statement of its own, in the order every recorded run was made with
+  // (yaw, pitch, roll, then z, y, x): in one call the order would be the compiler's.
+  Eigen::Vector3d turn, move;
+  for (int axis = 2; axis >= 0; --axis) turn[axis] = r * unit(rng_);
+  for (int axis = 2; axis >= 0; --axis) move[axis] = t * unit(rng_);
+  return pose_from_rpy(scaled.translation() + move, rpy.x() + turn.x(), rpy.y() + turn.y(), rpy.z() + turn.z());
 }
 
 }  // namespace vkservo::servo
