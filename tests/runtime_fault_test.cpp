@@ -78,34 +78,33 @@ class FaultTest : public ::testing::Test {
   std::string skip_;
 };
 
-TEST_F(FaultTest, AFenceTimeoutMarksTheContextLostAndTeardownIsClean) {
-  auto opts = options();
-  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
-  opts.inject_fault = fault_at("vkWaitForFences", VK_TIMEOUT);
-  {
-    CopyWork work(opts, 4096, 2);
-    const DeviceError error = run_expecting_error(work);
-    EXPECT_EQ(error.result(), VK_TIMEOUT);
-    EXPECT_NE(std::string(error.what()).find("did not finish within 120000 ms"), std::string::npos) << error.what();
-    EXPECT_TRUE(work.context.lost());
-    // Later work is refused at once instead of hanging or reusing the busy fence.
-    EXPECT_THROW(work.sequence->run(), DeviceError);
-    EXPECT_THROW(work.context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {32, 1, 1}, {}}),
-                 DeviceError);
+// A fence that times out, and a device lost at submission: each a DeviceError with its
+// VkResult, the context lost, later work refused at once (instead of hanging or reusing
+// the busy fence), teardown with no validation message.
+TEST_F(FaultTest, AnInjectedFaultLosesTheContextAndLaterWorkIsRefused) {
+  struct Case {
+    const char* call;
+    VkResult result;
+    const char* said;
+  };
+  for (const Case& fault : {Case{"vkWaitForFences", VK_TIMEOUT, "did not finish within 120000 ms"},
+                            Case{"vkQueueSubmit", VK_ERROR_DEVICE_LOST, "vkQueueSubmit"}}) {
+    SCOPED_TRACE(fault.call);
+    auto opts = options();
+    if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
+    opts.inject_fault = fault_at(fault.call, fault.result);
+    {
+      CopyWork work(opts, 4096, 2);
+      const DeviceError error = run_expecting_error(work);
+      EXPECT_EQ(error.result(), fault.result);
+      EXPECT_NE(std::string(error.what()).find(fault.said), std::string::npos) << error.what();
+      EXPECT_TRUE(work.context.lost());
+      EXPECT_THROW(work.sequence->run(), DeviceError);
+      EXPECT_THROW(work.context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {32, 1, 1}, {}}),
+                   DeviceError);
+    }
+    EXPECT_TRUE(messages_.empty());
   }
-  EXPECT_TRUE(messages_.empty());
-}
-
-TEST_F(FaultTest, ADeviceLostAtSubmissionIsADeviceError) {
-  auto opts = options();
-  if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
-  opts.inject_fault = fault_at("vkQueueSubmit", VK_ERROR_DEVICE_LOST);
-  CopyWork work(opts, 4096, 2);
-  const DeviceError error = run_expecting_error(work);
-  EXPECT_EQ(error.result(), VK_ERROR_DEVICE_LOST);
-  EXPECT_NE(std::string(error.what()).find("vkQueueSubmit"), std::string::npos) << error.what();
-  EXPECT_TRUE(work.context.lost());
-  EXPECT_THROW(work.sequence->run(), DeviceError);
 }
 
 // Work long enough to outlive a 1 ms timeout on any device (2 x 48 MB per copy).
