@@ -21,6 +21,10 @@ export LD_PRELOAD="libvulkan_lvp.so libVkLayer_khronos_validation.so"
 # One test abandons in-flight work to the driver on purpose (its context goes first): the
 # driver's memory for that work is left, so that test runs without the leak check.
 abandons=FaultTest.AContextDestroyedWhileItsWorkRunsLeaksInsteadOfCrashing
-ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure -E "^$abandons\$"
+# The two full-size networks (their CPU reference alone: 3 and over 5 minutes under ASan)
+# run in the plain suite; their paths (weights split over bindings included) are the
+# small networks' and DenseSplit's, which run here.
+full_size='SiameseProgramTest.FullPaperNetworkMatchesTheReference|FullVsnet\.'
+ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure -E "^$abandons\$|$full_size"
 ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir "$build_dir" --output-on-failure -R "^$abandons\$"
 BUILD_DIR="$build_dir" bash scripts/fuzz.sh
