@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
 #include "vkservo/core/image_file.hpp"
 
 namespace vkservo::network {
@@ -66,6 +67,8 @@ cv::Mat decode_image(std::string_view bytes, const std::string& what) {
   return image;
 }
 
-cv::Mat read_image(const std::string& path) { return decode_image(read_image_file(path), path); }
+cv::Mat read_image(const std::string& path) {
+  return decode_image(read_regular_file(path, kMaxImageFileBytes, "image"), path);  // decode_image checks the header
+}
 
 }  // namespace vkservo::network
