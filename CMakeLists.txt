@@ -42,6 +42,7 @@ add_subdirectory(shaders)
 add_subdirectory(runtime)
 add_subdirectory(network)
 add_subdirectory(servo)
+add_subdirectory(estimator)
 
 if(VKSERVO_BUILD_APPS)
   add_subdirectory(apps)

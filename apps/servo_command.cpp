@@ -11,13 +11,13 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "network_estimator.hpp"
+#include "kernel_options.hpp"
 #include "number_checks.hpp"
 #include "servo_report.hpp"
 #include "sim_options.hpp"
-#include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
+#include "vkservo/estimator/estimator.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
@@ -31,7 +31,7 @@ struct ServoCommandOptions {
   SceneOptions scene;
   LookOptions look;
   CameraLightOptions light;
-  ModelFiles models;
+  EstimatorOptions models;
   std::string estimator = "network";
   std::string reference = "0,0,0,0,0,0", start;
   double offset_mm = 30, offset_deg = 20;
@@ -53,12 +53,12 @@ void add_servo_command(CLI::App& app) {
   o->look.add_to(command);
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
-  command->add_option("--model", o->models.coarse, "ONNX model for the network estimator")->check(CLI::ExistingFile);
-  command->add_option("--wide-model", o->models.wide,
+  command->add_option("--model", o->models.model, "ONNX model for the network estimator")->check(CLI::ExistingFile);
+  command->add_option("--wide-model", o->models.wide_model,
                       "a model for far starts, answering while the goal is beyond the coarse model's reach (trained on "
                       "`vkservo dataset --radius-mm ...` data)")
       ->check(CLI::ExistingFile);
-  command->add_option("--fine-model", o->models.fine,
+  command->add_option("--fine-model", o->models.fine_model,
                       "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
       ->check(CLI::ExistingFile);
   command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
@@ -87,8 +87,8 @@ void add_servo_command(CLI::App& app) {
   command->callback([o] {
     if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
     if (!o->out.empty()) check_output_directory(o->out);  // before any work: nothing is overwritten
-    if (o->estimator == "network" && o->models.coarse.empty()) throw InputError("--estimator network needs --model M.onnx");
-    if (!o->models.fine.empty() && !o->known_tilt)
+    if (o->estimator == "network" && o->models.model.empty()) throw InputError("--estimator network needs --model M.onnx");
+    if (!o->models.fine_model.empty() && !o->known_tilt)
       throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
     const servo::sim::Renderer renderer(o->scene.build(), o->light.build());
     const servo::sim::RenderOptions look = o->look.build();
@@ -105,25 +105,28 @@ void add_servo_command(CLI::App& app) {
 
     servo::sim::SimulatedRobot robot(start);
     servo::sim::SimulatedCamera camera(renderer, robot, look);
-    std::unique_ptr<runtime::Context> context;
-    std::unique_ptr<servo::PoseEstimator> estimator;
+    std::unique_ptr<Estimator> network;
+    std::unique_ptr<servo::OracleEstimator> oracle;
+    servo::PoseEstimator* estimator = nullptr;
     std::string device = "none";
     // Which model answered each image ("oracle" without a network).
     std::function<std::string()> answered_by = [] { return std::string("oracle"); };
     if (o->estimator == "network") {
-      context = std::make_unique<runtime::Context>();
-      device = context->info().name;
-      NetworkCascade cascade = make_network_cascade(*context, o->models, !o->one_order);
-      answered_by = [chain = cascade.estimator.get(), names = cascade.stage_names] { return names[chain->last_stage()]; };
-      estimator = std::move(cascade.estimator);
+      o->models.both_orders = !o->one_order;
+      o->models.kernels = cli_kernel_policy();
+      network = std::make_unique<Estimator>(o->models);
+      device = network->device().name;
+      answered_by = [&network] { return network->last_stage_name(); };
+      estimator = &network->servo_estimator();
     } else {
-      estimator = std::make_unique<servo::OracleEstimator>(
+      oracle = std::make_unique<servo::OracleEstimator>(
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
+      estimator = oracle.get();
     }
     std::cout << "servo in the simulator: " << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture)
               << ", estimator " << o->estimator
-              << (o->estimator == "network" ? " (" + (o->models.wide.empty() ? "" : "wide " + o->models.wide + ", ") + o->models.coarse +
-                                                  (o->models.fine.empty() ? "" : ", fine " + o->models.fine) +
+              << (o->estimator == "network" ? " (" + (o->models.wide_model.empty() ? "" : "wide " + o->models.wide_model + ", ") + o->models.model +
+                                                  (o->models.fine_model.empty() ? "" : ", fine " + o->models.fine_model) +
                                                   " on " + device + ")"
                                             : "")
               << (o->known_tilt ? ", tilt known" : "")

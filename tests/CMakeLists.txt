@@ -22,6 +22,10 @@ vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp ker
 vkservo_test(onnx_tests onnx_import_test.cpp)
 vkservo_test(pose_tests pose_preprocess_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
+vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp)
+target_link_libraries(estimator_tests PRIVATE vkservo_estimator)
+target_compile_definitions(estimator_tests PRIVATE VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  VKSERVO_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(shipped_model_tests PRIVATE vkservo_servo)
 target_compile_definitions(shipped_model_tests PRIVATE VKSERVO_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 
@@ -178,7 +182,8 @@ set(include_rules
   "core=vkservo/core/,Eigen/,sys/"
   "runtime=vkservo/core/,vkservo/runtime/,vkservo/shaders/,vulkan/"
   "network=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/shaders/,onnx/,google/protobuf/,opencv2/,Eigen/"
-  "servo=vkservo/core/,vkservo/servo/,opencv2/,Eigen/")
+  "servo=vkservo/core/,vkservo/servo/,opencv2/,Eigen/"
+  "estimator=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/servo/,vkservo/estimator/,opencv2/,Eigen/")
 foreach(rule IN LISTS include_rules)
   string(REGEX REPLACE "=.*" "" library "${rule}")
   string(REGEX REPLACE ".*=" "" allowed "${rule}")

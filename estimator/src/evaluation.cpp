@@ -1,0 +1,246 @@
+#include "vkservo/estimator/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
+#include "vkservo/network/preprocess.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+#include "vkservo/servo/known_tilt.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/simulated_arm.hpp"
+
+namespace vkservo::eval {
+namespace {
+
+const char* const kMethodNames[method_count] = {"one_order", "both_orders", "known_tilt"};
+
+std::vector<servo::sim::Sample> test_samples(const std::filesystem::path& dir) {
+  std::vector<servo::sim::Sample> test;
+  for (const auto& s : servo::sim::read_labels(dir))
+    if (s.split == "test") test.push_back(s);
+  return test;
+}
+
+void progress(const EvalOptions& o, const std::string& what) {
+  if (o.on_progress) o.on_progress(what);
+}
+
+void write_axes(std::ostream& csv, const AxisErrors& e) {
+  csv << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg;
+}
+
+// Single shot over the n^2 ordered pairs of the first n test samples: each image encoded
+// once, the head per pair.
+void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, const std::vector<servo::sim::Sample>& test,
+                 const servo::sim::Renderer& renderer, int max_pairs, ConnectorResult& result, std::ostream& csv) {
+  const LabelConvention convention = model.convention();
+  const int n = std::min<int>(static_cast<int>(test.size()), static_cast<int>(std::sqrt(double(max_pairs))));
+  std::vector<std::vector<float>> features;
+  for (int i = 0; i < n; ++i) features.push_back(model.features(network::read_image((dir / test[i].file).string())));
+  std::vector<Pose> estimates(size_t(n) * n);  // [i * n + j]: reference i, current j
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) estimates[i * n + j] = model.delta(features[i], features[j]);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Pose& current = test[j].t_d2e;
+      const Pose truth = pair_label(test[i].t_d2e, current, convention);
+      Pose estimate[method_count];
+      estimate[one_order] = estimates[i * n + j];
+      estimate[both_orders] = average_with_swapped(estimates[i * n + j], estimates[j * n + i]);
+      const Pose target = servo::with_known_tilt(reference_from_label(estimate[both_orders], current, convention),
+                                                 servo::KnownTilt::of_reference(test[i].t_d2e, renderer.camera()));
+      estimate[known_tilt] = pair_label(target, current, convention);
+      for (int m = 0; m < method_count; ++m) {
+        const AxisErrors e = axis_errors(estimate[m], truth);
+        result.single_shot[m].add(e);
+        csv << result.name << "," << result.held_out << "," << kMethodNames[m] << "," << i << "," << j << ",";
+        write_axes(csv, e);
+        csv << "\n";
+      }
+    }
+}
+
+// Insertion trials: the reference at a random test pose; one shot starts at another test
+// pose, the servo loop from up to the given offsets.
+void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample>& test, const servo::sim::Renderer& renderer,
+                      const EvalOptions& o, std::mt19937& rng, ConnectorResult& result, std::ostream& csv) {
+  TrialCounts& t = result.trials;
+  for (int trial = 0; trial < o.trials; ++trial) {
+    std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
+    const Pose reference = test[pick(rng)].t_d2e;
+    const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
+    const cv::Mat reference_image = renderer.render(reference, look);
+    auto record = [&](const char* mode, const servo::ServoResult& r) {
+      const AxisErrors& e = *r.final_error;
+      const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
+      csv << result.name << "," << result.held_out << "," << mode << "," << trial << "," << servo::status_name(r.status) << ","
+          << r.iterations.size() << ",";
+      write_axes(csv, e);
+      csv << "," << inserted << "\n";
+      return inserted;
+    };
+    {  // one shot: one estimate from a random test pose, one full move
+      servo::sim::SimulatedRobot robot(test[pick(rng)].t_d2e);
+      servo::sim::SimulatedCamera camera(renderer, robot, look);
+      servo::ServoRun run;
+      run.true_reference = reference;
+      run.options.max_iterations = 1;
+      servo::ServoResult r = servo::run_servo(reference_image, estimator.coarse(), camera, robot, run);
+      r.status = servo::ServoStatus::converged;  // one shot is judged by where it ends
+      t.one_shot += record("one_shot", r);
+    }
+    const Pose start = servo::sim::random_start_offset(rng, o.offset_mm, o.offset_deg, 0.0) * reference;
+    for (const bool tilt : {false, true}) {  // the same start with and without the tilt prior
+      if (tilt && !o.known_tilt) continue;
+      servo::sim::SimulatedRobot robot(start);
+      servo::sim::SimulatedCamera camera(renderer, robot, look);
+      servo::ServoRun run;
+      run.true_reference = reference;
+      if (tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
+      servo::PoseEstimator& used = tilt ? estimator.servo_estimator() : estimator.coarse();
+      const servo::ServoResult r = servo::run_servo(reference_image, used, camera, robot, run);
+      (tilt ? t.tilt : t.iterative) += record(tilt ? "iterative_known_tilt" : "iterative", r);
+      if (r.status == servo::ServoStatus::converged)
+        (tilt ? t.tilt_images : t.images).push_back(static_cast<int>(r.iterations.size()));
+    }
+    ++t.count;
+  }
+}
+
+// Iterative runs from starts with only part of the connector in view (moved sideways
+// from a test pose, turned 5-10 degrees), with the whole cascade.
+HardCases hard_cases(Estimator& estimator, const EvalOptions& o, std::mt19937& rng, std::ostream& csv) {
+  HardCases cases;
+  cases.connector = o.hard_connector;
+  cases.tests = o.hard_tests;
+  const std::filesystem::path dir = o.data / o.hard_connector;
+  if (!std::filesystem::exists(dir / "labels.csv")) return cases;
+  cases.has_dataset = true;
+  const std::vector<servo::sim::Sample> test = test_samples(dir);
+  if (test.empty()) throw InputError((dir / "labels.csv").string() + ": no test samples for the hard cases");
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.hard_connector)),
+                                      servo::sim::read_dataset_camera(dir));
+  csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
+  for (const double fraction : {1.0, 0.5, 0.3}) {
+    progress(o, "hard cases: " + std::to_string(int(fraction * 100)) + "% visible");
+    for (int k = 0; k < o.hard_tests; ++k) {
+      std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
+      const Pose reference = test[pick(rng)].t_d2e;
+      const Pose start = servo::sim::random_partly_visible_start(rng, renderer, reference, fraction);
+      const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
+      servo::sim::SimulatedRobot robot(start);
+      servo::sim::SimulatedCamera camera(renderer, robot, look);
+      servo::ServoRun run;
+      run.true_reference = reference;
+      run.options.max_iterations = 100;
+      if (o.known_tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
+      const servo::ServoResult r =
+          servo::run_servo(renderer.render(reference, look), estimator.servo_estimator(), camera, robot, run);
+      const AxisErrors& e = *r.final_error;
+      HardCaseRun hard{fraction, k + 1, r.status, static_cast<int>(r.iterations.size()),
+                       r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e)};
+      cases.runs.push_back(hard);
+      const Pose offset = start * reference.inverse();
+      csv << o.hard_connector << "," << fraction << "," << k + 1 << "," << servo::translation_mm(offset) << ","
+          << servo::rotation_deg(offset) << "," << servo::status_name(r.status) << "," << r.iterations.size() << ",";
+      write_axes(csv, e);
+      csv << "," << hard.inserted << ",\"" << r.reason << "\"\n";
+    }
+  }
+  return cases;
+}
+
+}  // namespace
+
+void EvalOptions::validate() const {
+  if (pairs < 0 || trials < 0 || hard_tests < 0)
+    throw InputError("evaluation: pairs, trials and hard tests must not be negative (got " + std::to_string(pairs) + ", " +
+                     std::to_string(trials) + ", " + std::to_string(hard_tests) + ")");
+  if (!std::isfinite(offset_mm) || !std::isfinite(offset_deg) || offset_mm < 0 || offset_deg < 0)
+    throw InputError("evaluation: the start offsets must be finite and not negative");
+}
+
+void AxisMeans::add(const AxisErrors& e) {
+  const double v[6] = {e.x_mm, e.y_mm, e.z_mm, e.roll_deg, e.pitch_deg, e.yaw_deg};
+  for (int i = 0; i < 6; ++i) sum[i] += v[i];
+  ++count;
+}
+
+void AxisMeans::add(const AxisMeans& other) {
+  for (int i = 0; i < 6; ++i) sum[i] += other.sum[i];
+  count += other.count;
+}
+
+const char* method_name(Method method) { return kMethodNames[method]; }
+
+void TrialCounts::add(const TrialCounts& t) {
+  one_shot += t.one_shot, iterative += t.iterative, tilt += t.tilt, count += t.count;
+  images.insert(images.end(), t.images.begin(), t.images.end());
+  tilt_images.insert(tilt_images.end(), t.tilt_images.begin(), t.tilt_images.end());
+}
+
+std::string median_text(std::vector<int> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? "-" : std::to_string(values[values.size() / 2]);
+}
+
+void EvalReport::write_csv(const std::filesystem::path& directory) const {
+  create_output_directory(directory);
+  write_file_atomically(directory / "single_shot.csv", single_shot_csv);
+  write_file_atomically(directory / "insertion.csv", insertion_csv);
+  if (!hard_cases_csv.empty()) write_file_atomically(directory / "hard_cases.csv", hard_cases_csv);
+}
+
+EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
+  o.validate();
+  // Every connector's test samples are read (and checked) before any work.
+  std::map<std::string, std::vector<servo::sim::Sample>> tests;
+  for (const std::string& name : o.connectors) {
+    const std::filesystem::path dir = o.data / name;
+    if (!std::filesystem::exists(dir / "labels.csv")) continue;  // reported as without a dataset
+    std::vector<servo::sim::Sample>& test = tests[name] = test_samples(dir);
+    if (test.empty())
+      throw InputError((dir / "labels.csv").string() + ": no test samples (split 'test') for connector " + name +
+                       " (a dataset of at least 10 images has some)");
+  }
+  EvalReport report;
+  std::ostringstream pairs_csv, trials_csv;  // 0.1 um and 0.0001 deg: far below any error here
+  pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n"
+            << std::fixed << std::setprecision(4);
+  trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
+  std::mt19937 rng(o.seed);
+  for (const std::string& name : o.connectors) {
+    ConnectorResult& result = report.connectors.emplace_back();
+    result.name = name;
+    result.held_out = name == o.held_out;
+    if (!tests.count(name)) continue;
+    result.has_dataset = true;
+    const std::filesystem::path dir = o.data / name;
+    const std::vector<servo::sim::Sample>& test = tests.at(name);
+    // Trials are rendered with the camera the test images were taken with.
+    const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)),
+                                        servo::sim::read_dataset_camera(dir));
+    progress(o, name + ": single shot");
+    single_shot(estimator.coarse(), dir, test, renderer, o.pairs, result, pairs_csv);
+    progress(o, name + ": insertion trials");
+    insertion_trials(estimator, test, renderer, o, rng, result, trials_csv);
+    for (int m = 0; m < method_count; ++m) (result.held_out ? report.held : report.training)[m].add(result.single_shot[m]);
+    (result.held_out ? report.held_trials : report.training_trials).add(result.trials);
+  }
+  report.single_shot_csv = pairs_csv.str();
+  report.insertion_csv = trials_csv.str();
+  if (o.hard_tests > 0) {
+    std::ostringstream hard_csv;
+    report.hard = hard_cases(estimator, o, rng, hard_csv);
+    report.hard_cases_csv = hard_csv.str();
+  }
+  return report;
+}
+
+}  // namespace vkservo::eval

@@ -1,0 +1,178 @@
+// The paper's evaluation (estimator/evaluation.hpp) on a small simulated dataset: its
+// single-shot errors against pair-by-pair estimates of the estimator's other path, its
+// trial verdicts against the insertion rule, and its refusals.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/estimator/evaluation.hpp"
+#include "vkservo/network/preprocess.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo {
+namespace {
+
+const std::string kModel = VKSERVO_FIXTURE_DIR "/paper_small.onnx";
+const std::filesystem::path kData = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "evaluation-test-data";
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string>& row = rows.emplace_back();
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(cell);
+  }
+  return rows;
+}
+
+AxisErrors errors_from(const std::vector<std::string>& row, size_t first) {
+  return {std::stod(row[first]), std::stod(row[first + 1]), std::stod(row[first + 2]),
+          std::stod(row[first + 3]), std::stod(row[first + 4]), std::stod(row[first + 5])};
+}
+
+class EvaluationTest : public testing::VulkanTest {
+ protected:
+  static void SetUpTestSuite() {
+    VulkanTest::SetUpTestSuite();
+    std::filesystem::remove_all(kData);
+    servo::sim::DatasetOptions b1;  // 30 images: the last 3 are the test split
+    b1.directory = kData / "B1";
+    b1.connector = servo::sim::ConnectorSpec::parse("B1");
+    b1.count = 30;
+    b1.seed = 3;
+    servo::sim::write_dataset(b1);
+    servo::sim::DatasetOptions a1 = b1;  // 5 images: no test split
+    a1.directory = kData / "A1";
+    a1.connector = servo::sim::ConnectorSpec::parse("A1");
+    a1.count = 5;
+    servo::sim::write_dataset(a1);
+  }
+  EstimatorOptions options(bool both_orders = true) {
+    EstimatorOptions o;
+    o.model = kModel;
+    o.kernels = network::KernelPolicy{};
+    o.both_orders = both_orders;
+    return o;
+  }
+  eval::EvalOptions eval_options() {
+    eval::EvalOptions o;
+    o.data = kData;
+    o.connectors = {"B1"};
+    o.pairs = 9;
+    o.trials = 0;
+    o.hard_tests = 0;
+    return o;
+  }
+};
+
+TEST_F(EvaluationTest, SingleShotMatchesPairByPairEstimates) {
+  Estimator estimator(context(), options());
+  const eval::EvalReport report = eval::evaluate(estimator, eval_options());
+  ASSERT_EQ(report.connectors.size(), 1u);
+  const eval::ConnectorResult& b1 = report.connectors[0];
+  ASSERT_TRUE(b1.has_dataset);
+  ASSERT_EQ(b1.single_shot[eval::one_order].count, 9);  // 3 test samples: 3^2 ordered pairs
+
+  // The other path through the network: a reference encoded, then one estimate per pair.
+  std::vector<servo::sim::Sample> test;
+  for (const auto& s : servo::sim::read_labels(kData / "B1"))
+    if (s.split == "test") test.push_back(s);
+  ASSERT_EQ(test.size(), 3u);
+  Estimator pairwise(context(), options(false));
+  const LabelConvention convention = pairwise.model().convention;
+  Pose delta[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      delta[i][j] = pairwise.estimate_pair(network::read_image((kData / "B1" / test[i].file).string()),
+                                           network::read_image((kData / "B1" / test[j].file).string()))
+                        .delta;
+  // The CSV holds 4 decimals (0.1 um, 1e-4 deg); the two paths differ by fp32 rounding.
+  constexpr double kTolerance = 2e-3;
+  double sum_x = 0;
+  int checked = 0;
+  for (const auto& row : csv_rows(report.single_shot_csv)) {
+    ASSERT_EQ(row.size(), 11u);
+    const int i = std::stoi(row[3]), j = std::stoi(row[4]);
+    const Pose truth = pair_label(test[i].t_d2e, test[j].t_d2e, convention);
+    AxisErrors want;
+    if (row[2] == "one_order") want = axis_errors(delta[i][j], truth);
+    else if (row[2] == "both_orders") want = axis_errors(average_with_swapped(delta[i][j], delta[j][i]), truth);
+    else continue;
+    const AxisErrors got = errors_from(row, 5);
+    EXPECT_NEAR(got.x_mm, want.x_mm, kTolerance) << row[2] << " " << i << "," << j;
+    EXPECT_NEAR(got.y_mm, want.y_mm, kTolerance);
+    EXPECT_NEAR(got.z_mm, want.z_mm, kTolerance);
+    EXPECT_NEAR(got.roll_deg, want.roll_deg, kTolerance);
+    EXPECT_NEAR(got.pitch_deg, want.pitch_deg, kTolerance);
+    EXPECT_NEAR(got.yaw_deg, want.yaw_deg, kTolerance);
+    if (row[2] == "one_order") sum_x += want.x_mm;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 18);
+  EXPECT_NEAR(b1.single_shot[eval::one_order][0], sum_x / 9, kTolerance);
+  EXPECT_NEAR(report.training[eval::one_order][0], sum_x / 9, kTolerance);
+  EXPECT_EQ(report.held[eval::one_order].count, 0);
+}
+
+TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
+  Estimator estimator(context(), options());
+  eval::EvalOptions o = eval_options();
+  o.pairs = 1;
+  o.trials = 2;
+  o.known_tilt = true;
+  o.hard_tests = 1;
+  o.hard_connector = "B1";
+  const eval::EvalReport report = eval::evaluate(estimator, o);
+  const eval::TrialCounts& t = report.connectors[0].trials;
+  EXPECT_EQ(t.count, 2);
+  const auto rows = csv_rows(report.insertion_csv);
+  ASSERT_EQ(rows.size(), 6u);  // per trial: one shot, iterative, iterative with the tilt known
+  int inserted[3] = {0, 0, 0};
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 13u);
+    const AxisErrors e = errors_from(row, 6);
+    const bool want = row[4] == "converged" && servo::insertion_succeeds(e);
+    EXPECT_EQ(row[12] == "1", want) << row[2] << " trial " << row[3];
+    inserted[row[2] == "one_shot" ? 0 : row[2] == "iterative" ? 1 : 2] += row[12] == "1";
+    if (row[2] == "one_shot") EXPECT_EQ(row[5], "1");  // one image, one move
+  }
+  EXPECT_EQ(t.one_shot, inserted[0]);
+  EXPECT_EQ(t.iterative, inserted[1]);
+  EXPECT_EQ(t.tilt, inserted[2]);
+  ASSERT_TRUE(report.hard);
+  EXPECT_TRUE(report.hard->has_dataset);
+  EXPECT_EQ(report.hard->runs.size(), 3u);  // 100%, 50%, 30% visible
+  EXPECT_EQ(csv_rows(report.hard_cases_csv).size(), 3u);
+}
+
+TEST_F(EvaluationTest, RefusesBadDataBeforeAnyWork) {
+  Estimator estimator(context(), options());
+  eval::EvalOptions o = eval_options();
+  o.connectors = {"B1", "A1"};
+  try {
+    eval::evaluate(estimator, o);
+    FAIL() << "a connector without test samples was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find((kData / "A1" / "labels.csv").string()), std::string::npos) << error.what();
+  }
+  o = eval_options();
+  o.pairs = -1;
+  EXPECT_THROW(eval::evaluate(estimator, o), InputError);
+  o = eval_options();
+  o.connectors = {"C3", "B1"};  // no dataset for C3: reported, not an error
+  o.pairs = 1;
+  const eval::EvalReport report = eval::evaluate(estimator, o);
+  EXPECT_FALSE(report.connectors[0].has_dataset);
+  EXPECT_TRUE(report.connectors[1].has_dataset);
+}
+
+}  // namespace
+}  // namespace vkservo
