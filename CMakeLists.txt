@@ -10,9 +10,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(VKSERVO_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(VKSERVO_BUILD_BENCH "Build the Google Benchmark suite" ON)
-option(VKSERVO_BUILD_APPS "Build the vkservo command-line tool" ON)
+# Inside another project (add_subdirectory) only the libraries are built by default.
+option(VKSERVO_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(VKSERVO_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(VKSERVO_BUILD_APPS "Build the vkservo command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(VKSERVO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VKSERVO_FUZZ "Build the libFuzzer targets (clang; implies VKSERVO_SANITIZE)" OFF)
 
@@ -43,6 +44,18 @@ add_subdirectory(runtime)
 add_subdirectory(network)
 add_subdirectory(servo)
 add_subdirectory(estimator)
+
+# vkservo::vkservo: every library at once, for users (find_package or add_subdirectory).
+add_library(vkservo INTERFACE)
+add_library(vkservo::vkservo ALIAS vkservo)
+target_link_libraries(vkservo INTERFACE vkservo_core vkservo_runtime vkservo_network vkservo_servo vkservo_estimator)
+install(TARGETS vkservo EXPORT vkservoTargets)
+# The shipped models (found by name from any directory: estimator/model_files.hpp) and the
+# GLSL sources of the kernels (the library embeds their SPIR-V; these are for reading).
+install(FILES models/paper-w025.onnx models/wide-w025.onnx models/fine-w025.onnx
+              models/paper-w025.md models/wide-w025.md models/fine-w025.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/vkservo/models)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vkservo/shaders FILES_MATCHING PATTERN "*.comp" PATTERN "*.glsl")
 
 if(VKSERVO_BUILD_APPS)
   add_subdirectory(apps)

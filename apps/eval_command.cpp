@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "model_check.hpp"
 #include "kernel_options.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
@@ -103,7 +104,7 @@ void add_eval_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("eval", "The paper's evaluation of a model on the simulator's test samples");
   auto o = std::make_shared<EvalCommandOptions>();
   eval::EvalOptions& e = o->eval;
-  command->add_option("--model", o->estimator.model, "ONNX model")->required()->check(CLI::ExistingFile);
+  command->add_option("--model", o->estimator.model, "ONNX model")->required()->transform(model_file());
   command->add_option("--data", e.data, "directory holding one `vkservo dataset` directory per connector (A1 ... C3)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -124,10 +125,10 @@ void add_eval_command(CLI::App& app) {
                     "also run the iterative trials with the reference's tilt known, and the hard cases only so");
   command->add_option("--fine-model", o->estimator.fine_model,
                       "a second model for the last steps of the known-tilt trials (servo --fine-model)")
-      ->check(CLI::ExistingFile);
+      ->transform(model_file());
   command->add_option("--wide-model", o->estimator.wide_model,
                       "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
-      ->check(CLI::ExistingFile);
+      ->transform(model_file());
   command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
   command->callback([o] {
     if ((!o->estimator.fine_model.empty() || !o->estimator.wide_model.empty()) && !o->eval.known_tilt)

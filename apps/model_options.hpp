@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "model_check.hpp"
 #include "vkservo/network/onnx_import.hpp"
 
 namespace vkservo::apps {
@@ -15,7 +16,7 @@ struct ModelOptions {
   void add_to(CLI::App* command) {
     command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
         ->required()
-        ->check(CLI::ExistingFile);
+        ->transform(model_file());
     command->add_option("--preprocess", scale, "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
         ->check(CLI::IsMember({"caffe_mean", "unit"}));
     command->add_option("--channel-order", channel_order, "rgb or bgr; default: the model's metadata")

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "model_check.hpp"
 #include "kernel_options.hpp"
 #include "number_checks.hpp"
 #include "servo_report.hpp"
@@ -53,14 +54,14 @@ void add_servo_command(CLI::App& app) {
   o->look.add_to(command);
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
-  command->add_option("--model", o->models.model, "ONNX model for the network estimator")->check(CLI::ExistingFile);
+  command->add_option("--model", o->models.model, "ONNX model for the network estimator")->transform(model_file());
   command->add_option("--wide-model", o->models.wide_model,
                       "a model for far starts, answering while the goal is beyond the coarse model's reach (trained on "
                       "`vkservo dataset --radius-mm ...` data)")
-      ->check(CLI::ExistingFile);
+      ->transform(model_file());
   command->add_option("--fine-model", o->models.fine_model,
                       "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
-      ->check(CLI::ExistingFile);
+      ->transform(model_file());
   command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
   command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
   command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation")

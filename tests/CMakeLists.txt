@@ -248,15 +248,26 @@ if(TARGET vkservo_cli)
 endif()
 
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
-# prefix, a consumer configured, built and run against it (the shipped model, two images).
-# Not in a sanitizer build, whose static libraries need the sanitizer runtimes to link.
+# prefix, a consumer configured, built and run against it (the shipped model, two
+# images), and the installed tool run elsewhere with the shipped model by name. Not in a
+# sanitizer build, whose static libraries need the sanitizer runtimes to link.
 if(NOT VKSERVO_SANITIZE AND NOT VKSERVO_FUZZ)
 add_test(NAME install.consumer_finds_and_runs_vkservo COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR}
   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-consumer
-  -DMODEL=${CMAKE_SOURCE_DIR}/models/paper-w025.onnx -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
+  -DMODEL=paper-w025.onnx -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
   -DCURRENT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_cur.png -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.cmake)
-set_tests_properties(install.consumer_finds_and_runs_vkservo PROPERTIES TIMEOUT 300 ENVIRONMENT "VKSERVO_CACHE_DIR=none"
-  PASS_REGULAR_EXPRESSION "consumer: translation_mm [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ on ")
+set_tests_properties(install.consumer_finds_and_runs_vkservo PROPERTIES TIMEOUT 300
+  ENVIRONMENT "VKSERVO_CACHE_DIR=none;VKSERVO_MODEL_DIR="
+  PASS_REGULAR_EXPRESSION "consumer: translation_mm [-0-9.e]+ [-0-9.e]+ [-0-9.e]+ on .* ms.*installed vkservo: [^\n]*install-consumer/prefix/share/vkservo/models/paper-w025.onnx: architecture paper")
+# The same consumer with vkservo as a subdirectory: configured (building it would compile
+# the whole library again, minutes here); the tests, bench and CLI stay out of it.
+add_test(NAME install.consumer_add_subdirectory_configures COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/subdir-consumer' && \
+'${CMAKE_COMMAND}' -S '${CMAKE_CURRENT_SOURCE_DIR}/consumer' -B '${CMAKE_CURRENT_BINARY_DIR}/subdir-consumer' \
+-DVKSERVO_SOURCE_DIR='${CMAKE_SOURCE_DIR}' > /dev/null && \
+'${CMAKE_COMMAND}' --build '${CMAKE_CURRENT_BINARY_DIR}/subdir-consumer' --target help | grep -cE 'vkservo_cli|_tests|vkservo_bench' ; \
+grep -E '^VKSERVO_BUILD_(TESTS|APPS|BENCH)' '${CMAKE_CURRENT_BINARY_DIR}/subdir-consumer/CMakeCache.txt' | tr '\\n' ' '")
+set_tests_properties(install.consumer_add_subdirectory_configures PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "^0\nVKSERVO_BUILD_APPS:BOOL=OFF VKSERVO_BUILD_BENCH:BOOL=OFF VKSERVO_BUILD_TESTS:BOOL=OFF")
 endif()
 
 # Commands refuse to write over an output directory: every CLI test starts without the

@@ -2,12 +2,16 @@
 // level-base prior against its definition, and its refusals.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <random>
 
 #include "cpu_network.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/estimator/estimator.hpp"
+#include "vkservo/estimator/model_files.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -147,6 +151,25 @@ TEST_F(EstimatorTest, RefusalsNameTheProblem) {
   }
   EXPECT_THROW(estimator.set_reference(cv::Mat()), InputError);
   EXPECT_FALSE(estimator.has_reference());
+}
+
+TEST(FindModel, PathsAsGivenNamesAmongTheShippedModels) {
+  const std::filesystem::path dir = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "find-model";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "mine.onnx") << "x";
+  ::setenv("VKSERVO_MODEL_DIR", dir.c_str(), 1);
+  EXPECT_EQ(find_model("mine.onnx"), dir / "mine.onnx");
+  EXPECT_EQ(find_model(kModel), kModel);  // an existing path is taken as it is
+  EXPECT_EQ(find_model("paper-w025.onnx").filename(), "paper-w025.onnx");  // the shipped one
+  try {
+    find_model("nothing-here.onnx");
+    FAIL() << "a missing model was found";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(dir.string()), std::string::npos) << error.what();
+  }
+  // A path with a folder is not looked up elsewhere.
+  EXPECT_THROW(find_model("/nonexistent/mine.onnx"), InputError);
+  ::unsetenv("VKSERVO_MODEL_DIR");
 }
 
 }  // namespace

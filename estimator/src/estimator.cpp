@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/estimator/model_files.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/servo/known_tilt.hpp"
 
@@ -36,7 +37,7 @@ void Estimator::load() {
   const network::KernelPolicy kernels = options_.kernels ? *options_.kernels : network::KernelPolicy::from_environment();
   auto add = [&](const std::string& path, const char* name, double reach_mm, double reach_deg,
                  std::vector<servo::CascadeStage>& stages) {
-    auto stage = std::make_unique<NetworkEstimator>(*context_, network::import_onnx(path), options_.both_orders, kernels);
+    auto stage = std::make_unique<NetworkEstimator>(*context_, network::import_onnx(find_model(path).string()), options_.both_orders, kernels);
     stages_.push_back(stage.get());
     stage_names_.push_back(name);
     stages.push_back({std::move(stage), reach_mm, reach_deg});

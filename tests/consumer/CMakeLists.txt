@@ -1,9 +1,13 @@
-# A project that uses an installed vkservo as a user's would: find_package, link, run.
-# tests/install_consumer_test.cmake installs the build into a fresh prefix, then
-# configures, builds and runs this against it.
+# A project that uses vkservo as a user's would: find_package after `cmake --install`, or
+# add_subdirectory of a source tree (-DVKSERVO_SOURCE_DIR=...); the same one target.
+# tests/install_consumer_test.cmake configures, builds and runs it both ways.
 cmake_minimum_required(VERSION 3.25)
 project(vkservo_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
-find_package(vkservo REQUIRED)
+if(VKSERVO_SOURCE_DIR)
+  add_subdirectory(${VKSERVO_SOURCE_DIR} vkservo)
+else()
+  find_package(vkservo REQUIRED)
+endif()
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE vkservo::network)
+target_link_libraries(consumer PRIVATE vkservo::vkservo)

@@ -17,6 +17,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "vkservo/core/error.hpp"  // what it throws: InputError, ModelError, DeviceError
 #include "vkservo/core/pose.hpp"
 #include "vkservo/estimator/network_estimator.hpp"
 #include "vkservo/network/kernel_policy.hpp"
