@@ -13,5 +13,6 @@ void add_dataset_command(CLI::App& app);
 void add_servo_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
+void add_track_command(CLI::App& app);
 
 }  // namespace vkservo::apps

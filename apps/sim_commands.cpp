@@ -1,16 +1,58 @@
 // `vkservo render` and `vkservo dataset`: the simulator on its own.
 #include <chrono>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
+#include "number_checks.hpp"
 #include "sim_options.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/files.hpp"
+#include "vkservo/servo/video_output.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 #include "vkservo/servo/sim/image_output.hpp"
 
 namespace vkservo::apps {
+namespace {
+
+struct TrajectoryOptions {
+  std::string to_pose, poses;
+  int frames = 30;
+  double fps = 10;
+};
+
+// Frames from `from` to the end pose (interpolate: straight line, slerp), one lighting
+// draw per frame as render does; the video and the CSV are each put in place whole.
+void render_trajectory(const SceneOptions& scene, const LookOptions& look, const CameraLightOptions& light, const Pose& from,
+                       const TrajectoryOptions& o, const std::string& out) {
+  const Pose to = parse_pose(o.to_pose);
+  const std::filesystem::path poses(o.poses);
+  if (!o.poses.empty() && (std::filesystem::is_directory(poses) ||
+                           !std::filesystem::is_directory(poses.has_parent_path() ? poses.parent_path() : ".")))
+    throw InputError("--poses " + o.poses + ": not a file name in an existing folder");
+  servo::VideoOutput video(out, o.fps);
+  const servo::sim::Renderer renderer(scene.build(), light.build());
+  const servo::sim::RenderOptions options = look.build();
+  std::ostringstream csv;
+  csv << "frame,x_m,y_m,z_m,qw,qx,qy,qz\n" << std::setprecision(9);
+  for (int k = 0; k < o.frames; ++k) {
+    const Pose p = interpolate(from, to, double(k) / (o.frames - 1));
+    video.write(renderer.render(p, options));
+    const PoseVector7 v = to_vector(p);
+    csv << k;
+    for (double x : v) csv << "," << x;
+    csv << "\n";
+  }
+  video.finish();
+  if (!o.poses.empty()) write_file_atomically(o.poses, csv.str());
+  std::cout << "wrote " << out << " (" << o.frames << " frames at " << o.fps << " fps)"
+            << (o.poses.empty() ? "" : " and " + o.poses) << "\n";
+}
+
+}  // namespace
 
 void add_render_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("render", "Render the simulated camera's view at a pose to a PNG");
@@ -19,13 +61,22 @@ void add_render_command(CLI::App& app) {
   auto light = std::make_shared<CameraLightOptions>();
   auto pose = std::make_shared<std::string>("0,0,0,0,0,0");
   auto out = std::make_shared<std::string>();
+  auto trajectory = std::make_shared<TrajectoryOptions>();
   scene->add_to(command);
   look->add_to(command);
   light->add_to(command);
   command->add_option("--pose", *pose, "end-effector pose relative to the default pose: x,y,z,roll,pitch,yaw (mm, deg)");
   command->add_option("--seed", look->seed, "seed of random lighting and noise");
-  command->add_option("--out", *out, "PNG to write")->required();
-  command->callback([scene, look, light, pose, out] {
+  command->add_option("--out", *out, "PNG to write (a .avi with --to-pose)")->required();
+  command->add_option("--to-pose", trajectory->to_pose,
+                      "a video instead: --frames images moving from --pose to this pose (mm, deg), for `vkservo track`");
+  command->add_option("--frames", trajectory->frames, "frames of the video")->check(CLI::Range(2, 100000));
+  command->add_option("--fps", trajectory->fps, "frames per second of the video")->check(finite_in(0.1, 1000));
+  command->add_option("--poses", trajectory->poses,
+                      "CSV of each frame's pose (frame,x_m,y_m,z_m,qw,qx,qy,qz = T_d2e), for `vkservo track --poses`");
+  command->callback([scene, look, light, pose, out, trajectory] {
+    if (!trajectory->to_pose.empty()) return render_trajectory(*scene, *look, *light, parse_pose(*pose), *trajectory, *out);
+    if (!trajectory->poses.empty()) throw InputError("--poses goes with --to-pose (a video)");
     // The format is known before anything is rendered (OpenCV picks it by extension).
     if (std::filesystem::is_directory(*out) || std::filesystem::path(*out).extension().empty() ||
         !cv::haveImageWriter(*out))

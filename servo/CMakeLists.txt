@@ -2,7 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 # The servo loop, the insertion model and the simulator (OpenCV + Eigen, no Vulkan).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 add_library(vkservo_servo
   src/cascade_estimator.cpp
   src/camera_geometry.cpp
@@ -10,6 +10,9 @@ add_library(vkservo_servo
   src/known_tilt.cpp
   src/oracle_estimator.cpp
   src/servo_loop.cpp
+  src/image_input.cpp
+  src/video_camera.cpp
+  src/video_output.cpp
   sim/camera_model.cpp
   sim/scene.cpp
   sim/renderer.cpp
@@ -19,6 +22,6 @@ add_library(vkservo::servo ALIAS vkservo_servo)
 target_include_directories(vkservo_servo PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(vkservo_servo PROPERTIES EXPORT_NAME servo)
-target_link_libraries(vkservo_servo PUBLIC vkservo_core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(vkservo_servo PUBLIC vkservo_core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio)
 install(TARGETS vkservo_servo EXPORT vkservoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

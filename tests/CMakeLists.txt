@@ -22,7 +22,7 @@ vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp ker
 vkservo_test(onnx_tests onnx_import_test.cpp)
 vkservo_test(pose_tests pose_preprocess_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
-vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp)
+vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp track_video_test.cpp)
 target_link_libraries(estimator_tests PRIVATE vkservo_estimator)
 target_compile_definitions(estimator_tests PRIVATE VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   VKSERVO_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -245,6 +245,27 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.eval_connector_without_test_samples COMMAND sh -c "rm -rf '${empty_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${empty_dir}/data/A1' --connector A1 --count 5 > /dev/null 2>&1; '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${empty_dir}/data' --connectors A1 --out '${empty_dir}/out'; echo \"exit=$?\"; [ -e '${empty_dir}/out' ] || echo nothing-written")
   set_tests_properties(cli.eval_connector_without_test_samples PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none"
     PASS_REGULAR_EXPRESSION "A1/labels.csv: no test samples .split 'test'. for connector A1.*exit=1.*nothing-written")
+endif()
+
+# `vkservo track` on a video the simulator writes along a trajectory (render --to-pose):
+# a JSON line per frame with the target pose (from --poses), an annotated video and strip.
+if(TARGET vkservo_cli)
+  set(track_dir ${CMAKE_CURRENT_BINARY_DIR}/cli-track)
+  add_test(NAME cli.track_simulated_video COMMAND sh -c "rm -rf '${track_dir}' && mkdir -p '${track_dir}' && cd '${track_dir}' && \
+'$<TARGET_FILE:vkservo_cli>' render --connector B2 --pose 0,0,0,0,0,0 --out ref.png > /dev/null && \
+'$<TARGET_FILE:vkservo_cli>' render --connector B2 --pose 3,-2,4,1,-1,3 --to-pose 0,0,0,0,0,0 --frames 6 --out traj.avi --poses poses.csv && \
+'$<TARGET_FILE:vkservo_cli>' track --model paper-w025.onnx --reference ref.png --input traj.avi --poses poses.csv --out annotated.avi > frames.jsonl && \
+'$<TARGET_FILE:vkservo_cli>' track --model paper-w025.onnx --reference ref.png --input traj.avi --max-frames 3 --out strip.png | grep -c '\"frame\"' && \
+echo lines=$(grep -c '\"target\"' frames.jsonl) && ls annotated.avi strip.png && tail -1 frames.jsonl")
+  set_tests_properties(cli.track_simulated_video PROPERTIES TIMEOUT 120 ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
+    PASS_REGULAR_EXPRESSION "wrote traj.avi .6 frames at 10 fps. and poses.csv.*\n3\nlines=6\nannotated.avi\nstrip.png\n[{]\"frame\": 5, \"delta\": [{]\"translation_mm\": .*\"target\": .*\"device_ms\": [0-9.]+, \"total_ms\": [0-9.]+[}]"
+    FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  vkservo_cli_refuses(cli.track_refuses_a_missing_input "video source .*no-such-video.avi: no such file, camera or folder"
+    track --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --reference ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
+    --input ${CMAKE_CURRENT_BINARY_DIR}/no-such-video.avi)
+  vkservo_cli_refuses(cli.track_refuses_an_mp4_out "--out x.mp4: an annotated video ..avi. or strip ..png."
+    track --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --reference ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scene_ref.png
+    --input ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --out x.mp4)
 endif()
 
 # find_package(vkservo) as a user's project does it: the build installed into a fresh

@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vkservo/core/error.hpp"
-#include "vkservo/core/image_file.hpp"
+#include "vkservo/servo/image_input.hpp"
 
 namespace vkservo::servo::sim {
 namespace {
@@ -114,15 +114,7 @@ SceneTexture connector_scene(const ConnectorSpec& connector, cv::Point2d offset,
 
 SceneTexture texture_from_file(const std::string& path, double width_mm, double height_mm) {
   if (!(width_mm > 0) || !(height_mm > 0)) throw InputError("texture " + path + ": its size in mm must be positive");
-  const std::string bytes = read_image_file(path, "texture");
-  cv::Mat image;
-  try {
-    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
-                         cv::IMREAD_COLOR);
-  } catch (const cv::Exception& error) {
-    throw InputError("texture " + path + ": cannot read the image: " + error.msg);
-  }
-  if (image.empty()) throw InputError("texture " + path + ": cannot read the image");
+  const cv::Mat image = read_color_image(path, "texture");
   SceneTexture scene;
   scene.image = image;
   scene.mm_per_px = width_mm / image.cols;

@@ -1,0 +1,132 @@
+// The estimator on a video: the simulator writes a video along a known trajectory
+// (servo::VideoOutput, Motion JPEG), servo::VideoCamera reads it back, and the shipped
+// model's error on each frame is held to its documented single-shot figures.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/estimator/estimator.hpp"
+#include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/video_camera.hpp"
+#include "vkservo/servo/video_output.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo {
+namespace {
+
+const std::filesystem::path kWork = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "track-video-test";
+
+// docs/evaluation.md, single shot as the paper runs it on the training connectors' test
+// pairs (mean absolute error per axis): x/y/z 0.90/0.71/0.68 mm, roll/pitch/yaw
+// 0.29/0.31/0.37 deg.
+constexpr double kDocumentedMm[3] = {0.90, 0.71, 0.68}, kDocumentedDeg[3] = {0.29, 0.31, 0.37};
+// The video's compression may move an estimate by a fraction of that (measured: see the
+// printed line), never by the documented error itself.
+constexpr double kVideoAddsMm = 0.3, kVideoAddsDeg = 0.1;
+
+class TrackVideoTest : public testing::VulkanTest {};
+
+TEST_F(TrackVideoTest, ShippedModelOnASimulatedVideoStaysWithinItsSingleShotFigures) {
+  std::filesystem::remove_all(kWork);
+  std::filesystem::create_directories(kWork);
+  // A trajectory between two poses drawn as the paper's test poses are (fixed seed: the
+  // same video every run), connector B2, the camera's light on (as the model was trained).
+  std::mt19937 rng(7);
+  const Pose reference = servo::sim::sample_pose(rng), start = servo::sim::sample_pose(rng);
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse("B2")));
+  constexpr int kFrames = 12;
+  std::vector<Pose> poses;
+  std::vector<cv::Mat> lossless;
+  {
+    servo::VideoOutput video(kWork / "trajectory.avi", 10);
+    for (int k = 0; k < kFrames; ++k) {
+      poses.push_back(interpolate(start, reference, double(k) / (kFrames - 1)));
+      lossless.push_back(renderer.render(poses.back()));
+      video.write(lossless.back());
+    }
+    video.finish();
+  }
+  EstimatorOptions options;
+  options.model = "paper-w025.onnx";  // the shipped model, found by name
+  options.both_orders = false;        // as the paper runs it
+  Estimator estimator(context(), options);
+  estimator.set_reference(renderer.render(reference));
+  servo::VideoCamera camera((kWork / "trajectory.avi").string());
+  double sum[6] = {0, 0, 0, 0, 0, 0}, worst_added_mm = 0, worst_added_deg = 0;
+  cv::Mat frame;
+  int k = 0;
+  for (; camera.read(frame); ++k) {
+    ASSERT_LT(k, kFrames);
+    ASSERT_EQ(frame.size(), cv::Size(640, 480));
+    const Pose target = estimator.estimate(frame).target(poses[k]);
+    const AxisErrors e = axis_errors(target, reference);
+    // What the video adds (Motion JPEG at OpenCV's quality 95) to the frame as rendered.
+    const AxisErrors added = axis_errors(target, estimator.estimate(lossless[k]).target(poses[k]));
+    EXPECT_LT(added.max_translation_mm(), kVideoAddsMm) << "frame " << k;
+    EXPECT_LT(added.max_rotation_deg(), kVideoAddsDeg) << "frame " << k;
+    worst_added_mm = std::max(worst_added_mm, added.max_translation_mm());
+    worst_added_deg = std::max(worst_added_deg, added.max_rotation_deg());
+    const double v[6] = {e.x_mm, e.y_mm, e.z_mm, e.roll_deg, e.pitch_deg, e.yaw_deg};
+    for (int a = 0; a < 6; ++a) sum[a] += v[a];
+    // One frame may be worse than the mean of 20000 pairs, but not by an order of
+    // magnitude: a broken decoder, colour order or frame size gives centimetres.
+    EXPECT_LT(e.max_translation_mm(), 4 * kDocumentedMm[0]) << "frame " << k;
+    EXPECT_LT(e.max_rotation_deg(), 4 * kDocumentedDeg[2]) << "frame " << k;
+  }
+  EXPECT_EQ(k, kFrames);
+  EXPECT_EQ(camera.frames_read(), kFrames);
+  std::printf("[ track    ] mean error over %d frames: x/y/z %.2f/%.2f/%.2f mm, roll/pitch/yaw %.2f/%.2f/%.2f deg; "
+              "the video adds at most %.3f mm, %.3f deg\n",
+              k, sum[0] / k, sum[1] / k, sum[2] / k, sum[3] / k, sum[4] / k, sum[5] / k, worst_added_mm, worst_added_deg);
+  // Twelve frames along one path are not 20000 independent pairs: their mean may stray
+  // above the documented mean, by 1.5x here at most.
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LT(sum[a] / k, 1.5 * kDocumentedMm[a]) << "axis " << a;
+    EXPECT_LT(sum[3 + a] / k, 1.5 * kDocumentedDeg[a]) << "axis " << 3 + a;
+  }
+}
+
+TEST(VideoCamera, FoldersGlobsAndRefusals) {
+  const std::filesystem::path dir = kWork.parent_path() / "video-camera-folder";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse("A1")));
+  for (const char* name : {"b.png", "a.png", "c.jpg"}) cv::imwrite((dir / name).string(), renderer.render(Pose::Identity()));
+  std::ofstream(dir / "notes.txt") << "not a frame";
+  servo::VideoCamera folder(dir.string());
+  EXPECT_FALSE(folder.is_live());
+  cv::Mat frame;
+  int frames = 0;
+  while (folder.read(frame)) {
+    ++frames;
+    EXPECT_EQ(frame.type(), CV_8UC3);
+  }
+  EXPECT_EQ(frames, 3);  // a, b, c; not the text file
+  EXPECT_THROW(folder.capture(), InputError);  // at the end
+  servo::VideoCamera pattern((dir / "*.png").string());
+  while (pattern.read(frame)) {}
+  EXPECT_EQ(pattern.frames_read(), 2);
+  try {
+    servo::VideoCamera missing((dir / "missing.avi").string());
+    FAIL() << "a missing video was opened";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("missing.avi"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(servo::VideoCamera((dir / "notes.txt").string()), InputError);  // not a video
+  EXPECT_THROW(servo::VideoCamera((dir / "*.bmp").string()), InputError);       // matches nothing
+  EXPECT_THROW(servo::VideoOutput(dir / "out.mp4", 10), InputError);            // only .avi
+  {
+    servo::VideoOutput unfinished(dir / "unfinished.avi", 10);
+    unfinished.write(renderer.render(Pose::Identity()));
+  }  // destroyed before finish(): nothing under the name, no temporary left
+  EXPECT_FALSE(std::filesystem::exists(dir / "unfinished.avi"));
+  EXPECT_FALSE(std::filesystem::exists(dir / ".unfinished.avi.partial.avi"));
+}
+
+}  // namespace
+}  // namespace vkservo
