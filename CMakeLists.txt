@@ -14,6 +14,7 @@ endif()
 option(VKSERVO_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(VKSERVO_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(VKSERVO_BUILD_APPS "Build the vkservo command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(VKSERVO_BUILD_EXAMPLES "Build the examples (examples/)" ${PROJECT_IS_TOP_LEVEL})
 option(VKSERVO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VKSERVO_FUZZ "Build the libFuzzer targets (clang; implies VKSERVO_SANITIZE)" OFF)
 
@@ -59,6 +60,9 @@ install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vkservo/shaders 
 
 if(VKSERVO_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(VKSERVO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 if(VKSERVO_BUILD_TESTS)
   enable_testing()

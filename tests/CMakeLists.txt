@@ -268,6 +268,14 @@ echo lines=$(grep -c '\"target\"' frames.jsonl) && ls annotated.avi strip.png &&
     --input ${CMAKE_CURRENT_SOURCE_DIR}/fixtures --out x.mp4)
 endif()
 
+# The example a robot's code starts from, on the simulated trajectory's frames (a
+# recording: the frames do not follow the printing robot's moves, so it need not converge).
+if(TARGET servo_your_robot AND TARGET vkservo_cli)
+  add_test(NAME example.servo_your_robot COMMAND sh -c "'$<TARGET_FILE:servo_your_robot>' '${track_dir}/traj.avi' '${track_dir}/ref.png'; echo status=$?")
+  set_tests_properties(example.servo_your_robot PROPERTIES DEPENDS cli.track_simulated_video TIMEOUT 120
+    ENVIRONMENT "VKSERVO_CACHE_DIR=none" PASS_REGULAR_EXPRESSION "image 0: step .*move_to .* mm.*(converged|diverged|not converged): .*status=[01]")
+endif()
+
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
 # prefix, a consumer configured, built and run against it (the shipped model, two
 # images), and the installed tool run elsewhere with the shipped model by name. Not in a
