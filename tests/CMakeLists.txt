@@ -276,6 +276,14 @@ if(TARGET servo_your_robot AND TARGET vkservo_cli)
     ENVIRONMENT "VKSERVO_CACHE_DIR=none" PASS_REGULAR_EXPRESSION "image 0: step .*move_to .* mm.*(converged|diverged|not converged): .*status=[01]")
 endif()
 
+# The Python module's tests (pytest with Debian's /usr/bin/python3), where it is built.
+if(TARGET vkservo_python AND TARGET vkservo_cli)
+  add_test(NAME python.pytest COMMAND ${VKSERVO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 LABELS device
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:vkservo_python>;VKSERVO_CLI=$<TARGET_FILE:vkservo_cli>;VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none;VKSERVO_MODEL_DIR="
+    FAIL_REGULAR_EXPRESSION "validation (error|warning)")  # pytest's exit status says the rest
+endif()
+
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
 # prefix, a consumer configured, built and run against it (the shipped model, two
 # images), and the installed tool run elsewhere with the shipped model by name. Not in a
