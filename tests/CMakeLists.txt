@@ -284,6 +284,15 @@ if(TARGET vkservo_python AND TARGET vkservo_cli)
     FAIL_REGULAR_EXPRESSION "validation (error|warning)")  # pytest's exit status says the rest
 endif()
 
+# The README's C++ block is part of the consumer that the install test compiles and runs;
+# the check fails on a README line the consumer lacks (the planted one below).
+add_test(NAME readme.cpp_snippet COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippet.py ${CMAKE_SOURCE_DIR}/README.md
+  tests/consumer/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp)
+add_test(NAME readme.cpp_snippet_catches_a_stale_line COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippet.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/stale_readme.md tests/consumer/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp)
+set_tests_properties(readme.cpp_snippet_catches_a_stale_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "does not .in this order.: estimator.estimate_old.cv::imread.argv.3...;")
+
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
 # prefix, a consumer configured, built and run against it (the shipped model, two
 # images), and the installed tool run elsewhere with the shipped model by name. Not in a
