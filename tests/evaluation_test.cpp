@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <sstream>
+#include <unistd.h>
 
 #include "vkservo/core/error.hpp"
 #include "vkservo/estimator/evaluation.hpp"
@@ -17,7 +18,9 @@ namespace vkservo {
 namespace {
 
 const std::string kModel = VKSERVO_FIXTURE_DIR "/paper_small.onnx";
-const std::filesystem::path kData = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "evaluation-test-data";
+// One folder per process: ctest runs each case as its own process, several at once.
+const std::filesystem::path kData =
+    std::filesystem::path(VKSERVO_TEST_WORK_DIR) / ("evaluation-test-data-" + std::to_string(::getpid()));
 
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
@@ -42,6 +45,18 @@ class EvaluationTest : public testing::VulkanTest {
  protected:
   static void SetUpTestSuite() {
     VulkanTest::SetUpTestSuite();
+    try {
+      write_datasets();
+    } catch (const std::exception& error) {
+      dataset_error_ = error.what();  // a failure of every case, not a skip
+    }
+  }
+  void SetUp() override {
+    VulkanTest::SetUp();
+    ASSERT_EQ(dataset_error_, "") << "the test datasets could not be written";
+  }
+  static inline std::string dataset_error_;
+  static void write_datasets() {
     std::filesystem::remove_all(kData);
     servo::sim::DatasetOptions b1;  // 30 images: the last 3 are the test split
     b1.directory = kData / "B1";
@@ -54,6 +69,10 @@ class EvaluationTest : public testing::VulkanTest {
     a1.connector = servo::sim::ConnectorSpec::parse("A1");
     a1.count = 5;
     servo::sim::write_dataset(a1);
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(kData);
+    VulkanTest::TearDownTestSuite();
   }
   EstimatorOptions options(bool both_orders = true) {
     EstimatorOptions o;
