@@ -20,6 +20,20 @@ vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp run
 vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp)
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp kernel_tuner_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
+# Exports as PyTorch writes them, generated into the build tree first (needs Debian's
+# python3-torch and python3-torchvision; 13 s here).
+set(onnx_exports ${CMAKE_CURRENT_BINARY_DIR}/onnx-exports)
+add_test(NAME onnx_exports.generate COMMAND env LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libtcmalloc_minimal.so.4
+  /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/make_export_fixtures.py --out ${onnx_exports})
+set_tests_properties(onnx_exports.generate PROPERTIES FIXTURES_SETUP onnx_exports TIMEOUT 300)
+add_executable(onnx_export_tests onnx_export_test.cpp)
+target_link_libraries(onnx_export_tests PRIVATE vkservo_test_support GTest::gtest_main)
+target_compile_definitions(onnx_export_tests PRIVATE VKSERVO_EXPORT_DIR="${onnx_exports}"
+  VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+gtest_discover_tests(onnx_export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS device FIXTURES_REQUIRED onnx_exports)
+add_test(NAME readme.importer_table COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/tools/make_export_fixtures.py' --list \
+--out '${onnx_exports}' > '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt' && \
+python3 '${CMAKE_CURRENT_SOURCE_DIR}/readme_importer_table.py' '${CMAKE_SOURCE_DIR}/README.md' '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt'")
 vkservo_test(pose_tests pose_preprocess_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
 vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp track_video_test.cpp)

@@ -10,6 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "cpu_network.hpp"
+#include "vkservo/network/network_desc.hpp"
+#include "vkservo/network/pose_output.hpp"
+#include "vkservo/network/preprocess.hpp"
+
 namespace vkservo::testing {
 
 inline std::string fixture(const std::string& name) { return std::string(VKSERVO_FIXTURE_DIR) + "/" + name; }
@@ -41,6 +46,27 @@ inline std::vector<GoldenPair> read_golden(const std::string& path) {
     result.push_back(pair);
   }
   return result;
+}
+
+// fp32 on both sides through a dozen layers in different summation orders; the error
+// is relative to the largest output (see reference::relative_error).
+constexpr double kParityTolerance = 1e-4;
+
+inline std::vector<float> prepare(const network::NetworkDesc& desc, const cv::Mat& image) {
+  return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
+}
+
+// The 7 outputs as PyTorch gives them: translation and the normalised quaternion.
+inline std::vector<double> normalised(const network::PoseVector& raw) {
+  const PoseVector7 v = to_vector(network::decode_pose(raw, LabelConvention::paper).delta);
+  const double sign = raw[3] < 0 ? -1 : 1;  // to_vector picks w >= 0; PyTorch keeps the sign
+  return {v[0], v[1], v[2], sign * v[3], sign * v[4], sign * v[5], sign * v[6]};
+}
+
+inline double error_against(const std::vector<double>& got, const std::array<float, 7>& expected) {
+  const std::vector<double> e(expected.begin(), expected.end());
+  std::vector<float> g(got.begin(), got.end());
+  return reference::relative_error(g, e);
 }
 
 }  // namespace vkservo::testing

@@ -6,12 +6,15 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
 #include "onnx_graph.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
+#include "vkservo/network/op_case.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -38,7 +41,69 @@ struct Branch {
   std::vector<Step> steps;
   size_t concat = 0;
   std::string output;  // tensor that enters the Concat
+  // A Reshape to [N, K] names K, the features it expects the arm to give per image
+  // (checked once the arm's layers are known); the node, for the message.
+  std::optional<std::pair<int64_t, size_t>> flatten_features;
 };
+
+// What a Reshape's shape input says, as far as a flatten needs: constants, and the
+// batch size as PyTorch computes it for `x.view(x.size(0), ...)` (Shape -> Gather 0 ->
+// Unsqueeze -> Concat, written for dynamic_axes or without constant folding).
+constexpr int64_t kBatch = std::numeric_limits<int64_t>::min(), kUnknown = kBatch + 1;
+
+std::vector<int64_t> shape_values(GraphIndex& g, const std::string& tensor, const onnx::NodeProto& user, int depth = 0) {
+  if (g.constant(tensor)) return g.ints(tensor, user);
+  const std::optional<size_t> producer = g.producer(tensor);
+  if (!producer || depth > 16) g.fail(user, "its shape input '" + tensor + "' is neither a constant nor the batch size");
+  const onnx::NodeProto& n = g.node(*producer);
+  const std::string& op = n.op_type();
+  g.mark_used(*producer);
+  if (op == "Shape") return {kBatch, kUnknown, kUnknown, kUnknown};  // an image tensor: N, C, H, W
+  if (op == "Cast" || op == "Identity") return shape_values(g, n.input(0), n, depth + 1);
+  if (op == "Unsqueeze" || op == "Squeeze") {  // scalars and 1-element vectors are alike here
+    const std::vector<int64_t> v = shape_values(g, n.input(0), n, depth + 1);
+    if (v.size() != 1) g.fail(n, "only a one-element " + op + " is understood in a reshape's shape");
+    return v;
+  }
+  if (op == "Gather") {
+    if (int_attribute(n, "axis", 0) != 0) g.fail(n, "only a Gather along axis 0 is understood in a reshape's shape");
+    const std::vector<int64_t> data = shape_values(g, n.input(0), n, depth + 1);
+    std::vector<int64_t> out;
+    for (int64_t i : g.ints(n.input(1), n)) {
+      if (i < 0) i += static_cast<int64_t>(data.size());
+      if (i < 0 || i >= static_cast<int64_t>(data.size())) g.fail(n, "gathers past the shape's length");
+      out.push_back(data[static_cast<size_t>(i)]);
+    }
+    return out;
+  }
+  if (op == "Concat") {
+    std::vector<int64_t> out;
+    for (const std::string& input : n.input()) {
+      const std::vector<int64_t> part = shape_values(g, input, n, depth + 1);
+      out.insert(out.end(), part.begin(), part.end());
+    }
+    return out;
+  }
+  g.fail(n, "computes a reshape's shape in a way vkservo does not follow (it follows Shape, Gather, Unsqueeze, "
+            "Squeeze, Concat, Cast and constants)");
+}
+
+// A Reshape in an arm must flatten each image: [N or 1 or 0 or -1, K or -1] (not both -1).
+// Returns K when the shape names it.
+std::optional<int64_t> flatten_of_reshape(GraphIndex& g, const onnx::NodeProto& n) {
+  const std::vector<int64_t> shape = shape_values(g, n.input(1), n);
+  const bool allow_zero = int_attribute(n, "allowzero", 0) != 0;
+  const bool batch = shape.size() == 2 && (shape[0] == kBatch || shape[0] == 1 || shape[0] == -1 || (shape[0] == 0 && !allow_zero));
+  const bool features = shape.size() == 2 && (shape[1] == -1 || shape[1] > 0);
+  if (!batch || !features || (shape[0] == -1 && shape[1] == -1)) {
+    std::string text;
+    for (int64_t v : shape) text += (text.empty() ? "" : ", ") + (v == kBatch ? std::string("N") : v == kUnknown ? std::string("?") : std::to_string(v));
+    g.fail(n, "reshapes to [" + text + "]; in an arm only a flatten of each image is supported: [N, -1] or [N, K] "
+              "(N: the batch size, 1, 0 or -1)");
+  }
+  if (shape[1] > 0) return shape[1];
+  return std::nullopt;
+}
 
 std::string signature_of(const onnx::NodeProto& node) {
   std::map<std::string, std::string> attributes;
@@ -146,21 +211,29 @@ std::optional<Step> match_torch_lrn(GraphIndex& g, const std::string& x, std::st
 }
 
 Branch walk_arm(GraphIndex& g, const std::string& input) {
-  Branch branch{input, {}, 0, {}};
+  Branch branch{input, {}, 0, {}, std::nullopt};
   std::string t = input;
+  bool flattened = false;
   for (;;) {
-    const auto& users = g.consumers(t);
-    if (users.empty()) g.fail("the arm of input '" + input + "' ends at tensor '" + t + "' without reaching a Concat");
-    if (users.size() > 1) {
+    if (g.consumers(t).empty())
+      g.fail("the arm of input '" + input + "' ends at tensor '" + t + "' without reaching a Concat");
+    if (g.consumers(t).size() > 1) {
       std::string out;
       if (auto step = match_torch_lrn(g, t, out)) {
         branch.steps.push_back(std::move(*step));
         t = out;
         continue;
       }
-      g.fail(g.node(users[0]), "tensor '" + t + "' of the arm of input '" + input + "' feeds " +
-                                   std::to_string(users.size()) + " nodes; an arm must be one chain of ops");
     }
+    // A Shape node reads only the tensor's dimensions (the batch size of a flatten, as
+    // PyTorch writes `x.view(x.size(0), -1)`): not a step of the chain.
+    std::vector<size_t> users;
+    for (size_t u : g.consumers(t))
+      if (g.node(u).op_type() != "Shape") users.push_back(u);
+    if (users.size() != 1)
+      g.fail(g.node(users.empty() ? g.consumers(t)[0] : users[0]),
+             "tensor '" + t + "' of the arm of input '" + input + "' feeds " + std::to_string(users.size()) +
+                 " nodes; an arm must be one chain of ops");
     const size_t index = users[0];
     const onnx::NodeProto& n = g.node(index);
     if (n.op_type() == "Concat") {
@@ -172,6 +245,8 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
     g.mark_used(index);
     Step step{index, signature_of(n), std::nullopt, false};
     const std::string& op = n.op_type();
+    if (flattened && (op == "Conv" || op == "LRN" || op == "MaxPool"))
+      g.fail(n, "follows the arm's flatten; a flatten must come after the arm's last convolution or pooling");
     if (op == "Conv") {
       LayerDesc layer{node_name(n), conv_params(g, n, g.dims(n.input(1), n)), g.floats(n.input(1), n), {}};
       if (n.input_size() > 2 && !n.input(2).empty()) layer.bias = g.floats(n.input(2), n);
@@ -187,10 +262,10 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
       step.layer = LayerDesc{node_name(n), pool_params(g, n), {}, {}};
     } else if (op == "Flatten") {
       if (int_attribute(n, "axis", 1) != 1) g.fail(n, "only Flatten with axis=1 is supported");
+      flattened = true;
     } else if (op == "Reshape") {
-      const auto shape = g.ints(n.input(1), n);
-      if (shape.size() != 2 || shape[1] != -1 || !(shape[0] == 1 || shape[0] == 0 || shape[0] == -1))
-        g.fail(n, "only a Reshape to [N, -1] (a flatten) is supported");
+      if (const std::optional<int64_t> k = flatten_of_reshape(g, n)) branch.flatten_features = {{*k, index}};
+      flattened = true;
     } else if (op != "Dropout" && op != "Identity") {
       g.fail(n, std::string("is not supported in an arm; supported there: ") + kArmOps);
     }
@@ -232,6 +307,20 @@ void check_same_arms(const GraphIndex& g, const Branch& a, const Branch& b) {
       g.fail("the arms of inputs '" + a.input + "' and '" + b.input + "' differ first at " + g.describe(g.node(x.node)) +
              " and " + g.describe(g.node(y.node)) + ": " + why);
   }
+}
+
+// A flatten to [N, K] must get K features per image from the arm (a model exported for
+// another input size would otherwise be read wrongly).
+void check_flatten_features(const GraphIndex& g, const NetworkDesc& desc, const Branch& branch) {
+  if (!branch.flatten_features) return;
+  Shape4 shape = desc.image_shape();
+  for (const LayerDesc& layer : desc.arm) shape = output_shape(layer.params, shape);
+  const auto [k, node] = *branch.flatten_features;
+  if (static_cast<int64_t>(shape.features()) != k)
+    g.fail(g.node(node), "reshapes each image to " + std::to_string(k) + " features, but the arm gives " +
+                             std::to_string(shape.c) + " x " + std::to_string(shape.h) + " x " + std::to_string(shape.w) +
+                             " = " + std::to_string(shape.features()) + " for a " + std::to_string(desc.height) + " x " +
+                             std::to_string(desc.width) + " input");
 }
 
 // Steps to layers: ReLUs fold into the Conv or dense layer before them.
@@ -419,6 +508,8 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
   desc.features_b_first = concat.input(0) == b.output;
   append_layers(g, a.steps, desc.arm);
   if (desc.arm.empty()) g.fail("the arms have no layers");
+  check_flatten_features(g, desc, a);
+  check_flatten_features(g, desc, b);
   walk_head(g, concat.output(0), desc.head);
   if (desc.head.empty()) g.fail(concat, "is not followed by a dense layer (Gemm or MatMul)");
   for (const LayerDesc& layer : desc.head) check_finite(g, layer);
