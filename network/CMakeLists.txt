@@ -1,6 +1,7 @@
 add_library(vkservo_network
   src/layer.cpp
   src/kernel_policy.cpp
+  src/device_support.cpp
   src/kernel_tuner.cpp
   src/weight_arena.cpp
   src/conv2d_layer.cpp

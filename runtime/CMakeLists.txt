@@ -1,6 +1,7 @@
 add_library(vkservo_runtime
   src/vk_check.cpp
   src/device_info.cpp
+  src/device_limits.cpp
   src/context.cpp
   src/pipeline_cache.cpp
   src/pipeline.cpp

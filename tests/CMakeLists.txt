@@ -34,7 +34,7 @@ gtest_discover_tests(onnx_export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3
 add_test(NAME readme.importer_table COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/tools/make_export_fixtures.py' --list \
 --out '${onnx_exports}' > '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt' && \
 python3 '${CMAKE_CURRENT_SOURCE_DIR}/readme_importer_table.py' '${CMAKE_SOURCE_DIR}/README.md' '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt'")
-vkservo_test(pose_tests pose_preprocess_test.cpp)
+vkservo_test(pose_tests pose_preprocess_test.cpp device_limits_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
 vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp track_video_test.cpp)
 target_link_libraries(estimator_tests PRIVATE vkservo_estimator)
@@ -189,6 +189,24 @@ VKSERVO_CACHE_DIR='${odd_cache}' '$<TARGET_FILE:vkservo_cli>' info --model '${CM
   set_tests_properties(cli.pipeline_cache_fifo_or_directory PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION
     "not a regular file .a FIFO.*ignored.*planned.*not a regular file .a directory.*ignored.*planned.*pipeline cache not saved .*pipelines-.*Is a directory")
 endif()
+
+# The op, network and importer tests again as on smaller devices (VKSERVO_LIMITS, each
+# program in one process; the full-size networks run in the plain suite): an embedded GPU
+# with 16 MiB bindings and 4-lane subgroups, and Vulkan 1.1's minimums where they are
+# meaningful. The same results within the same tolerances; variants that cannot run are
+# not picked, and the forced-variant cases skip saying why.
+set(limit_profiles
+  "embedded_gpu@max_storage_buffer_range=16MiB,max_shared=16KiB,max_invocations=128,subgroup=4,fp16=0,max_texel_elements=65536"
+  "vulkan_minimum@max_storage_buffer_range=128MiB,max_shared=16KiB,max_invocations=128,subgroup=none,fp16=0,max_texel_elements=65536")
+foreach(profile IN LISTS limit_profiles)
+  string(REGEX REPLACE "@.*" "" profile_name "${profile}")
+  string(REGEX REPLACE ".*@" "" profile_limits "${profile}")
+  foreach(program op_tests network_tests onnx_tests)
+    add_test(NAME limits.${profile_name}.${program} COMMAND ${program} --gtest_filter=-*Full*)
+    set_tests_properties(limits.${profile_name}.${program} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "VKSERVO_LIMITS=${profile_limits};VKSERVO_CACHE_DIR=none")
+  endforeach()
+endforeach()
 
 # Each library includes only what its layer may (DESIGN.md, "Layers of the house"): core
 # below everything, servo and its simulator beside the device code and never on it.

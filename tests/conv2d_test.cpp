@@ -83,8 +83,12 @@ class ConvVariant : public VulkanTest, public ::testing::WithParamInterface<Conv
 TEST_P(ConvVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
   const runtime::DeviceInfo& device = context().info();
-  if (!network::Conv2dLayer::runs_on(kernel, device, std::get<Conv2dParams>(op.params)))
+  const Conv2dParams& params = std::get<Conv2dParams>(op.params);
+  if (!network::Conv2dLayer::runs_on(kernel, device, params))
     GTEST_SKIP() << device.name << " cannot run the " << network::name(kernel) << " kernel: it is not tested here";
+  // Under lower limits (VKSERVO_LIMITS) a variant declares what it needs and is not picked.
+  const std::string limit = network::Conv2dLayer::texel_limit(kernel, device, params, op.input.c / params.groups, op.input);
+  if (!limit.empty()) GTEST_SKIP() << "the " << network::name(kernel) << " kernel cannot run this case here: " << limit;
   network::KernelPolicy policy;
   policy.conv = kernel;
   expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
@@ -155,6 +159,52 @@ TEST_F(ConvKernelChoice, AForcedVariantTheDeviceCannotRunIsRefusedNamingTheLayer
     FAIL() << "the subgroup kernel was recorded on a context without subgroup broadcast";
   } catch (const ShaderError& error) {
     EXPECT_NE(std::string(error.what()).find("layer conv (Conv2d): kernel 'subgroup' cannot run"), std::string::npos)
+        << error.what();
+  }
+}
+
+// A device with subgroups of 4 lanes (VKSERVO_LIMITS subgroup=4): the subgroup kernel
+// needs 8, says so when forced, and the automatic pick is another variant that runs.
+TEST_F(ConvKernelChoice, SubgroupsNarrowerThanTheKernelNeedsMakeTheProgramPickAnother) {
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.limits.subgroup_size = 4;
+  options.limits.texel_buffers = false;  // else the texel kernel is the pick anyway
+  runtime::Context narrow(options);
+  ASSERT_LE(narrow.info().subgroup_size, 4u);
+  EXPECT_EQ(recorded_conv_shader(narrow, network::ConvKernel::automatic), "conv2d");
+  try {
+    recorded_conv_shader(narrow, network::ConvKernel::subgroup);
+    FAIL() << "the subgroup kernel was recorded on 4-lane subgroups";
+  } catch (const ShaderError& error) {
+    EXPECT_NE(std::string(error.what()).find("subgroups of 8 or more lanes"), std::string::npos) << error.what();
+  }
+}
+
+// An input or weights past maxTexelBufferElements: the texel kernels are not picked (the
+// automatic choice runs and matches), and forcing one names the view and the limit.
+TEST_F(ConvKernelChoice, TexelViewsPastTheDeviceLimitFallBackOrAreRefusedNamingTheLimit) {
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.limits.max_texel_buffer_elements = 64;  // the 2x2x6x6 input is 144 texels
+  runtime::Context small(options);
+  if (!small.info().texel_buffers) GTEST_SKIP() << small.info().name << " has no texel buffers";
+  const Conv2dParams params = conv(8, 3, 3, 1, {1, 1, 1, 1});
+  EXPECT_NE(network::Conv2dLayer::texel_limit(network::ConvKernel::texel, small.info(), params, 2, {2, 2, 6, 6}), "");
+  network::KernelPolicy policy;
+  policy.tuning = network::Tuning::off;
+  network::LayerChain chain(small, {2, 2, 6, 6}, false, policy);
+  network::Conv2dLayer& layer = static_cast<network::Conv2dLayer&>(
+      chain.add(network::LayerDesc{"conv", params, std::vector<float>(8 * 2 * 9, 0.1f), {}}));
+  EXPECT_NE(layer.kernel(), network::ConvKernel::texel);
+  EXPECT_NE(layer.kernel(), network::ConvKernel::texel16);
+  network::WeightArena weights(small);
+  try {
+    network::Conv2dLayer forced(small, weights, "forced", params, std::vector<float>(8 * 2 * 9, 0.1f), {},
+                                network::ConvKernel::texel, {2, 2, 6, 6});
+    FAIL() << "a texel view past the limit was accepted";
+  } catch (const ShaderError& error) {
+    EXPECT_NE(std::string(error.what()).find("its input would be a texel view of 144 texels, past the device's "
+                                             "maxTexelBufferElements 64"),
+              std::string::npos)
         << error.what();
   }
 }

@@ -43,7 +43,8 @@ using DenseVariantCase = std::tuple<network::DenseKernel, OpCase>;
 class DenseVariant : public VulkanTest, public ::testing::WithParamInterface<DenseVariantCase> {};
 TEST_P(DenseVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
-  if (!network::DenseLayer::runs_on(kernel, context().info(), op.input.features()))
+  if (!network::DenseLayer::runs_on(kernel, context().info(), op.input.features(), op.input.elements()) ||
+      (kernel == network::DenseKernel::texel && op.input.features() / 4 > context().info().max_texel_buffer_elements))
     GTEST_SKIP() << "the " << network::name(kernel) << " kernel cannot take " << op.input.features() << " features on "
                  << context().info().name << " (texel: multiples of 4, with texel buffers)";
   network::KernelPolicy policy;
@@ -92,8 +93,8 @@ class DenseSplit : public ::testing::Test {
   void check_split(uint64_t range, const OpCase& op, size_t expected_chunks, network::DenseKernel kernel) {
     SCOPED_TRACE(std::string(network::name(kernel)) + " kernel");
     runtime::ContextOptions options = validated_options(&messages_);
-    options.max_storage_buffer_range = range;
-    options.max_texel_buffer_elements = range / 16;
+    options.limits.max_storage_buffer_range = range;
+    options.limits.max_texel_buffer_elements = range / 16;
     std::unique_ptr<runtime::Context> context;
     try {
       context = std::make_unique<runtime::Context>(options);
@@ -125,7 +126,7 @@ TEST_F(DenseSplit, UnevenRowsOverATinyLimit) {
 
 TEST_F(DenseSplit, ARowLargerThanTheLimitIsRefused) {
   runtime::ContextOptions options = validated_options(&messages_);
-  options.max_storage_buffer_range = 1024;
+  options.limits.max_storage_buffer_range = 1024;
   std::unique_ptr<runtime::Context> context;
   try {
     context = std::make_unique<runtime::Context>(options);
@@ -140,7 +141,7 @@ TEST_F(DenseSplit, ARowLargerThanTheLimitIsRefused) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("maxStorageBufferRange"), std::string::npos) << error.what();
   }
-  options.max_texel_buffer_elements = 64;
+  options.limits.max_texel_buffer_elements = 64;
   runtime::Context texel_limited(options);
   network::WeightArena texel_weights(texel_limited);
   try {

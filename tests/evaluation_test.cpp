@@ -161,7 +161,9 @@ TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
     const bool want = row[4] == "converged" && servo::insertion_succeeds(e);
     EXPECT_EQ(row[12] == "1", want) << row[2] << " trial " << row[3];
     inserted[row[2] == "one_shot" ? 0 : row[2] == "iterative" ? 1 : 2] += row[12] == "1";
-    if (row[2] == "one_shot") EXPECT_EQ(row[5], "1");  // one image, one move
+    if (row[2] == "one_shot") {
+      EXPECT_EQ(row[5], "1");  // one image, one move
+    }
   }
   EXPECT_EQ(t.one_shot, inserted[0]);
   EXPECT_EQ(t.iterative, inserted[1]);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cpu_network.hpp"
+#include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/siamese_program.hpp"
 #include "vulkan_fixture.hpp"
@@ -68,7 +69,7 @@ TEST_F(KernelTunerTest, AVariantPastOneOfItsLimitsIsLeftOutNotFatal) {
   // A 300-input row is 75 RGBA32F texels: over a 64-texel limit the texel GEMV refuses the
   // layer, and the tuner keeps the portable kernel.
   runtime::ContextOptions options = validated_options(&messages_);
-  options.max_texel_buffer_elements = 64;
+  options.limits.max_texel_buffer_elements = 64;
   runtime::Context limited(options);
   if (!limited.info().texel_buffers) GTEST_SKIP() << limited.info().name << " has no texel buffers";
   KernelTuner tuner(limited, {});
@@ -130,11 +131,26 @@ TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMat
   const std::vector<OpCase> ops = network::tuning_cases(desc);
   const network::ProgramReport report = again.report();
   ASSERT_EQ(ops.size(), report.arm.size() + report.head.size());
+  // The record was measured at batch 1; the program's arm runs at batch 2. Under lower
+  // device limits (VKSERVO_LIMITS) a recorded texel variant may not bind the larger input:
+  // the layer then runs the automatic pick instead (and the result still matches).
+  network::Shape4 input = desc.image_shape(2);
   for (size_t i = 0; i < ops.size(); ++i) {
-    const network::ProgramReport::Row& row = i < report.arm.size() ? report.arm[i] : report.head[i - report.arm.size()];
+    const bool arm = i < report.arm.size();
+    const network::ProgramReport::Row& row = arm ? report.arm[i] : report.head[i - report.arm.size()];
+    if (!arm) input = {1, static_cast<uint32_t>(ops[i].input.features()), 1, 1};
     if (const network::TuningResult* result = record.recorded(ops[i])) {
-      EXPECT_EQ(row.kernel, result->variant) << row.name;
+      bool fits = true;
+      const runtime::DeviceInfo& device = tuned_context.info();
+      if (const auto* conv = std::get_if<network::Conv2dParams>(&ops[i].params))
+        fits = network::Conv2dLayer::texel_limit(network::parse_conv_kernel(result->variant, "record"), device, *conv,
+                                                 input.c / conv->groups, input).empty();
+      else if (result->variant == "texel" && !std::holds_alternative<network::DenseParams>(ops[i].params))
+        fits = input.elements() <= device.max_texel_buffer_elements;
+      if (fits) EXPECT_EQ(row.kernel, result->variant) << row.name;
+      else EXPECT_NE(row.kernel, result->variant) << row.name << ": the recorded variant cannot bind " << input.str();
     }
+    if (arm) input = row.output;
   }
   EXPECT_LE(reference::relative_error(again.run_pair(a, b), expected), 1e-4);
   std::filesystem::remove_all(dir);

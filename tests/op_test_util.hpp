@@ -43,6 +43,9 @@ inline void expect_variant_matches_reference(runtime::Context& context, const Wi
   const auto& [kernel, op] = param;
   if (!network::runs_on(kernel, context.info().texel_buffers))
     GTEST_SKIP() << context.info().name << " has no R32F texel buffers: the texel variant is not tested here";
+  if (kernel == network::WindowKernel::texel && op.input.elements() > context.info().max_texel_buffer_elements)
+    GTEST_SKIP() << "the texel variant would bind " << op.input.elements() << " texels, past maxTexelBufferElements "
+                 << context.info().max_texel_buffer_elements << " (VKSERVO_LIMITS)";
   network::KernelPolicy policy;
   policy.window = kernel;
   expect_matches_reference(context, op, seed, tolerance, policy);

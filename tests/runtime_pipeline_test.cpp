@@ -120,7 +120,7 @@ TEST_F(PipelineTest, SharedMemoryOverTheLimitIsAShaderError) {
 
 TEST_F(PipelineTest, BindingOverMaxStorageBufferRangeIsRefused) {
   runtime::ContextOptions options = validated_options(&messages_);
-  options.max_storage_buffer_range = 4096;
+  options.limits.max_storage_buffer_range = 4096;
   runtime::Context small(options);
   const auto& pipeline = small.pipeline(kCopy);
   runtime::Buffer a(small, 8192, MemoryUse::device, "a"), b(small, 8192, MemoryUse::device, "b");

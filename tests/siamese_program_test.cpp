@@ -194,8 +194,8 @@ TEST(SmallWorkgroupLimits, TheNetworkAdaptsItsKernelsAndMatchesTheReference) {
     SCOPED_TRACE(std::to_string(invocations) + " invocations, " + std::to_string(shared) + " bytes shared");
     std::vector<std::string> messages;
     runtime::ContextOptions options = validated_options(&messages);
-    options.max_workgroup_invocations = invocations;
-    options.max_shared_memory_bytes = shared;
+    options.limits.max_workgroup_invocations = invocations;
+    options.limits.max_shared_memory_bytes = shared;
     std::unique_ptr<runtime::Context> context;
     try {
       context = std::make_unique<runtime::Context>(options);

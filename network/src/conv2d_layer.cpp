@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "conv2d_winograd.hpp"
+#include "vkservo/network/op_case.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/core/error.hpp"
@@ -38,13 +39,19 @@ struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.co
 
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
 ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, const Conv2dParams& params,
-                         uint32_t in_per_group, const std::string& layer) {
-  auto refuse = [&](const char* why) -> ConvKernel {
+                         uint32_t in_per_group, const std::string& layer, const Shape4& input) {
+  auto refuse = [&](const std::string& why) -> ConvKernel {
     throw ShaderError("layer " + layer + " (Conv2d): kernel '" + std::string(name(wanted)) + "' cannot run on " +
                       device.name + ": " + why);
   };
+  // A variant the device can run and whose texel views fit its limits.
+  auto usable = [&](ConvKernel k) {
+    return Conv2dLayer::runs_on(k, device, params) && Conv2dLayer::texel_limit(k, device, params, in_per_group, input).empty();
+  };
   if (wanted != ConvKernel::automatic) {
-    if (Conv2dLayer::runs_on(wanted, device, params)) return wanted;
+    if (usable(wanted)) return wanted;
+    if (Conv2dLayer::runs_on(wanted, device, params))
+      return refuse(Conv2dLayer::texel_limit(wanted, device, params, in_per_group, input));
     if (wanted == ConvKernel::subgroup) return refuse("it needs subgroups of 8 or more lanes that broadcast");
     if (!Conv2dLayer::takes(wanted, params)) return refuse("it takes 3x3 kernels of stride 1 without dilation only");
     return refuse("it needs R32F and RGBA32F uniform texel buffers");
@@ -54,11 +61,10 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, c
   // conv3-5 (192-256 input channels per group) on both lavapipe generations, but 1.1-1.4x
   // slower at the shipped width-0.25 model's (48-64), where its three passes' fixed cost
   // and short sums do not pay (docs/benchmarks.md).
-  if (Conv2dLayer::runs_on(ConvKernel::winograd, device, params) && in_per_group >= 128 && out_per_group >= 64)
-    return ConvKernel::winograd;
+  if (usable(ConvKernel::winograd) && in_per_group >= 128 && out_per_group >= 64) return ConvKernel::winograd;
   // Texel operands are vector gathers where storage-buffer loads are lane loops (lavapipe);
   // with fewer than 4 channels per group (depthwise) most of a tile would be dropped.
-  if (device.texel_buffers && out_per_group >= 4) return ConvKernel::texel;
+  if (usable(ConvKernel::texel) && out_per_group >= 4) return ConvKernel::texel;
   // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
   // channels that are dropped.
   if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params) && out_per_group >= kSubgroupChannels)
@@ -108,6 +114,29 @@ bool Conv2dLayer::takes(ConvKernel kernel, const Conv2dParams& params) {
   return kernel != ConvKernel::winograd || winograd::applies(params);
 }
 
+std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& p,
+                                     uint32_t in_per_group, const Shape4& input) {
+  std::vector<std::pair<const char*, uint64_t>> views;
+  const uint32_t out_per_group = p.out_channels / p.groups;
+  if (kernel == ConvKernel::texel || kernel == ConvKernel::texel16) {
+    const uint32_t vecs = kernel == ConvKernel::texel16 ? 4 : out_per_group <= 4 ? 1 : 2;
+    views.push_back({"weights", uint64_t{p.groups} * runtime::ceil_div(out_per_group, vecs * 4) * in_per_group * p.kernel_h *
+                                    p.kernel_w * vecs});
+  } else if (kernel == ConvKernel::winograd) {
+    views.push_back({"transformed weights", winograd::weight_texels(p, in_per_group)});
+    if (input.elements() > 0)
+      views.push_back({"transformed input", winograd::transformed_texels(p, in_per_group, input, network::output_shape(OpParams{p}, input))});
+  } else {
+    return {};
+  }
+  if (input.elements() > 0) views.push_back({"input", input.elements()});
+  for (const auto& [what, texels] : views)
+    if (texels > device.max_texel_buffer_elements)
+      return std::string("its ") + what + " would be a texel view of " + std::to_string(texels) +
+             " texels, past the device's maxTexelBufferElements " + std::to_string(device.max_texel_buffer_elements);
+  return {};
+}
+
 bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params) {
   if (!takes(kernel, params)) return false;
   switch (kernel) {
@@ -122,7 +151,8 @@ bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, 
 }
 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
-                         std::vector<float> weight, std::vector<float> bias, ConvKernel kernel)
+                         std::vector<float> weight, std::vector<float> bias, ConvKernel kernel,
+                         const Shape4& largest_input)
     : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()) {
   const Conv2dParams& p = params_;
   if (p.out_channels == 0 || p.groups == 0) fail("out_channels and groups must be positive");
@@ -139,7 +169,7 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   if (bias.size() != p.out_channels)
     fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
   in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
-  kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_);
+  kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_, largest_input);
   if (kernel_ == ConvKernel::winograd) weight = winograd::transform_weights(weight, p, in_per_group_);
   if (kernel_ == ConvKernel::texel || kernel_ == ConvKernel::texel16) {
     channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;

@@ -98,6 +98,16 @@ std::vector<float> transform_weights(const std::vector<float>& weight, const Con
   return packed;
 }
 
+uint64_t weight_texels(const Conv2dParams& p, uint32_t in_per_group) {
+  const uint64_t blocks = uint64_t{p.groups} * runtime::ceil_div(p.out_channels / p.groups, kBlockChannels);
+  return uint64_t{kPositions} * blocks * runtime::ceil_div(in_per_group, 4) * 4 * kBlockChannels / 4;
+}
+
+uint64_t transformed_texels(const Conv2dParams& p, uint32_t in_per_group, const Shape4& input, const Shape4& output) {
+  const uint64_t tiles = uint64_t{input.n} * runtime::ceil_div(output.h, 2) * runtime::ceil_div(output.w, 2);
+  return uint64_t{kPositions} * p.groups * runtime::ceil_div(in_per_group, 4) * tiles;
+}
+
 uint64_t workspace_bytes(runtime::Context& context, const Conv2dParams& params, uint32_t in_per_group,
                          const Shape4& input, const Shape4& output) {
   const Geometry g = geometry(context, params, in_per_group, input, output);

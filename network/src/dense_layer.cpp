@@ -38,13 +38,17 @@ uint32_t portable_local_size(const runtime::DeviceInfo& info, uint32_t batch) {
 }
 
 DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
-                          const std::string& layer) {
-  const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features);
+                          const std::string& layer, uint64_t input_elements) {
+  const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features, input_elements);
   if (wanted == DenseKernel::texel && !texel)
     throw ShaderError("layer " + layer + " (Dense): kernel 'texel' cannot run " +
-                      (device.texel_buffers ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
-                                            : "on " + device.name + ": it needs RGBA32F uniform texel buffers"));
-  if (wanted == DenseKernel::automatic) return texel ? DenseKernel::texel : DenseKernel::portable;
+                      (!device.texel_buffers ? "on " + device.name + ": it needs RGBA32F uniform texel buffers"
+                       : in_features % 4 ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
+                                         : "here: its input would be a texel view past the device's "
+                                           "maxTexelBufferElements " + std::to_string(device.max_texel_buffer_elements)));
+  // Automatic also wants one weight row within a texel view (forced, the constructor says why not).
+  if (wanted == DenseKernel::automatic)
+    return texel && in_features / 4 <= device.max_texel_buffer_elements ? DenseKernel::texel : DenseKernel::portable;
   return wanted;
 }
 
@@ -56,12 +60,15 @@ std::string DenseLayer::tile(DenseKernel kernel) {
   return "-";
 }
 
-bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features) {
-  return kernel != DenseKernel::texel || (device.texel_buffers && in_features % 4 == 0);
+bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
+                         uint64_t input_elements) {
+  if (kernel != DenseKernel::texel) return true;
+  return device.texel_buffers && in_features % 4 == 0 && input_elements / 4 <= device.max_texel_buffer_elements;
 }
 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
-                       std::vector<float> weight, std::vector<float> bias, DenseKernel kernel)
+                       std::vector<float> weight, std::vector<float> bias, DenseKernel kernel,
+                       const Shape4& largest_input)
     : Layer(context, std::move(name)), weights_(weights), params_(params) {
   const uint32_t out = params_.out_features;
   if (out == 0) fail("out_features must be positive");
@@ -73,7 +80,7 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
   if (bias.size() != out) fail(std::to_string(bias.size()) + " bias values for " + std::to_string(out) + " outputs");
 
   const runtime::DeviceInfo& info = context_.info();
-  kernel_ = choose_kernel(info, kernel, in_features_, name_);
+  kernel_ = choose_kernel(info, kernel, in_features_, name_, largest_input.elements());
 
   // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
   const bool texel = kernel_ == DenseKernel::texel;

@@ -53,10 +53,15 @@ Tuning parse_tuning(std::string_view text, const std::string& what) { return par
 
 bool runs_on(WindowKernel kernel, bool texel_buffers) { return kernel != WindowKernel::texel || texel_buffers; }
 
-WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer) {
-  if (wanted == WindowKernel::automatic) return texel_buffers ? WindowKernel::texel : WindowKernel::portable;
+WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer,
+                                   uint64_t input_texels, uint64_t max_texel_elements) {
+  const bool fits = input_texels == 0 || input_texels <= max_texel_elements;
+  if (wanted == WindowKernel::automatic) return texel_buffers && fits ? WindowKernel::texel : WindowKernel::portable;
   if (!runs_on(wanted, texel_buffers))
     throw ShaderError("layer " + layer + ": kernel 'texel' needs R32F uniform texel buffers, which this device lacks");
+  if (wanted == WindowKernel::texel && !fits)
+    throw ShaderError("layer " + layer + ": kernel 'texel' would bind its input of " + std::to_string(input_texels) +
+                      " texels, past the device's maxTexelBufferElements " + std::to_string(max_texel_elements));
   return wanted;
 }
 

@@ -31,19 +31,23 @@ std::vector<std::pair<std::string, KernelPolicy>> KernelTuner::variants(const Op
   if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
     for (ConvKernel k :
          {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16, ConvKernel::winograd}) {
-      if (!Conv2dLayer::runs_on(k, device, *conv)) continue;
+      if (!Conv2dLayer::runs_on(k, device, *conv) ||
+          !Conv2dLayer::texel_limit(k, device, *conv, op.input.c / conv->groups, op.input).empty())
+        continue;
       policy.conv = k;
       out.emplace_back(name(k), policy);
     }
   } else if (std::holds_alternative<DenseParams>(op.params)) {
     for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel}) {
-      if (!DenseLayer::runs_on(k, device, op.input.features())) continue;
+      if (!DenseLayer::runs_on(k, device, op.input.features(), op.input.elements())) continue;
       policy.dense = k;
       out.emplace_back(name(k), policy);
     }
   } else {  // LRN, max pooling
     for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel}) {
-      if (!runs_on(k, device.texel_buffers)) continue;
+      if (!runs_on(k, device.texel_buffers) ||
+          (k == WindowKernel::texel && op.input.elements() > device.max_texel_buffer_elements))
+        continue;
       policy.window = k;
       out.emplace_back(name(k), policy);
     }
@@ -190,6 +194,7 @@ KernelPolicy KernelTuner::apply(const OpCase& op, KernelPolicy policy) const {
     if ((std::holds_alternative<LrnParams>(op.params) || std::holds_alternative<MaxPool2dParams>(op.params)) &&
         policy.window == WindowKernel::automatic)
       policy.window = parse_window_kernel(result->variant, "tuning record");
+    policy.from_record = true;
   } catch (const std::exception&) {
   }
   return policy;

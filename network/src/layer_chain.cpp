@@ -17,7 +17,11 @@ LayerChain::LayerChain(runtime::Context& context, Shape4 input, bool timestamps,
 
 Layer& LayerChain::add(LayerDesc desc) {
   if (sequence_) throw_built();
-  layers_.push_back(make_layer(context_, weights_, std::move(desc), policy_));
+  // The layer is made knowing its input shape (the device's texel-view limits).
+  KernelPolicy policy = policy_;
+  policy.input = input_shape_;
+  for (const auto& layer : layers_) policy.input = layer->output_shape(policy.input);
+  layers_.push_back(make_layer(context_, weights_, std::move(desc), policy));
   return *layers_.back();
 }
 

@@ -23,9 +23,11 @@ struct LrnPush {  // matches shaders/include/lrn_main.glsl
 
 std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
 
-LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel)
+LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel,
+                    const Shape4& largest_input)
     : Layer(context, std::move(name)), params_(params) {
-  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)");
+  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)", largest_input.elements(),
+                                  context_.info().max_texel_buffer_elements);
   if (params_.size == 0 || params_.size > kMaxSize)
     fail("size " + std::to_string(params_.size) + " is outside 1-" + std::to_string(kMaxSize) +
          " (the kernels unroll the window)");

@@ -18,9 +18,11 @@ struct PoolPush {  // matches shaders/include/maxpool2d_main.glsl
 
 }  // namespace
 
-MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel)
+MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel,
+                                const Shape4& largest_input)
     : Layer(context, std::move(name)), params_(params) {
-  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (MaxPool2d)");
+  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (MaxPool2d)", largest_input.elements(),
+                                  context_.info().max_texel_buffer_elements);
   const MaxPool2dParams& p = params_;
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0)
     fail("kernel and stride must be positive");

@@ -26,16 +26,20 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
     : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context) {
   if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
-  const std::vector<KernelPolicy> policies = tuned_policies(policy);
+  std::vector<KernelPolicy> policies = tuned_policies(policy);
   size_t next_policy = 0;
+  // Each layer is made knowing its largest input (the arm's at batch 2), for the device's
+  // texel-view limits.
   arm_shapes_ = {with_batch(image_shape_, 2)};
   for (LayerDesc& layer : desc_.arm) {
+    policies[next_policy].input = arm_shapes_.back();
     arm_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
     arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
   }
   feature_bytes_ = arm_shapes_.back().features() * sizeof(float);
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
   for (LayerDesc& layer : desc_.head) {
+    policies[next_policy].input = head_shapes_.back();
     head_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
     head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
   }

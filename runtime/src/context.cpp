@@ -77,6 +77,7 @@ ContextOptions ContextOptions::from_environment() {
   options.subgroup_kernels = env("VKSERVO_SUBGROUP_KERNELS").value_or("1") != "0";
   options.pipeline_cache_dir = default_cache_dir();
   if (auto timeout = env("VKSERVO_FENCE_TIMEOUT_MS")) options.fence_timeout = parse_timeout(*timeout);
+  if (auto limits = env("VKSERVO_LIMITS")) options.limits = DeviceLimits::parse(*limits);
   return options;
 }
 
@@ -89,17 +90,7 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
     if (info_.api_version < VK_API_VERSION_1_1)
       throw DeviceError("device '" + info_.name + "' supports only Vulkan " + api_version_string(info_.api_version) +
                         "; vkservo needs 1.1");
-    if (options_.max_storage_buffer_range)
-      info_.max_storage_buffer_range = std::min(info_.max_storage_buffer_range, *options_.max_storage_buffer_range);
-    if (options_.max_texel_buffer_elements)
-      info_.max_texel_buffer_elements = std::min(info_.max_texel_buffer_elements, *options_.max_texel_buffer_elements);
-    if (options_.max_workgroup_invocations) {
-      info_.max_compute_workgroup_invocations =
-          std::min(info_.max_compute_workgroup_invocations, *options_.max_workgroup_invocations);
-      info_.max_compute_workgroup_size[0] = std::min(info_.max_compute_workgroup_size[0], *options_.max_workgroup_invocations);
-    }
-    if (options_.max_shared_memory_bytes)
-      info_.max_compute_shared_memory_size = std::min(info_.max_compute_shared_memory_size, *options_.max_shared_memory_bytes);
+    options_.limits.apply(info_);
     if (!options_.subgroup_kernels) info_.subgroup_broadcast = false;
     create_device();
     pipeline_cache_ = std::make_unique<PipelineCache>(device_, info_, options_.pipeline_cache_dir);

@@ -20,7 +20,8 @@ namespace vkservo::network {
 class Conv2dLayer : public Layer {
  public:
   Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
-              std::vector<float> weight, std::vector<float> bias, ConvKernel kernel = ConvKernel::automatic);
+              std::vector<float> weight, std::vector<float> bias, ConvKernel kernel = ConvKernel::automatic,
+              const Shape4& largest_input = {0, 0, 0, 0});
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
   ConvKernel kernel() const { return kernel_; }
@@ -31,6 +32,11 @@ class Conv2dLayer : public Layer {
   static std::string tile(ConvKernel kernel);
   // Whether `kernel` can run this layer on the device (automatic and portable always can).
   static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params);
+  // Why `kernel` cannot bind its texel views (weights; the input and Winograd's transformed
+  // input when `input` has elements) within the device's maxTexelBufferElements; empty
+  // when it can, or when it binds no texel views.
+  static std::string texel_limit(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
+                                 uint32_t in_per_group, const Shape4& input);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;

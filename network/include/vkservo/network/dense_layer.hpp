@@ -23,14 +23,18 @@ class DenseLayer : public Layer {
   static constexpr uint32_t kMaxBatch = 4;
 
   DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
-             std::vector<float> weight, std::vector<float> bias, DenseKernel kernel = DenseKernel::automatic);
+             std::vector<float> weight, std::vector<float> bias, DenseKernel kernel = DenseKernel::automatic,
+             const Shape4& largest_input = {0, 0, 0, 0});
   std::string kind() const override { return "Dense"; }
   const DenseParams& params() const { return params_; }
   uint32_t in_features() const { return in_features_; }
   size_t chunk_count() const { return chunks_.size(); }
   DenseKernel kernel() const { return kernel_; }
   // Whether `kernel` can run on the device for `in_features` inputs.
-  static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features);
+  // With `input_elements` (0: not known) the texel kernel's input view must fit the
+  // device's maxTexelBufferElements too (its weights are split over views by rows).
+  static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
+                      uint64_t input_elements = 0);
   // What one invocation (texel) or workgroup (portable) of `kernel` computes, for the tuner's table.
   static std::string tile(DenseKernel kernel);
   std::string variant() const override { return std::string(network::name(kernel_)); }

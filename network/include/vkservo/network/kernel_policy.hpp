@@ -6,6 +6,8 @@
 // ShaderError naming the layer.
 #include <cstddef>
 #include <functional>
+
+#include "vkservo/network/shape.hpp"
 #include <string>
 #include <string_view>
 
@@ -46,6 +48,13 @@ struct KernelPolicy {
   DenseKernel dense = DenseKernel::automatic;
   WindowKernel window = WindowKernel::automatic;
   Tuning tuning = Tuning::records;
+  // The largest input the layer runs on, when known (0 elements: not known). A texel
+  // variant binds it, and its weights, as texel views: where one would exceed the device's
+  // maxTexelBufferElements the variant is not picked (and forcing it is an error).
+  Shape4 input{0, 0, 0, 0};
+  // The variants came from a tuning record (measured at one input shape): one that cannot
+  // run at `input` falls back to the automatic pick instead of failing.
+  bool from_record = false;
   // Called while measuring: layers done, layers to measure, the layer being measured.
   std::function<void(size_t done, size_t total, const std::string& layer)> on_tuning_progress;
 
@@ -65,8 +74,11 @@ DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);
 WindowKernel parse_window_kernel(std::string_view text, const std::string& what);
 // The LRN or pooling variant for `wanted` on a device with or without texel buffers (the
 // texel one where it can; ShaderError naming `layer` when it is forced and cannot run).
+// `input_texels`: the R32F texels of the largest input (0: not known), held against
+// `max_texel_elements`.
 bool runs_on(WindowKernel kernel, bool texel_buffers);
-WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer);
+WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer,
+                                   uint64_t input_texels = 0, uint64_t max_texel_elements = 0);
 Tuning parse_tuning(std::string_view text, const std::string& what);
 
 }  // namespace vkservo::network

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vkservo/runtime/device_info.hpp"
+#include "vkservo/runtime/device_limits.hpp"
 
 namespace vkservo::runtime {
 
@@ -34,14 +35,10 @@ struct ContextOptions {
   // Where the pipeline cache is kept; empty = do not persist. Defaults to
   // VKSERVO_CACHE_DIR, else $XDG_CACHE_HOME/vkservo, else ~/.cache/vkservo.
   std::filesystem::path pipeline_cache_dir;
-  // Use a lower maxStorageBufferRange than the device's (tests of weight splitting).
-  std::optional<uint64_t> max_storage_buffer_range;
-  // Likewise a lower maxTexelBufferElements (tests of texel-buffer splitting).
-  std::optional<uint64_t> max_texel_buffer_elements;
-  // Likewise lower workgroup limits (maxComputeWorkGroupInvocations and Size[0],
-  // maxComputeSharedMemorySize): how a kernel adapts to a small device is tested here.
-  std::optional<uint32_t> max_workgroup_invocations;
-  std::optional<uint32_t> max_shared_memory_bytes;
+  // Run the device as if it reported lower limits (device_limits.hpp): how vkservo
+  // adapts to a smaller device (weights split over bindings, texel buffers split, smaller
+  // workgroups, no subgroups) is tested here. Defaults to VKSERVO_LIMITS.
+  DeviceLimits limits;
   // Use the kernels that need subgroup broadcast (conv2d_subgroup.comp) where the device
   // has it. Off: the portable kernels everywhere. Defaults to VKSERVO_SUBGROUP_KERNELS=1.
   bool subgroup_kernels = true;
