@@ -191,10 +191,10 @@ VKSERVO_CACHE_DIR='${odd_cache}' '$<TARGET_FILE:vkservo_cli>' info --model '${CM
 endif()
 
 # The op, network and importer tests again as on smaller devices (VKSERVO_LIMITS, each
-# program in one process; the full-size networks run in the plain suite): an embedded GPU
-# with 16 MiB bindings and 4-lane subgroups, and Vulkan 1.1's minimums where they are
-# meaningful. The same results within the same tolerances; variants that cannot run are
-# not picked, and the forced-variant cases skip saying why.
+# program in one process; the full-size networks, and each kernel variant forced, run in
+# the plain suite): an embedded GPU with 16 MiB bindings and 4-lane subgroups, and Vulkan
+# 1.1's minimums where they are meaningful. The same results within the same tolerances,
+# with the variants each layer picks under those limits.
 set(limit_profiles
   "embedded_gpu@max_storage_buffer_range=16MiB,max_shared=16KiB,max_invocations=128,subgroup=4,fp16=0,max_texel_elements=65536"
   "vulkan_minimum@max_storage_buffer_range=128MiB,max_shared=16KiB,max_invocations=128,subgroup=none,fp16=0,max_texel_elements=65536")
@@ -202,7 +202,7 @@ foreach(profile IN LISTS limit_profiles)
   string(REGEX REPLACE "@.*" "" profile_name "${profile}")
   string(REGEX REPLACE ".*@" "" profile_limits "${profile}")
   foreach(program op_tests network_tests onnx_tests)
-    add_test(NAME limits.${profile_name}.${program} COMMAND ${program} --gtest_filter=-*Full*)
+    add_test(NAME limits.${profile_name}.${program} COMMAND ${program} --gtest_filter=-*Full*:*Variant.*)
     set_tests_properties(limits.${profile_name}.${program} PROPERTIES TIMEOUT 600
       ENVIRONMENT "VKSERVO_LIMITS=${profile_limits};VKSERVO_CACHE_DIR=none")
   endforeach()
