@@ -25,6 +25,10 @@ abandons=FaultTest.AContextDestroyedWhileItsWorkRunsLeaksInsteadOfCrashing
 # run in the plain suite; their paths (weights split over bindings included) are the
 # small networks' and DenseSplit's, which run here.
 full_size='SiameseProgramTest.FullPaperNetworkMatchesTheReference|FullVsnet\.'
-ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure -E "^$abandons\$|$full_size"
+# The op and network suites again under lower device limits (limits.*: over 8 CPU-minutes
+# under ASan) run in the plain suite; the kernel choices they exercise are unit-tested here
+# (ConvKernelChoice.*, DeviceLimits.*).
+profiles='^limits\.'
+ctest --test-dir "$build_dir" -j "$(nproc)" --output-on-failure -E "^$abandons\$|$full_size|$profiles"
 ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir "$build_dir" --output-on-failure -R "^$abandons\$"
 BUILD_DIR="$build_dir" bash scripts/fuzz.sh
