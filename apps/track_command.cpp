@@ -136,7 +136,11 @@ void add_track_command(CLI::App& app) {
     estimator.set_reference(reference);
     std::unique_ptr<servo::VideoOutput> video;
     if (out.extension() == ".avi") video = std::make_unique<servo::VideoOutput>(out, camera.fps() > 0 ? camera.fps() : 10);
+    // For a strip, a bounded sample of the run (a camera runs until killed): every
+    // `strip_stride`-th frame, thinned to every other one and the stride doubled whenever
+    // 16 are held, so they stay evenly spread whatever the length.
     std::vector<cv::Mat> strip_frames;
+    int strip_stride = 1;
     const std::string convention = estimator.model().convention == LabelConvention::paper ? "paper" : "code";
     cv::Mat frame;
     int index = 0;
@@ -153,7 +157,14 @@ void add_track_command(CLI::App& app) {
                 << ", \"device_ms\": " << e.device_ms << ", \"total_ms\": " << e.total_ms << "}" << std::endl;
       std::cout.unsetf(std::ios::floatfield);
       if (video) video->write(annotate(frame, index, e));
-      if (out.extension() == ".png") strip_frames.push_back(annotate(frame, index, e));
+      if (out.extension() == ".png" && index % strip_stride == 0) {
+        strip_frames.push_back(annotate(frame, index, e));
+        if (strip_frames.size() == 16) {
+          for (size_t k = 1; k < 8; ++k) strip_frames[k] = strip_frames[2 * k];
+          strip_frames.resize(8);
+          strip_stride *= 2;
+        }
+      }
     }
     if (index == 0) throw InputError("--input " + o->input + ": no frame could be read");
     if (video) video->finish();
