@@ -119,6 +119,7 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   command->add_option("--hard-connector", e.hard_connector, "connector of the hard cases");
   command->add_option("--seed", e.seed, "seed of the trials");
+  add_precision_option(command, o->estimator.precision);
   command->add_flag("--one-order", o->one_order,
                     "servo trials estimate from (reference, current) only, not both orders averaged");
   command->add_flag("--known-tilt", e.known_tilt,

@@ -6,8 +6,9 @@
 
 namespace vkservo::apps {
 
-network::KernelPolicy cli_kernel_policy() {
+network::KernelPolicy cli_kernel_policy(std::optional<network::Precision> precision) {
   network::KernelPolicy policy = network::KernelPolicy::from_environment();
+  if (precision) policy.precision = *precision;
   if (!std::getenv("VKSERVO_TUNE")) policy.tuning = network::Tuning::measure;
   policy.on_tuning_progress = [](size_t done, size_t total, const std::string& layer) {
     constexpr size_t kWidth = 30;
@@ -17,6 +18,16 @@ network::KernelPolicy cli_kernel_policy() {
               << layer << std::string(8, ' ') << (done == total ? "\n" : "") << std::flush;
   };
   return policy;
+}
+
+void add_precision_option(CLI::App* command, std::optional<network::Precision>& precision) {
+  command
+      ->add_option_function<std::string>(
+          "--precision",
+          [&precision](const std::string& text) { precision = network::parse_precision(text, "--precision"); },
+          "how weights are held on the device: fp32, or fp16-weights (half the bytes; arithmetic stays fp32); "
+          "default: VKSERVO_PRECISION, else fp32")
+      ->check(CLI::IsMember({"fp32", "fp16-weights"}));
 }
 
 }  // namespace vkservo::apps

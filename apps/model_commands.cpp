@@ -43,7 +43,7 @@ void add_info_command(CLI::App& app) {
     network::NetworkDesc desc = options->load();
     const std::string header = describe_model(desc);
     runtime::Context context;
-    network::SiameseProgram program(context, std::move(desc), false, cli_kernel_policy());
+    network::SiameseProgram program(context, std::move(desc), false, cli_kernel_policy(options->precision));
     std::cout << options->model << ": " << header << "device: " << context.info().name << "\n"
               << program.report().str();
   });
@@ -61,7 +61,7 @@ void add_estimate_command(CLI::App& app) {
   command->callback([options, reference, current, repeat] {
     // The network is checked and planned on the device before any image is resized to its input.
     runtime::Context context;
-    network::SiameseProgram program(context, options->load(), /*timestamps=*/true, cli_kernel_policy());
+    network::SiameseProgram program(context, options->load(), /*timestamps=*/true, cli_kernel_policy(options->precision));
     const network::NetworkDesc& desc = program.desc();
     const auto image_a = network::preprocess(network::read_image(*reference), desc.preprocess, desc.channels,
                                              desc.height, desc.width, *reference);

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "kernel_options.hpp"
 #include "model_check.hpp"
 #include "vkservo/network/onnx_import.hpp"
 
@@ -12,6 +13,7 @@ namespace vkservo::apps {
 struct ModelOptions {
   std::string model;
   std::string scale, channel_order, convention;  // overrides of the model's metadata
+  std::optional<network::Precision> precision;
 
   void add_to(CLI::App* command) {
     command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
@@ -23,6 +25,7 @@ struct ModelOptions {
         ->check(CLI::IsMember({"rgb", "bgr"}));
     command->add_option("--convention", convention, "label convention: paper (T_A x T_B^-1) or code (T_B^-1 x T_A)")
         ->check(CLI::IsMember({"paper", "code"}));
+    add_precision_option(command, precision);
   }
 
   network::NetworkDesc load() const {

@@ -79,6 +79,7 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--max-iterations", o->loop.max_iterations, "give up after this many images");
   command->add_option("--max-step-mm", o->loop.max_step_mm, "longest move per image (trust region)");
   command->add_option("--max-step-deg", o->loop.max_step_deg, "largest turn per image (trust region)");
+  add_precision_option(command, o->models.precision);
   command->add_flag("--one-order", o->one_order,
                    "estimate from (reference, current) only, not both orders of the pair averaged");
   command->add_flag("--known-tilt", o->known_tilt,

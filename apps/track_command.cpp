@@ -121,6 +121,7 @@ void add_track_command(CLI::App& app) {
                       "writes): each line then has the target pose to move to");
   command->add_option("--max-frames", o->max_frames, "stop after this many frames (0: all; a camera runs until killed)")
       ->check(CLI::NonNegativeNumber);
+  add_precision_option(command, o->estimator.precision);
   command->add_flag("--one-order", o->one_order, "estimate from (reference, current) only, not both orders averaged");
   command->add_option("--out", o->out, "annotated frames: a video (.avi) or a strip of up to 8 frames (.png)");
   command->callback([o] {

@@ -1,6 +1,7 @@
-// End-to-end: one image pair, one servo iteration with the cached reference, and a
-// cold start (context + program) with and without the pipeline cache, all on the same
-// model; OpenCV DNN on the same ONNX file in the same process as the peer.
+// End-to-end: one image pair, one servo iteration with the cached reference (with fp32
+// and with fp16 weights, --precision fp16-weights), and a cold start (context + program)
+// with and without the pipeline cache, all on the same model; OpenCV DNN on the same ONNX
+// file in the same process as the peer.
 //
 //   /usr/bin/python3 tools/export_onnx.py --arch paper --out build/paper_random.onnx
 //   VKSERVO_BENCH_MODEL=build/paper_random.onnx build/bench/vkservo_bench_end_to_end
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <opencv2/dnn.hpp>
 #include <random>
 
@@ -34,28 +36,48 @@ std::vector<float> random_image(const network::NetworkDesc& desc, uint32_t seed)
   return v;
 }
 
+network::KernelPolicy with_precision(network::Precision precision) {
+  network::KernelPolicy policy = network::KernelPolicy::from_environment();
+  policy.precision = precision;
+  return policy;
+}
+
+bool fp16_weights_run_on(const runtime::DeviceInfo& device) {
+  return device.storage_buffer_16bit || device.texel_buffers_fp16;
+}
+
 struct Shared {
   runtime::Context context;
   network::NetworkDesc desc = load();
   std::vector<float> a = random_image(desc, 1), b = random_image(desc, 2);
-  network::SiameseProgram program{context, desc, true};
+  network::SiameseProgram program{context, desc, true, with_precision(network::Precision::fp32)};
+  std::unique_ptr<network::SiameseProgram> program_fp16 =
+      fp16_weights_run_on(context.info()) ? std::make_unique<network::SiameseProgram>(
+                                                context, desc, true, with_precision(network::Precision::fp16_weights))
+                                          : nullptr;
+  network::SiameseProgram* at(network::Precision precision) {
+    return precision == network::Precision::fp32 ? &program : program_fp16.get();
+  }
 };
 Shared& shared() {
   static Shared s;
   return s;
 }
 
-void pair(benchmark::State& state) {
-  Shared& s = shared();
-  for (auto _ : state) benchmark::DoNotOptimize(s.program.run_pair(s.a, s.b));
-  state.counters["device_ms"] = s.program.pair_sequence().total_milliseconds();
+void pair(benchmark::State& state, network::Precision precision) {
+  network::SiameseProgram* program = shared().at(precision);
+  if (!program) return state.SkipWithError("this device holds no fp16 weights");
+  for (auto _ : state) benchmark::DoNotOptimize(program->run_pair(shared().a, shared().b));
+  state.counters["device_ms"] = program->pair_sequence().total_milliseconds();
+  state.counters["weight_MiB"] = static_cast<double>(program->report().weight_bytes) / (1 << 20);
 }
 
-void cached_iteration(benchmark::State& state) {
-  Shared& s = shared();
-  s.program.encode_reference(s.a);
-  for (auto _ : state) benchmark::DoNotOptimize(s.program.estimate(s.b));
-  state.counters["device_ms"] = s.program.estimate_sequence().total_milliseconds();
+void cached_iteration(benchmark::State& state, network::Precision precision) {
+  network::SiameseProgram* program = shared().at(precision);
+  if (!program) return state.SkipWithError("this device holds no fp16 weights");
+  program->encode_reference(shared().a);
+  for (auto _ : state) benchmark::DoNotOptimize(program->estimate(shared().b));
+  state.counters["device_ms"] = program->estimate_sequence().total_milliseconds();
 }
 
 void cold_start(benchmark::State& state, bool cache) {
@@ -95,10 +117,17 @@ void opencv_pair(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   using namespace vkservo::bench;
-  benchmark::RegisterBenchmark("end_to_end/pair", pair)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("end_to_end/servo_iteration_cached_reference", cached_iteration)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  using vkservo::network::Precision;
+  for (Precision precision : {Precision::fp32, Precision::fp16_weights}) {
+    const std::string suffix = precision == Precision::fp32 ? "" : "_fp16_weights";
+    benchmark::RegisterBenchmark(("end_to_end/pair" + suffix).c_str(), pair, precision)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("end_to_end/servo_iteration_cached_reference" + suffix).c_str(), cached_iteration,
+                                 precision)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
   benchmark::RegisterBenchmark("end_to_end/opencv_dnn_pair", opencv_pair)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("cold_start/pipeline_cache", [](benchmark::State& s) { cold_start(s, true); })
       ->Unit(benchmark::kMillisecond)

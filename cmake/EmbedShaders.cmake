@@ -1,25 +1,42 @@
-# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ...)
+# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ... [VARIANTS name:source.comp:DEFINE ...])
 #
 # Compiles each GLSL compute shader to SPIR-V at build time (a compile error fails the
-# build) and writes a registry that maps ShaderId to the embedded words.
+# build) and writes a registry that maps ShaderId to the embedded words. A variant is
+# one source compiled again with a preprocessor define (conv2d_w16:conv2d.comp:WEIGHTS_FP16).
 function(vkservo_embed_shaders)
-  cmake_parse_arguments(ARG "" "TARGET" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TARGET" "SOURCES;VARIANTS;DEPENDS" ${ARGN})
+  set(builds)
+  foreach(src ${ARG_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    list(APPEND builds "${name}:${src}:")
+  endforeach()
+  list(APPEND builds ${ARG_VARIANTS})
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
   file(MAKE_DIRECTORY ${gen_dir}/vkservo/shaders)
   set(headers)
   set(enum_entries "")
   set(table_entries "")
   set(includes "")
-  foreach(src ${ARG_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
+  foreach(build ${builds})
+    string(REPLACE ":" ";" parts "${build}")
+    list(GET parts 0 name)
+    list(GET parts 1 src)
+    list(LENGTH parts part_count)
+    set(defines)
+    if(part_count GREATER 2)
+      list(GET parts 2 define)
+      if(define)
+        set(defines -D${define})
+      endif()
+    endif()
     set(header ${gen_dir}/vkservo/shaders/${name}.spv.h)
     add_custom_command(
       OUTPUT ${header}
       COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -Os
-              -I${CMAKE_CURRENT_SOURCE_DIR}
+              -I${CMAKE_CURRENT_SOURCE_DIR} ${defines}
               --vn vkservo_spirv_${name} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${ARG_DEPENDS}
-      COMMENT "Compiling shader ${src} to SPIR-V"
+      COMMENT "Compiling shader ${name} (${src}) to SPIR-V"
       VERBATIM)
     list(APPEND headers ${header})
     string(APPEND includes "#include \"vkservo/shaders/${name}.spv.h\"\n")

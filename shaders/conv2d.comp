@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#include "include/weight_storage.glsl"
 // 2-D convolution, NCHW fp32, weights [C_out][C_in / groups][KH][KW], with bias and an
 // optional fused ReLU. Covers strided, padded (asymmetric), dilated and grouped
 // convolutions, and 1x1 channel reductions.
@@ -60,7 +61,7 @@ void main() {
         const uint k = kh * p.kernel_w + kw;
         [[unroll]] for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
           // Channels past `count` re-read the last valid row; their sums are dropped.
-          const float weight = w[w_base + min(j, count - 1) * in_per_group * kernel_size + k];
+          const float weight = float(w[w_base + min(j, count - 1) * in_per_group * kernel_size + k]);
           [[unroll]] for (uint q = 0; q < PIXELS_PER_INVOCATION; ++q) acc[j * PIXELS_PER_INVOCATION + q] += v[q] * weight;
         }
       }

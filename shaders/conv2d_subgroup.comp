@@ -3,6 +3,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_EXT_control_flow_attributes : require
+#include "include/weight_storage.glsl"
 // 2-D convolution exactly as conv2d.comp computes it (same layouts, push constants and
 // bindings), for devices whose subgroups hold at least 8 invocations and can broadcast
 // (Conv2dLayer picks it). On a CPU driver (lavapipe) every buffer load is a loop over the
@@ -80,7 +81,7 @@ void main() {
         window[t] = (row_inside && iw >= 0 && iw < int(p.in_width)) ? v : 0.0;
       }
       [[unroll]] for (uint kw = 0; kw < KERNEL_W; ++kw) {
-        const float lane_weight = w[w_base + kh * KERNEL_W + kw];
+        const float lane_weight = float(w[w_base + kh * KERNEL_W + kw]);
         TAP(0) TAP(1) TAP(2) TAP(3) TAP(4) TAP(5) TAP(6) TAP(7)
       }
     }

@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#include "include/weight_storage.glsl"
 // Dense (fully connected) layer, y[b][o] = sum_i W[o][i] x[b][i] + bias[o], for a batch
 // of BATCH rows, with an optional fused ReLU. W is [out][in] row-major (PyTorch Linear /
 // ONNX Gemm with transB = 1).
@@ -20,7 +22,7 @@ layout(push_constant) uniform Params {
 } p;
 
 layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
-layout(set = 0, binding = 1) readonly restrict buffer Weight { float w[]; };
+layout(set = 0, binding = 1) readonly restrict buffer Weight { weight_t w[]; };
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
 
@@ -40,7 +42,7 @@ void main() {
       float xs[BATCH];
       for (uint s = 0; s < BATCH; ++s) xs[s] = x[s * p.in_features + i];
       for (uint r = 0; r < ROWS; ++r) {
-        const float weight = w[w_base[r] + i];
+        const float weight = float(w[w_base[r] + i]);
         for (uint s = 0; s < BATCH; ++s) acc[r * BATCH + s] += weight * xs[s];
       }
     }

@@ -23,7 +23,7 @@ layout(push_constant) uniform Params {
 } p;
 
 layout(set = 0, binding = 0) uniform textureBuffer x;  // RGBA32F, [BATCH][IN_VECS]
-layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F, [row_count][IN_VECS]
+layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F (RGBA16F: fp16 weights), [row_count][IN_VECS]
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
 

@@ -19,7 +19,7 @@ layout(push_constant) uniform Params {
 } p;
 
 layout(set = 0, binding = 0) uniform textureBuffer v;  // RGBA32F [16][groups][QUADS][tiles]
-layout(set = 0, binding = 1) uniform textureBuffer u;  // RGBA32F [16][blocks][QUADS * 4][CHANNEL_VECS]
+layout(set = 0, binding = 1) uniform textureBuffer u;  // RGBA32F (RGBA16F: fp16 weights) [16][blocks][QUADS * 4][CHANNEL_VECS]
 layout(set = 0, binding = 2) writeonly restrict buffer Product { vec4 m[]; };  // [16][tiles][blocks * CHANNEL_VECS]
 
 void main() {

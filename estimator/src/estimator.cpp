@@ -34,7 +34,8 @@ void Estimator::load() {
   if (options_.model.empty())
     throw InputError("the estimator needs a model (EstimatorOptions::model, --model): the paper's network as ONNX");
   // Every model is imported and planned on the device before any image is given.
-  const network::KernelPolicy kernels = options_.kernels ? *options_.kernels : network::KernelPolicy::from_environment();
+  network::KernelPolicy kernels = options_.kernels ? *options_.kernels : network::KernelPolicy::from_environment();
+  if (options_.precision) kernels.precision = *options_.precision;
   auto add = [&](const std::string& path, const char* name, double reach_mm, double reach_deg,
                  std::vector<servo::CascadeStage>& stages) {
     auto stage = std::make_unique<NetworkEstimator>(*context_, network::import_onnx(find_model(path).string()), options_.both_orders, kernels);

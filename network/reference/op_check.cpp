@@ -65,6 +65,8 @@ OpCheck check_op(runtime::Context& context, const network::OpCase& op, const OpD
   check.device_milliseconds = chain.sequence().total_milliseconds();
   check.flops = chain.layers().front()->flops(op.input);
   check.weight_bytes = chain.layers().front()->weight_bytes();
+  check.stored_weight_bytes = chain.weights().bytes();
+  check.variant = chain.layers().front()->variant();
   check.dispatches = chain.sequence().command_count();
   return check;
 }

@@ -3,6 +3,7 @@
 // result with the CPU reference.
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cpu_ops.hpp"
@@ -31,6 +32,8 @@ struct OpCheck {
   double device_milliseconds = 0;  // 0 where the device has no timestamps
   double flops = 0;
   uint64_t weight_bytes = 0;
+  uint64_t stored_weight_bytes = 0;  // what the chain's weight arena holds (packing and precision included)
+  std::string variant;               // the kernel variant the layer ran
   size_t dispatches = 0;
 };
 

@@ -38,18 +38,25 @@ struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.co
 };
 
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
+bool reads_texel_weights(ConvKernel kernel) {
+  return kernel == ConvKernel::texel || kernel == ConvKernel::texel16 || kernel == ConvKernel::winograd;
+}
+
 ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, const Conv2dParams& params,
-                         uint32_t in_per_group, const std::string& layer, const Shape4& input) {
+                         uint32_t in_per_group, const std::string& layer, const Shape4& input, Precision precision) {
   auto refuse = [&](const std::string& why) -> ConvKernel {
     throw ShaderError("layer " + layer + " (Conv2d): kernel '" + std::string(name(wanted)) + "' cannot run on " +
                       device.name + ": " + why);
   };
   // A variant the device can run and whose texel views fit its limits.
   auto usable = [&](ConvKernel k) {
-    return Conv2dLayer::runs_on(k, device, params) && Conv2dLayer::texel_limit(k, device, params, in_per_group, input).empty();
+    return Conv2dLayer::runs_on(k, device, params, precision) &&
+           Conv2dLayer::texel_limit(k, device, params, in_per_group, input).empty();
   };
   if (wanted != ConvKernel::automatic) {
     if (usable(wanted)) return wanted;
+    if (Conv2dLayer::runs_on(wanted, device, params) && !Conv2dLayer::precision_limit(wanted, device, precision).empty())
+      return refuse(Conv2dLayer::precision_limit(wanted, device, precision));
     if (Conv2dLayer::runs_on(wanted, device, params))
       return refuse(Conv2dLayer::texel_limit(wanted, device, params, in_per_group, input));
     if (wanted == ConvKernel::subgroup) return refuse("it needs subgroups of 8 or more lanes that broadcast");
@@ -67,9 +74,15 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, c
   if (usable(ConvKernel::texel) && out_per_group >= 4) return ConvKernel::texel;
   // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
   // channels that are dropped.
-  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params) && out_per_group >= kSubgroupChannels)
+  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params, precision) && out_per_group >= kSubgroupChannels)
     return ConvKernel::subgroup;
-  return ConvKernel::portable;
+  if (Conv2dLayer::runs_on(ConvKernel::portable, device, params, precision)) return ConvKernel::portable;
+  // fp16 weights on a device with RGBA16F texels but no 16-bit storage: a texel kernel
+  // with some of its tile dropped still beats refusing.
+  if (usable(ConvKernel::texel)) return ConvKernel::texel;
+  throw ShaderError("layer " + layer + " (Conv2d): precision " + std::string(name(precision)) + " cannot run on " +
+                    device.name + ": " + Conv2dLayer::precision_limit(ConvKernel::portable, device, precision) +
+                    ", and " + Conv2dLayer::precision_limit(ConvKernel::texel, device, precision));
 }
 
 // [C_out][C_in/groups][KH][KW] -> RGBA32F texels [block][ic][kh][kw][channel_vecs], a block
@@ -137,8 +150,18 @@ std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInf
   return {};
 }
 
-bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params) {
+std::string Conv2dLayer::precision_limit(ConvKernel kernel, const runtime::DeviceInfo& device, Precision precision) {
+  if (precision == Precision::fp32) return {};
+  if (reads_texel_weights(kernel))
+    return device.texel_buffers_fp16 ? std::string() : "its fp16 weights need RGBA16F uniform texel buffers, which the device lacks";
+  return device.storage_buffer_16bit ? std::string() : "its fp16 weights need storageBuffer16BitAccess, which the device lacks";
+}
+
+bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
+                          Precision precision) {
   if (!takes(kernel, params)) return false;
+  // Automatic picks a variant the precision allows (or says why none can).
+  if (kernel != ConvKernel::automatic && !precision_limit(kernel, device, precision).empty()) return false;
   switch (kernel) {
     case ConvKernel::subgroup: return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
     case ConvKernel::texel:
@@ -152,8 +175,9 @@ bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, 
 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
                          std::vector<float> weight, std::vector<float> bias, ConvKernel kernel,
-                         const Shape4& largest_input)
-    : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()) {
+                         const Shape4& largest_input, Precision precision)
+    : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()),
+      precision_(precision) {
   const Conv2dParams& p = params_;
   if (p.out_channels == 0 || p.groups == 0) fail("out_channels and groups must be positive");
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0 || p.dilation_h == 0 ||
@@ -169,13 +193,13 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   if (bias.size() != p.out_channels)
     fail(std::to_string(bias.size()) + " bias values for " + std::to_string(p.out_channels) + " output channels");
   in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
-  kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_, largest_input);
+  kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_, largest_input, precision_);
   if (kernel_ == ConvKernel::winograd) weight = winograd::transform_weights(weight, p, in_per_group_);
   if (kernel_ == ConvKernel::texel || kernel_ == ConvKernel::texel16) {
     channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;
     weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
   }
-  weight_ = weights_.add(name_ + ".weight", std::move(weight));
+  weight_ = weights_.add(name_ + ".weight", std::move(weight), precision_ == Precision::fp16_weights);
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
 
@@ -202,9 +226,10 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
+  const bool fp16 = precision_ == Precision::fp16_weights;
   if (kernel_ == ConvKernel::winograd) {
     winograd::record(context_, sequence, arena, p, in_per_group_, i, o,
-                     {in, weight, bias, out, check_workspace(workspace, i)}, name_);
+                     {in, weight, bias, out, check_workspace(workspace, i)}, name_, fp16);
     return;
   }
   if (channel_vecs_ > 0) {
@@ -215,7 +240,7 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     const runtime::ComputePipeline& pipeline = context_.pipeline(
         {shaders::ShaderId::conv2d_texel, 4, sizeof(TexelConvPush), {kTilesPerWorkgroup, 1, 1},
          {p.relu ? 1u : 0u, pixels, channel_vecs_, p.kernel_h, p.kernel_w, p.stride_w, p.dilation_w, in_per_group_},
-         {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}});
+         {VK_FORMAT_R32_SFLOAT, fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
     const TexelConvPush push{i.n, i.c, i.h, i.w, o.c, o.h, o.w, p.stride_h, p.pad_top, p.pad_left, p.dilation_h, p.groups};
     const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
@@ -233,9 +258,9 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
                                         kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
                                   : kTilesPerWorkgroup;
   const runtime::ComputePipeline& pipeline =
-      subgroup ? context_.pipeline({shaders::ShaderId::conv2d_subgroup, 4, sizeof(ConvPush), {local, 1, 1},
+      subgroup ? context_.pipeline({fp16 ? shaders::ShaderId::conv2d_subgroup_w16 : shaders::ShaderId::conv2d_subgroup, 4, sizeof(ConvPush), {local, 1, 1},
                                     {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
-               : context_.pipeline({shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
+               : context_.pipeline({fp16 ? shaders::ShaderId::conv2d_w16 : shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
                                     {channels, p.relu ? 1u : 0u, pixels}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,

@@ -116,7 +116,7 @@ uint64_t workspace_bytes(runtime::Context& context, const Conv2dParams& params, 
 
 void record(runtime::Context& context, runtime::Sequence& sequence, runtime::DescriptorArena& arena,
             const Conv2dParams& p, uint32_t in_per_group, const Shape4& i, const Shape4& o, const Bindings& b,
-            const std::string& layer) {
+            const std::string& layer, bool fp16_weights) {
   const Geometry g = geometry(context, p, in_per_group, i, o);
   const runtime::BufferSlice transformed = b.workspace.sub(0, g.transformed_bytes);
   const runtime::BufferSlice product = b.workspace.sub(g.product_offset, g.product_bytes);
@@ -136,7 +136,8 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
     const uint32_t tile_blocks = runtime::ceil_div(g.tiles, per_invocation);
     const runtime::ComputePipeline& pipeline =
         context.pipeline({shaders::ShaderId::winograd_gemm, 3, sizeof(ProductPush), {kWorkgroup, 1, 1},
-                          {per_invocation, kChannelVecs, g.quads}, {rgba32, rgba32, storage}});
+                          {per_invocation, kChannelVecs, g.quads},
+                          {rgba32, fp16_weights ? VK_FORMAT_R16G16B16A16_SFLOAT : rgba32, storage}});
     const runtime::BufferSlice bindings[] = {transformed, b.weight, product};
     const ProductPush push{g.tiles, tile_blocks, g.blocks, g.blocks_per_group};
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,

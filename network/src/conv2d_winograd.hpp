@@ -21,7 +21,8 @@ bool applies(const Conv2dParams& params);
 // The product pass's register tile, for the tuner's table.
 std::string tile();
 
-// U = G g G^T of every [C_out][C_in/groups][3][3] kernel, packed as the product pass reads it.
+// U = G g G^T of every [C_out][C_in/groups][3][3] kernel, packed as the product pass reads it
+// (RGBA32F texels, or RGBA16F with fp16 weights: the pass reads either as vec4).
 std::vector<float> transform_weights(const std::vector<float>& weight, const Conv2dParams& params,
                                      uint32_t in_per_group);
 
@@ -40,6 +41,6 @@ struct Bindings {
 };
 void record(runtime::Context& context, runtime::Sequence& sequence, runtime::DescriptorArena& arena,
             const Conv2dParams& params, uint32_t in_per_group, const Shape4& input, const Shape4& output,
-            const Bindings& bindings, const std::string& layer);
+            const Bindings& bindings, const std::string& layer, bool fp16_weights = false);
 
 }  // namespace vkservo::network::winograd

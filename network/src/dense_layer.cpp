@@ -38,17 +38,29 @@ uint32_t portable_local_size(const runtime::DeviceInfo& info, uint32_t batch) {
 }
 
 DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
-                          const std::string& layer, uint64_t input_elements) {
-  const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features, input_elements);
+                          const std::string& layer, uint64_t input_elements, Precision precision) {
+  const bool fp16 = precision == Precision::fp16_weights;
+  const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features, input_elements, precision);
+  const bool portable = DenseLayer::runs_on(DenseKernel::portable, device, in_features, input_elements, precision);
+  const std::string refused = "layer " + layer + " (Dense): kernel '" + std::string(name(wanted)) + "' cannot run ";
   if (wanted == DenseKernel::texel && !texel)
-    throw ShaderError("layer " + layer + " (Dense): kernel 'texel' cannot run " +
+    throw ShaderError(refused +
                       (!device.texel_buffers ? "on " + device.name + ": it needs RGBA32F uniform texel buffers"
+                       : fp16 && !device.texel_buffers_fp16
+                           ? "on " + device.name + ": its fp16 weights need RGBA16F uniform texel buffers"
                        : in_features % 4 ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
                                          : "here: its input would be a texel view past the device's "
                                            "maxTexelBufferElements " + std::to_string(device.max_texel_buffer_elements)));
+  if (wanted == DenseKernel::portable && !portable)
+    throw ShaderError(refused + "on " + device.name + ": its fp16 weights need storageBuffer16BitAccess");
   // Automatic also wants one weight row within a texel view (forced, the constructor says why not).
-  if (wanted == DenseKernel::automatic)
-    return texel && in_features / 4 <= device.max_texel_buffer_elements ? DenseKernel::texel : DenseKernel::portable;
+  if (wanted == DenseKernel::automatic) {
+    if (texel && (in_features / 4 <= device.max_texel_buffer_elements || !portable)) return DenseKernel::texel;
+    if (!portable)
+      throw ShaderError("layer " + layer + " (Dense): precision " + std::string(name(precision)) + " cannot run on " +
+                        device.name + ": fp16 weights need storageBuffer16BitAccess or RGBA16F uniform texel buffers");
+    return DenseKernel::portable;
+  }
   return wanted;
 }
 
@@ -61,15 +73,18 @@ std::string DenseLayer::tile(DenseKernel kernel) {
 }
 
 bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
-                         uint64_t input_elements) {
+                         uint64_t input_elements, Precision precision) {
+  const bool fp16 = precision == Precision::fp16_weights;
+  if (kernel == DenseKernel::portable) return !fp16 || device.storage_buffer_16bit;
   if (kernel != DenseKernel::texel) return true;
-  return device.texel_buffers && in_features % 4 == 0 && input_elements / 4 <= device.max_texel_buffer_elements;
+  return device.texel_buffers && (!fp16 || device.texel_buffers_fp16) && in_features % 4 == 0 &&
+         input_elements / 4 <= device.max_texel_buffer_elements;
 }
 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
                        std::vector<float> weight, std::vector<float> bias, DenseKernel kernel,
-                       const Shape4& largest_input)
-    : Layer(context, std::move(name)), weights_(weights), params_(params) {
+                       const Shape4& largest_input, Precision precision)
+    : Layer(context, std::move(name)), weights_(weights), params_(params), precision_(precision) {
   const uint32_t out = params_.out_features;
   if (out == 0) fail("out_features must be positive");
   if (weight.empty() || weight.size() % out != 0)
@@ -80,16 +95,17 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
   if (bias.size() != out) fail(std::to_string(bias.size()) + " bias values for " + std::to_string(out) + " outputs");
 
   const runtime::DeviceInfo& info = context_.info();
-  kernel_ = choose_kernel(info, kernel, in_features_, name_, largest_input.elements());
+  kernel_ = choose_kernel(info, kernel, in_features_, name_, largest_input.elements(), precision_);
 
   // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
   const bool texel = kernel_ == DenseKernel::texel;
-  const uint64_t row_bytes = uint64_t{in_features_} * sizeof(float);
-  const uint64_t range = texel ? info.max_texel_buffer_elements * 16 : info.max_storage_buffer_range;
+  const bool fp16 = precision_ == Precision::fp16_weights;
+  const uint64_t row_bytes = uint64_t{in_features_} * weight_element_bytes(precision_);
+  const uint64_t range = texel ? info.max_texel_buffer_elements * (fp16 ? 8 : 16) : info.max_storage_buffer_range;
   const uint64_t max_rows = std::min(range, info.max_memory_allocation_size) / row_bytes;
   if (max_rows == 0)
     fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) + " bytes) exceeds " +
-         (texel ? "maxTexelBufferElements x 16 " : "maxStorageBufferRange ") + std::to_string(range));
+         (texel ? "maxTexelBufferElements x texel bytes " : "maxStorageBufferRange ") + std::to_string(range));
   const uint64_t chunk_count = (out + max_rows - 1) / max_rows;
   const uint32_t rows_per_chunk = static_cast<uint32_t>((out + chunk_count - 1) / chunk_count);
   for (uint32_t begin = 0; begin < out; begin += rows_per_chunk) {
@@ -102,7 +118,7 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
       part.assign(first, first + static_cast<std::ptrdiff_t>(uint64_t{rows} * in_features_));
     }
     const std::string label = name_ + ".weight" + (chunk_count == 1 ? "" : "[" + std::to_string(chunks_.size()) + "]");
-    chunks_.push_back({begin, rows, weights_.add(label, std::move(part))});
+    chunks_.push_back({begin, rows, weights_.add(label, std::move(part), fp16)});
   }
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
@@ -120,12 +136,14 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
                         const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == DenseKernel::texel;
+  const bool fp16 = precision_ == Precision::fp16_weights;
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
       texel ? context_.pipeline({shaders::ShaderId::dense_texel, 4, sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
-                                 {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
+                                 {VK_FORMAT_R32G32B32A32_SFLOAT,
+                                  fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
+            : context_.pipeline({fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}, {},
                                  static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);

@@ -40,13 +40,15 @@ std::vector<Support> kernel_support(const runtime::DeviceInfo& d) {
 }
 
 std::vector<Support> precision_support(const runtime::DeviceInfo& d) {
+  auto yes = [](bool b) { return std::string(b ? "yes" : "no"); };
   return {
       {"fp32", true, "weights, activations and arithmetic in fp32: every device"},
-      {"fp16 weights", false,
-       std::string("not in vkservo yet (issue 15); the device's storageBuffer16BitAccess: ") +
-           (d.storage_buffer_16bit ? "yes" : "no")},
+      {"fp16-weights", d.storage_buffer_16bit || d.texel_buffers_fp16,
+       "conv and dense weights in fp16, arithmetic fp32 (--precision fp16-weights); storage-buffer variants need "
+       "storageBuffer16BitAccess: " + yes(d.storage_buffer_16bit) + "; texel variants RGBA16F texel buffers: " +
+           yes(d.texel_buffers_fp16)},
       {"fp16 arithmetic", false,
-       std::string("not in vkservo yet (issue 15); the device's shaderFloat16: ") + (d.shader_float16 ? "yes" : "no")},
+       "not offered by vkservo (fp32 sums in every mode); the device's shaderFloat16: " + yes(d.shader_float16)},
   };
 }
 

@@ -18,6 +18,8 @@ constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
     {{Tuning::off, "off"}, {Tuning::records, "records"}, {Tuning::measure, "measure"}}};
 constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
     {{DenseKernel::automatic, "auto"}, {DenseKernel::portable, "portable"}, {DenseKernel::texel, "texel"}}};
+constexpr std::array<std::pair<Precision, std::string_view>, 2> kPrecisionNames{
+    {{Precision::fp32, "fp32"}, {Precision::fp16_weights, "fp16-weights"}}};
 
 template <typename Kernel, size_t N>
 Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, std::string_view text,
@@ -50,6 +52,8 @@ DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
   return parse(kDenseNames, text, what);
 }
 Tuning parse_tuning(std::string_view text, const std::string& what) { return parse(kTuningNames, text, what); }
+std::string_view name(Precision precision) { return lookup(kPrecisionNames, precision); }
+Precision parse_precision(std::string_view text, const std::string& what) { return parse(kPrecisionNames, text, what); }
 
 bool runs_on(WindowKernel kernel, bool texel_buffers) { return kernel != WindowKernel::texel || texel_buffers; }
 
@@ -73,6 +77,8 @@ KernelPolicy KernelPolicy::from_environment() {
   if (const char* window = std::getenv("VKSERVO_WINDOW_KERNEL"))
     policy.window = parse_window_kernel(window, "VKSERVO_WINDOW_KERNEL");
   if (const char* tuning = std::getenv("VKSERVO_TUNE")) policy.tuning = parse_tuning(tuning, "VKSERVO_TUNE");
+  if (const char* precision = std::getenv("VKSERVO_PRECISION"))
+    policy.precision = parse_precision(precision, "VKSERVO_PRECISION");
   return policy;
 }
 

@@ -22,19 +22,19 @@ std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weight
       ConvKernel kernel = policy.conv;
       const uint64_t per_channel = uint64_t{p.out_channels} * p.kernel_h * p.kernel_w;
       const uint32_t in_per_group = per_channel ? static_cast<uint32_t>(d.weight.size() / per_channel) : 0;
-      if (record_fails(Conv2dLayer::runs_on(kernel, context.info(), p) &&
+      if (record_fails(Conv2dLayer::runs_on(kernel, context.info(), p, policy.precision) &&
                        Conv2dLayer::texel_limit(kernel, context.info(), p, in_per_group, policy.input).empty()))
         kernel = ConvKernel::automatic;
       return std::make_unique<Conv2dLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias), kernel,
-                                           policy.input);
+                                           policy.input, policy.precision);
     }
     std::unique_ptr<Layer> operator()(const DenseParams& p) {
       DenseKernel kernel = policy.dense;
       const uint64_t in_features = p.out_features ? d.weight.size() / p.out_features : 0;
-      if (record_fails(DenseLayer::runs_on(kernel, context.info(), in_features, policy.input.elements())))
+      if (record_fails(DenseLayer::runs_on(kernel, context.info(), in_features, policy.input.elements(), policy.precision)))
         kernel = DenseKernel::automatic;
       return std::make_unique<DenseLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias), kernel,
-                                          policy.input);
+                                          policy.input, policy.precision);
     }
     WindowKernel window_kernel() const {
       const bool fits = policy.input.elements() <= context.info().max_texel_buffer_elements;

@@ -23,7 +23,8 @@ Shape4 with_batch(Shape4 shape, uint32_t batch) {
 }  // namespace
 
 SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy)
-    : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context) {
+    : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context),
+      precision_(policy.precision) {
   if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
   std::vector<KernelPolicy> policies = tuned_policies(policy);
@@ -249,6 +250,7 @@ ProgramReport SiameseProgram::report() const {
   };
   rows(arm_, arm_shapes_, report.arm);
   rows(head_, head_shapes_, report.head);
+  report.precision = precision_;
   report.weight_bytes = weights_.allocated_bytes();
   report.activation_bytes = activations_->size();
   for (size_t i = 0; i < arm_.size(); ++i) report.unplanned_activation_bytes += arm_shapes_[i].bytes();
@@ -285,6 +287,8 @@ std::string ProgramReport::str() const {
   };
   table("arm (both images as one batch of 2, shared weights):", arm);
   table("head (on the two arms' features, concatenated in place):", head);
+  out << "precision: " << name(precision) << " (weights " << (precision == Precision::fp32 ? "fp32" : "fp16")
+      << "; biases, activations and arithmetic fp32)\n";
   out << "device memory: weights " << bytes(weight_bytes) << ", activations " << bytes(activation_bytes)
       << " (planned from lifetimes; " << bytes(unplanned_activation_bytes) << " without), features "
       << bytes(feature_bytes) << ", staging " << bytes(staging_bytes) << "; total " << bytes(device_bytes) << "\n";

@@ -1,6 +1,9 @@
 #include "vkservo/network/weight_arena.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
@@ -15,12 +18,26 @@ uint64_t align_up(uint64_t value, uint64_t alignment) { return (value + alignmen
 WeightArena::WeightArena(runtime::Context& context) : context_(context) {}
 WeightArena::~WeightArena() = default;
 
-WeightArena::Handle WeightArena::add(std::string label, std::vector<float> values) {
+WeightArena::Handle WeightArena::add(std::string label, std::vector<float> values, bool fp16) {
   if (uploaded_) throw InputError("weight " + label + " added after the weights were uploaded");
   if (values.empty()) throw InputError("weight " + label + " is empty");
-  const uint64_t bytes = values.size() * sizeof(float);
+  std::vector<std::byte> host(values.size() * (fp16 ? sizeof(uint16_t) : sizeof(float)));
+  if (fp16) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      // Past fp16's largest finite value a weight would become infinite: a wrong answer, never silent.
+      if (!(std::abs(values[i]) <= 65504.0f))
+        throw InputError("weight " + label + "[" + std::to_string(i) + "] = " + std::to_string(values[i]) +
+                         " does not fit fp16 (largest 65504): use precision fp32");
+      const uint16_t bits = Eigen::half(values[i]).x;
+      std::memcpy(host.data() + i * sizeof bits, &bits, sizeof bits);
+    }
+  } else {
+    std::memcpy(host.data(), values.data(), host.size());
+  }
+  std::vector<float>().swap(values);
+  const uint64_t bytes = host.size();
   bytes_ += bytes;
-  tensors_.push_back({std::move(label), std::move(values), bytes, 0, 0});
+  tensors_.push_back({std::move(label), std::move(host), bytes, 0, 0});
   return {tensors_.size() - 1};
 }
 
@@ -53,8 +70,8 @@ void WeightArena::upload() {
                                                         "weights block " + std::to_string(b)));
   for (Tensor& tensor : tensors_) {
     runtime::upload(context_, {blocks_[tensor.block].get(), tensor.offset, tensor.bytes},
-                    std::span<const float>(tensor.host));
-    std::vector<float>().swap(tensor.host);
+                    std::span<const std::byte>(tensor.host));
+    std::vector<std::byte>().swap(tensor.host);
   }
   uploaded_ = true;
 }

@@ -206,6 +206,11 @@ void Context::create_device() {
   VkDeviceCreateInfo create{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   create.queueCreateInfoCount = 1;
   create.pQueueCreateInfos = &queue_info;
+  // 16-bit storage for the fp16-weight kernels (--precision fp16-weights), where the device
+  // has it and no VKSERVO_LIMITS profile took it away.
+  VkPhysicalDevice16BitStorageFeatures storage16{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
+  storage16.storageBuffer16BitAccess = info_.storage_buffer_16bit ? VK_TRUE : VK_FALSE;
+  if (info_.storage_buffer_16bit) create.pNext = &storage16;
   check(vkCreateDevice(info_.handle, &create, nullptr, &device_), "vkCreateDevice");
   vkGetDeviceQueue(device_, info_.compute_queue_family, 0, &queue_);
 

@@ -89,8 +89,8 @@ void DeviceLimits::apply(DeviceInfo& info) const {
     if (*subgroup_size == 0) info.subgroup_broadcast = false;
     else info.subgroup_size = std::min(info.subgroup_size, *subgroup_size);
   }
-  if (fp16 && !*fp16) info.shader_float16 = info.storage_buffer_16bit = false;
-  if (texel_buffers && !*texel_buffers) info.texel_buffers = false;
+  if (fp16 && !*fp16) info.shader_float16 = info.storage_buffer_16bit = info.texel_buffers_fp16 = false;
+  if (texel_buffers && !*texel_buffers) info.texel_buffers = info.texel_buffers_fp16 = false;
 }
 
 std::string DeviceLimits::str() const {

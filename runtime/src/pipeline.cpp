@@ -33,6 +33,13 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
   if (!desc.texel_formats.empty() && !info.texel_buffers)
     throw ShaderError("shader " + shader + " reads uniform texel buffers, which " + info.name +
                       " does not offer for R32F and RGBA32F");
+  for (VkFormat format : desc.texel_formats)
+    if (format == VK_FORMAT_R16G16B16A16_SFLOAT && !info.texel_buffers_fp16)
+      throw ShaderError("shader " + shader + " reads RGBA16F uniform texel buffers, which " + info.name + " does not offer");
+  // The _w16 variants declare 16-bit storage; without the feature the shader module is invalid.
+  if (shader.ends_with("_w16") && !info.storage_buffer_16bit)
+    throw ShaderError("shader " + shader + " reads fp16 weights from a storage buffer, which needs "
+                      "storageBuffer16BitAccess; " + info.name + " lacks it");
 }
 
 }  // namespace

@@ -8,6 +8,6 @@ layout(push_constant) uniform Params {
 } p;
 
 layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
-layout(set = 0, binding = 1) readonly restrict buffer Weight { float w[]; };
+layout(set = 0, binding = 1) readonly restrict buffer Weight { weight_t w[]; };  // weight_storage.glsl
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
 layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };

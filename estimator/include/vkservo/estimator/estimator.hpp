@@ -39,6 +39,9 @@ struct EstimatorOptions {
   // Kernel variants and tuning. Default: network::KernelPolicy::from_environment()
   // (VKSERVO_CONV_KERNEL, VKSERVO_TUNE, ...).
   std::optional<network::KernelPolicy> kernels;
+  // How weights are held on the device (fp32, or fp16-weights: half the bytes, fp32
+  // arithmetic; network/kernel_policy.hpp). Set, it replaces the kernels' precision.
+  std::optional<network::Precision> precision;
   // Estimate from both orders of each pair and average them (a second head run).
   bool both_orders = true;
   // The level-base prior (servo/known_tilt.hpp): the base does not tilt, so the tilt of the

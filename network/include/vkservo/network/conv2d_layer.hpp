@@ -21,7 +21,7 @@ class Conv2dLayer : public Layer {
  public:
   Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
               std::vector<float> weight, std::vector<float> bias, ConvKernel kernel = ConvKernel::automatic,
-              const Shape4& largest_input = {0, 0, 0, 0});
+              const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
   std::string kind() const override { return "Conv2d"; }
   const Conv2dParams& params() const { return params_; }
   ConvKernel kernel() const { return kernel_; }
@@ -30,8 +30,13 @@ class Conv2dLayer : public Layer {
   static bool takes(ConvKernel kernel, const Conv2dParams& params);
   // What one invocation of `kernel` computes (its register tile), for the tuner's table.
   static std::string tile(ConvKernel kernel);
-  // Whether `kernel` can run this layer on the device (automatic and portable always can).
-  static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params);
+  // Whether `kernel` can run this layer on the device (automatic and portable always can at
+  // fp32; fp16 weights need 16-bit storage or RGBA16F texels, as the variant reads them).
+  static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
+                      Precision precision = Precision::fp32);
+  // What the device lacks to hold `kernel`'s weights at `precision` (empty: nothing).
+  static std::string precision_limit(ConvKernel kernel, const runtime::DeviceInfo& device, Precision precision);
+  Precision precision() const { return precision_; }
   // Why `kernel` cannot bind its texel views (weights; the input and Winograd's transformed
   // input when `input` has elements) within the device's maxTexelBufferElements; empty
   // when it can, or when it binds no texel views.
@@ -46,7 +51,9 @@ class Conv2dLayer : public Layer {
   void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
               const TensorView& output, const runtime::BufferSlice& workspace) const override;
   double flops(const Shape4& input) const override;
-  uint64_t weight_bytes() const override { return weight_count_ * sizeof(float) + params_.out_channels * sizeof(float); }
+  uint64_t weight_bytes() const override {
+    return weight_count_ * weight_element_bytes(precision_) + params_.out_channels * sizeof(float);
+  }
 
  private:
   WeightArena& weights_;
@@ -54,6 +61,7 @@ class Conv2dLayer : public Layer {
   uint64_t weight_count_;
   uint32_t in_per_group_;
   ConvKernel kernel_;
+  Precision precision_;
   uint32_t channel_vecs_ = 0;  // texel kernel: output channels / 4 per invocation
   WeightArena::Handle weight_, bias_;
 };

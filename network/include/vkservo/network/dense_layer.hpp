@@ -24,7 +24,7 @@ class DenseLayer : public Layer {
 
   DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
              std::vector<float> weight, std::vector<float> bias, DenseKernel kernel = DenseKernel::automatic,
-             const Shape4& largest_input = {0, 0, 0, 0});
+             const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
   std::string kind() const override { return "Dense"; }
   const DenseParams& params() const { return params_; }
   uint32_t in_features() const { return in_features_; }
@@ -33,8 +33,10 @@ class DenseLayer : public Layer {
   // Whether `kernel` can run on the device for `in_features` inputs.
   // With `input_elements` (0: not known) the texel kernel's input view must fit the
   // device's maxTexelBufferElements too (its weights are split over views by rows).
+  // fp16 weights need 16-bit storage (portable) or RGBA16F texels (texel).
   static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
-                      uint64_t input_elements = 0);
+                      uint64_t input_elements = 0, Precision precision = Precision::fp32);
+  Precision precision() const { return precision_; }
   // What one invocation (texel) or workgroup (portable) of `kernel` computes, for the tuner's table.
   static std::string tile(DenseKernel kernel);
   std::string variant() const override { return std::string(network::name(kernel_)); }
@@ -45,7 +47,9 @@ class DenseLayer : public Layer {
   void record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
               const TensorView& output, const runtime::BufferSlice& workspace) const override;
   double flops(const Shape4& input) const override;
-  uint64_t weight_bytes() const override { return (uint64_t{in_features_} + 1) * params_.out_features * sizeof(float); }
+  uint64_t weight_bytes() const override {
+    return (uint64_t{in_features_} * weight_element_bytes(precision_) + sizeof(float)) * params_.out_features;
+  }
 
  private:
   struct Chunk {
@@ -56,6 +60,7 @@ class DenseLayer : public Layer {
   DenseParams params_;
   uint32_t in_features_;
   DenseKernel kernel_;
+  Precision precision_;
   std::vector<Chunk> chunks_;
   WeightArena::Handle bias_;
 };

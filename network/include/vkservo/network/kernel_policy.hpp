@@ -36,6 +36,15 @@ enum class WindowKernel {
   texel,     // lrn_texel.comp, maxpool2d_texel.comp: the input through an R32F texel buffer
 };
 
+// How conv and dense weights are held on the device (--precision). Biases, activations
+// and arithmetic are fp32 in every mode.
+enum class Precision {
+  fp32,
+  fp16_weights,  // weights rounded to fp16: half their bytes. The storage-buffer variants
+                 // need storageBuffer16BitAccess, the texel ones RGBA16F uniform texel
+                 // buffers; a variant whose need the device lacks is not picked.
+};
+
 // What a program does about tuning records for its automatic layers.
 enum class Tuning {
   off,      // the built-in pick only
@@ -48,6 +57,7 @@ struct KernelPolicy {
   DenseKernel dense = DenseKernel::automatic;
   WindowKernel window = WindowKernel::automatic;
   Tuning tuning = Tuning::records;
+  Precision precision = Precision::fp32;
   // The largest input the layer runs on, when known (0 elements: not known). A texel
   // variant binds it, and its weights, as texel views: where one would exceed the device's
   // maxTexelBufferElements the variant is not picked (and forcing it is an error).
@@ -60,7 +70,8 @@ struct KernelPolicy {
 
   // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel|texel16|winograd,
   // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_WINDOW_KERNEL=auto|portable|texel (LRN
-  // and pooling), VKSERVO_TUNE=off|records|measure (unset: auto and records); InputError
+  // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights
+  // (unset: auto, records and fp32); InputError
   // naming the variable and the value otherwise.
   static KernelPolicy from_environment();
 };
@@ -68,6 +79,10 @@ struct KernelPolicy {
 std::string_view name(ConvKernel kernel);
 std::string_view name(DenseKernel kernel);
 std::string_view name(WindowKernel kernel);
+std::string_view name(Precision precision);
+Precision parse_precision(std::string_view text, const std::string& what);
+// Bytes of one weight held at `precision`.
+inline uint64_t weight_element_bytes(Precision precision) { return precision == Precision::fp16_weights ? 2 : 4; }
 // InputError naming `what` and the accepted names.
 ConvKernel parse_conv_kernel(std::string_view text, const std::string& what);
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);

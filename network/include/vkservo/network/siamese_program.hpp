@@ -40,6 +40,7 @@ struct ProgramReport {
     size_t weight_chunks = 1;  // bindings a large dense weight was split into (device limits)
   };
   std::vector<Row> arm, head;
+  Precision precision = Precision::fp32;  // how the weights are held
   uint64_t weight_bytes = 0, activation_bytes = 0, feature_bytes = 0, staging_bytes = 0;
   uint64_t unplanned_activation_bytes = 0;  // one buffer per tensor, for comparison
   uint64_t device_bytes = 0;  // everything this program holds on the device
@@ -73,6 +74,7 @@ class SiameseProgram {
   uint64_t feature_count() const { return feature_bytes_ / sizeof(float); }
 
   Shape4 image_shape() const { return image_shape_; }
+  Precision precision() const { return precision_; }
   const NetworkDesc& desc() const { return desc_; }  // without its weights
   ProgramReport report() const;
   // Where this device's tuning record is kept (empty: nowhere).
@@ -107,6 +109,7 @@ class SiameseProgram {
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;
   bool has_reference_ = false;
+  Precision precision_;
   std::filesystem::path tuning_file_;
 };
 

@@ -1,7 +1,9 @@
 #pragma once
 // All weights of a network in device memory, uploaded once through staging. Tensors are
 // collected on the host first, then packed into as few blocks as the device's
-// maxMemoryAllocationSize allows, each tensor aligned for binding.
+// maxMemoryAllocationSize allows, each tensor aligned for binding. A tensor is held as
+// fp32 or rounded to fp16 (round to nearest even; --precision fp16-weights).
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,8 +26,8 @@ class WeightArena {
   explicit WeightArena(runtime::Context& context);
   ~WeightArena();
 
-  // Keeps `values` on the host until upload().
-  Handle add(std::string label, std::vector<float> values);
+  // Keeps `values` on the host (as fp16 when `fp16`) until upload().
+  Handle add(std::string label, std::vector<float> values, bool fp16 = false);
   // Allocates the blocks, copies every tensor and frees the host copies.
   void upload();
   bool uploaded() const { return uploaded_; }
@@ -40,7 +42,7 @@ class WeightArena {
  private:
   struct Tensor {
     std::string label;
-    std::vector<float> host;
+    std::vector<std::byte> host;
     uint64_t bytes = 0;
     size_t block = 0;
     uint64_t offset = 0;

@@ -15,8 +15,15 @@ namespace vkservo::runtime {
 class Context;
 class ComputePipeline;
 
-// Bytes of one texel of the formats texel-buffer kernels read (R32F, RGBA32F).
-constexpr uint64_t texel_bytes(VkFormat format) { return format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 4; }
+// Bytes of one texel of the formats texel-buffer kernels read (R32F, RGBA32F; RGBA16F for fp16 weights).
+constexpr uint64_t texel_bytes(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
+    case VK_FORMAT_R16_SFLOAT: return 2;
+    default: return 4;  // R32F
+  }
+}
 
 class DescriptorArena {
  public:

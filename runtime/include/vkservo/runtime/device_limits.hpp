@@ -19,7 +19,7 @@ struct DeviceLimits {
   // maxComputeWorkGroupInvocations and Size[0] (max_invocations), maxComputeSharedMemorySize (max_shared)
   std::optional<uint32_t> max_workgroup_invocations, max_shared_memory_bytes;
   std::optional<uint32_t> subgroup_size;  // subgroup=N lanes; 0 (subgroup=none): no subgroup operations
-  std::optional<bool> fp16;               // fp16=0: neither shaderFloat16 nor 16-bit storage
+  std::optional<bool> fp16;               // fp16=0: no shaderFloat16, 16-bit storage or RGBA16F texels
   std::optional<bool> texel_buffers;      // texel=0: no RGBA32F uniform texel buffers
 
   // "key=value,..." as above: sizes in bytes with an optional KiB, MiB or GiB. InputError
