@@ -80,14 +80,16 @@ struct PyPose {
 class PyEstimator {
  public:
   PyEstimator(const std::string& model, const std::string& wide_model, const std::string& fine_model,
-              std::optional<std::string> device, bool both_orders, const std::string& color)
-      : rgb_(color == "rgb") {
+              std::optional<std::string> device, bool both_orders, const std::string& color,
+              const std::string& precision)
+      : rgb_(color == "rgb"), precision_(precision) {
     if (color != "bgr" && color != "rgb") throw InputError("color must be 'bgr' or 'rgb', not '" + color + "'");
     vkservo::EstimatorOptions options;
     options.model = model;
     options.wide_model = wide_model;
     options.fine_model = fine_model;
     options.both_orders = both_orders;
+    options.precision = vkservo::network::parse_precision(precision, "precision");
     options.context = vkservo::runtime::ContextOptions::from_environment();
     if (device) options.context->device = device;
     py::gil_scoped_release release;
@@ -126,11 +128,13 @@ class PyEstimator {
     d["device"] = estimator_->device().name;
     d["driver"] = estimator_->device().driver;
     d["color"] = rgb_ ? "rgb" : "bgr";
+    d["precision"] = precision_;
     return d;
   }
 
  private:
   bool rgb_;
+  std::string precision_;
   std::mutex mutex_;
   std::unique_ptr<vkservo::Estimator> estimator_;
 };
@@ -200,9 +204,10 @@ PYBIND11_MODULE(vkservo, m) {
 
   py::class_<PyEstimator>(m, "Estimator", "A model (or the wide/coarse/fine cascade) on a Vulkan device")
       .def(py::init<const std::string&, const std::string&, const std::string&, std::optional<std::string>, bool,
-                    const std::string&>(),
+                    const std::string&, const std::string&>(),
            py::arg("model") = "paper-w025.onnx", py::kw_only(), py::arg("wide_model") = "", py::arg("fine_model") = "",
-           py::arg("device") = py::none(), py::arg("both_orders") = true, py::arg("color") = "bgr")
+           py::arg("device") = py::none(), py::arg("both_orders") = true, py::arg("color") = "bgr",
+           py::arg("precision") = "fp32")
       .def("set_reference", &PyEstimator::set_reference, py::arg("image"))
       .def("estimate", &PyEstimator::estimate, py::arg("image"))
       .def("estimate_pair", &PyEstimator::estimate_pair, py::arg("reference"), py::arg("current"))

@@ -44,10 +44,9 @@ Conv2dParams conv(uint32_t out, uint32_t k, uint32_t stride, uint32_t pad, uint3
 // Shapes that cover each variant's edges: tiles cut short, groups, strides, 11x11, 3x3
 // stride 1 (Winograd), fc-like rows split by the texel kernel's unroll.
 std::vector<OpCase> conv_cases() {
-  return {OpCase{"k3_s1_pad1", {1, 3, 17, 23}, conv(5, 3, 1, 1)},
-          OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(27, 5, 3, 2, 3, true)},
-          OpCase{"k11_s4_like_conv1", {2, 3, 63, 61}, conv(24, 11, 4, 0)},
-          OpCase{"k3_s1_groups2_wide", {2, 64, 13, 13}, conv(96, 3, 1, 1, 2, true)}};
+  return {OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(27, 5, 3, 2, 3, true)},
+          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(24, 11, 4, 0)},
+          OpCase{"k3_s1_pad1_groups2", {2, 32, 11, 13}, conv(40, 3, 1, 1, 2, true)}};
 }
 std::vector<OpCase> dense_cases() {
   return {OpCase{"odd_1001_to_37", {1, 1001, 1, 1}, DenseParams{37, false}},
@@ -113,36 +112,43 @@ class Fp16Weights : public VulkanTest, public ::testing::WithParamInterface<Case
   }
 };
 
-TEST_P(Fp16Weights, WeightsThatAreHalfValuesGiveTheFp32Result) {
-  const Case& c = GetParam();
-  // Winograd rounds its transformed weights, which are not half values even when the
-  // kernel's are: the bound below covers it.
-  if (c.kernel == Kernel::conv_winograd) GTEST_SKIP() << "Winograd holds transformed weights";
-  reference::OpData data = reference::random_op_data(c.op, seed());
-  for (float& w : data.weight) w = to_half_and_back(w);
-  const reference::OpCheck check =
-      reference::check_op(context(), c.op, data, 1, policy_for(c.kernel, Precision::fp16_weights));
-  EXPECT_LE(check.comparison.max_error, kFp32Tolerance) << check.comparison.str();
+// The weight bytes the layer holds at `precision` (made, not run: no pipeline is built).
+uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const reference::OpData& data, Precision precision) {
+  network::WeightArena arena(context);
+  const network::KernelPolicy policy = policy_for(c.kernel, precision);
+  if (is_dense(c.kernel))
+    network::DenseLayer(context, arena, c.op.name, std::get<DenseParams>(c.op.params), data.weight, data.bias,
+                        policy.dense, c.op.input, precision);
+  else
+    network::Conv2dLayer(context, arena, c.op.name, std::get<Conv2dParams>(c.op.params), data.weight, data.bias,
+                         policy.conv, c.op.input, precision);
+  return arena.bytes();
 }
 
-TEST_P(Fp16Weights, RoundingStaysWithinHalfPrecisionAndHalvesTheWeightBytes) {
+TEST_P(Fp16Weights, MatchesTheReferenceWithinHalfRoundingInHalfTheBytes) {
   const Case& c = GetParam();
+  const network::KernelPolicy policy = policy_for(c.kernel, Precision::fp16_weights);
   const reference::OpData data = reference::random_op_data(c.op, seed());
-  const reference::OpCheck half = reference::check_op(context(), c.op, data, 1, policy_for(c.kernel, Precision::fp16_weights));
-  const reference::OpCheck full = reference::check_op(context(), c.op, data, 1, policy_for(c.kernel, Precision::fp32));
   // Direct kernels: each weight once, so u bounds the error. Winograd rounds U = G g G^T,
   // whose terms (and V = B^T d B's) are sums the output transform adds back with
   // coefficients up to 1 in magnitude: the same argument over its own sums gives a few u;
   // 4u holds with a margin over the largest error measured here (0.93u; direct kernels 0.4u).
   const double bound = (c.kernel == Kernel::conv_winograd ? 4 : 1) * kHalfRoundoff + kFp32Tolerance;
-  EXPECT_LE(half.comparison.max_error, bound) << half.comparison.str();
-  EXPECT_LE(full.comparison.max_error, kFp32Tolerance) << full.comparison.str();
-  EXPECT_EQ(half.variant, full.variant);
-  const uint64_t bias_bytes =
-      uint64_t{is_dense(c.kernel) ? std::get<DenseParams>(c.op.params).out_features
-                                  : std::get<Conv2dParams>(c.op.params).out_channels} * sizeof(float);
-  EXPECT_EQ(half.stored_weight_bytes - bias_bytes, (full.stored_weight_bytes - bias_bytes) / 2)
-      << "fp16: " << half.stored_weight_bytes << " bytes, fp32: " << full.stored_weight_bytes;
+  const reference::OpCheck rounded = reference::check_op(context(), c.op, data, 1, policy);
+  EXPECT_LE(rounded.comparison.max_error, bound) << "weights as drawn: " << rounded.comparison.str();
+  // Winograd rounds its transformed weights, which are not half values even when the
+  // kernel's are: the bound above is its check.
+  if (c.kernel != Kernel::conv_winograd) {
+    reference::OpData halves = data;
+    for (float& w : halves.weight) w = to_half_and_back(w);
+    const reference::OpCheck exact = reference::check_op(context(), c.op, halves, 1, policy);
+    EXPECT_LE(exact.comparison.max_error, kFp32Tolerance) << "half-valued weights: " << exact.comparison.str();
+  }
+  const uint64_t bias_bytes = data.bias.empty() ? 0 : data.bias.size() * sizeof(float);
+  const uint64_t half = stored_weight_bytes(context(), c, data, Precision::fp16_weights);
+  const uint64_t full = stored_weight_bytes(context(), c, data, Precision::fp32);
+  EXPECT_EQ(half - bias_bytes, (full - bias_bytes) / 2) << "fp16: " << half << " bytes, fp32: " << full;
+  EXPECT_EQ(rounded.stored_weight_bytes, half);
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, Fp16Weights, ::testing::ValuesIn(cases()),

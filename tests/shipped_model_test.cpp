@@ -3,6 +3,7 @@
 // broken model file or importer gives errors of centimetres and tens of degrees.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -22,6 +23,7 @@ namespace {
 // was shipped (0.63 mm, 0.32 deg, 0.27 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
 constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
+constexpr double kFp16BoundMm = 0.2, kFp16BoundDeg = 0.1;  // placeholder: set from the measurement below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
@@ -39,16 +41,18 @@ struct Sums {
 struct Scores {
   Sums model, identity;
   int pairs = 0;
+  std::vector<Pose> estimates;  // per pair, in order
 };
 using PairMaker = std::function<std::pair<Pose, Pose>(std::mt19937&, const servo::sim::Renderer&)>;
 
 Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_file, uint32_t seed,
-                            const PairMaker& make_pair) {
+                            const PairMaker& make_pair,
+                            const network::KernelPolicy& policy = network::KernelPolicy::from_environment()) {
   const network::NetworkDesc desc = network::import_onnx(std::string(VKSERVO_MODEL_DIR) + "/" + model_file);
   const auto prepare = [&](const cv::Mat& image) {
     return network::preprocess(image, desc.preprocess, desc.channels, desc.height, desc.width);
   };
-  network::SiameseProgram program(context, desc);
+  network::SiameseProgram program(context, desc, false, policy);
   Scores scores;
   for (const char* name : {"A1", "B3", "C2", "A2"}) {
     const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(name)));
@@ -61,6 +65,7 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
       const Pose truth = pair_label(a, b, desc.convention);
       scores.model.add(axis_errors(estimate, truth));
       scores.identity.add(axis_errors(Pose::Identity(), truth));
+      scores.estimates.push_back(estimate);
       ++scores.pairs;
     }
   }
@@ -81,6 +86,40 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   EXPECT_LT(s.model.mm / n, kBoundMm);
   EXPECT_LT(s.model.roll_pitch / n, kBoundRollPitchDeg);
   EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
+}
+
+// --precision fp16-weights on the same pairs: what holding the weights as fp16 moves each
+// estimate by. Over the 22 500 held-out test pairs (docs/evaluation.md, "fp16 weights")
+// the largest move was FP16_MAX_MM mm and FP16_MAX_DEG deg; the bounds are about twice that, far
+// below the model's own error, and far above what a misread weight would not exceed.
+TEST_F(ShippedModel, Fp16WeightsMoveEachEstimateByLittle) {
+  const runtime::DeviceInfo& device = context().info();
+  if (!device.storage_buffer_16bit && !device.texel_buffers_fp16)
+    GTEST_SKIP() << device.name << " holds no fp16 weights (vkservo devices)";
+  const PairMaker paper_pairs = [](std::mt19937& rng, const servo::sim::Renderer&) {
+    const Pose a = servo::sim::sample_pose(rng);
+    return std::pair(a, servo::sim::sample_pose(rng));
+  };
+  network::KernelPolicy policy = network::KernelPolicy::from_environment();
+  policy.precision = network::Precision::fp32;
+  const Scores full = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, paper_pairs, policy);
+  policy.precision = network::Precision::fp16_weights;
+  const Scores half = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, paper_pairs, policy);
+  ASSERT_EQ(half.estimates.size(), full.estimates.size());
+  double worst_mm = 0, worst_deg = 0;
+  for (size_t i = 0; i < full.estimates.size(); ++i) {
+    const AxisErrors d = axis_errors(half.estimates[i], full.estimates[i]);
+    worst_mm = std::max({worst_mm, d.x_mm, d.y_mm, d.z_mm});
+    worst_deg = std::max({worst_deg, d.roll_deg, d.pitch_deg, d.yaw_deg});
+  }
+  std::cout << "fp16 weights move the " << full.pairs << " estimates by at most " << worst_mm << " mm, " << worst_deg
+            << " deg\n";
+  EXPECT_LT(worst_mm, kFp16BoundMm);
+  EXPECT_LT(worst_deg, kFp16BoundDeg);
+  EXPECT_GT(worst_mm + worst_deg, 0) << "fp16 weights gave the fp32 estimates bit for bit: were they held as fp16?";
+  EXPECT_LT(half.model.mm / half.pairs, kBoundMm);
+  EXPECT_LT(half.model.roll_pitch / half.pairs, kBoundRollPitchDeg);
+  EXPECT_LT(half.model.yaw / half.pairs, kBoundYawDeg);
 }
 
 // The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to

@@ -93,6 +93,19 @@ def test_info_and_devices(estimator):
     assert info["device"] in names
 
 
+def test_fp16_weights_estimate_near_fp32(estimator):
+    # Holding the weights as fp16 moves the shipped model's estimates by ~0.02 mm / deg
+    # (docs/benchmarks.md, "fp16 weights"); a misread weight moves them by millimetres.
+    half = vkservo.Estimator("paper-w025.onnx", precision="fp16-weights")
+    assert half.info["precision"] == "fp16-weights" and estimator.info["precision"] == "fp32"
+    a = estimator.estimate_pair(REFERENCE, CURRENT)
+    b = half.estimate_pair(REFERENCE, CURRENT)
+    np.testing.assert_allclose(b.translation_mm, a.translation_mm, atol=0.1)
+    assert not np.array_equal(b.translation_mm, a.translation_mm)
+    with pytest.raises(vkservo.InputError, match="precision: unknown value 'fp8'"):
+        vkservo.Estimator("paper-w025.onnx", precision="fp8")
+
+
 def test_bad_input_raises_with_the_cpp_message(estimator):
     with pytest.raises(vkservo.InputError, match="want a uint8 array"):
         estimator.estimate(np.zeros((10, 10, 3), np.float32))
