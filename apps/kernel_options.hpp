@@ -12,7 +12,7 @@ namespace vkservo::apps {
 
 // `precision`, where given (--precision), replaces VKSERVO_PRECISION's.
 network::KernelPolicy cli_kernel_policy(std::optional<network::Precision> precision = {});
-// --precision fp32|fp16-weights on `command`, into `precision`.
+// --precision fp32|fp16-weights|fp16 on `command`, into `precision`.
 void add_precision_option(CLI::App* command, std::optional<network::Precision>& precision);
 
 }  // namespace vkservo::apps

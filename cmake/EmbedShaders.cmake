@@ -1,8 +1,8 @@
-# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ... [VARIANTS name:source.comp:DEFINE ...])
+# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ... [VARIANTS name:source.comp:DEFINE[,DEFINE] ...])
 #
 # Compiles each GLSL compute shader to SPIR-V at build time (a compile error fails the
 # build) and writes a registry that maps ShaderId to the embedded words. A variant is
-# one source compiled again with a preprocessor define (conv2d_w16:conv2d.comp:WEIGHTS_FP16).
+# one source compiled again with preprocessor defines (conv2d_h16:conv2d.comp:WEIGHTS_FP16,ACTIVATIONS_FP16).
 function(vkservo_embed_shaders)
   cmake_parse_arguments(ARG "" "TARGET" "SOURCES;VARIANTS;DEPENDS" ${ARGN})
   set(builds)
@@ -24,10 +24,11 @@ function(vkservo_embed_shaders)
     list(LENGTH parts part_count)
     set(defines)
     if(part_count GREATER 2)
-      list(GET parts 2 define)
-      if(define)
-        set(defines -D${define})
-      endif()
+      list(GET parts 2 define_list)
+      string(REPLACE "," ";" define_list "${define_list}")
+      foreach(define ${define_list})
+        list(APPEND defines -D${define})
+      endforeach()
     endif()
     set(header ${gen_dir}/vkservo/shaders/${name}.spv.h)
     add_custom_command(

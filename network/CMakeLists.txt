@@ -4,6 +4,7 @@ add_library(vkservo_network
   src/device_support.cpp
   src/kernel_tuner.cpp
   src/weight_arena.cpp
+  src/half_float.cpp
   src/conv2d_layer.cpp
   src/conv2d_winograd.cpp
   src/roofline.cpp

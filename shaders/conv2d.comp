@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-#include "include/weight_storage.glsl"
+#include "include/storage_types.glsl"
 // 2-D convolution, NCHW fp32, weights [C_out][C_in / groups][KH][KW], with bias and an
 // optional fused ReLU. Covers strided, padded (asymmetric), dilated and grouped
 // convolutions, and 1x1 channel reductions.
@@ -56,7 +56,7 @@ void main() {
           // Padding reads a clamped (valid) address and counts as zero: no divergent branch.
           const int iw = iw0 + int(q * p.stride_w + kw * p.dilation_w);
           const bool inside = iw >= 0 && iw < int(p.in_width);
-          v[q] = inside ? x[row + uint(clamp(iw, 0, int(p.in_width) - 1))] : 0.0;
+          v[q] = inside ? float(x[row + uint(clamp(iw, 0, int(p.in_width) - 1))]) : 0.0;
         }
         const uint k = kh * p.kernel_w + kw;
         [[unroll]] for (uint j = 0; j < OC_PER_INVOCATION; ++j) {
@@ -76,7 +76,7 @@ void main() {
       if (uint(ow0) + q >= p.out_width) break;
       float value = acc[j * PIXELS_PER_INVOCATION + q] + b[oc0 + j];
       if (RELU) value = max(value, 0.0);
-      y[out_base + uint(ow0) + q] = value;
+      y[out_base + uint(ow0) + q] = act_t(value);
     }
   }
 }

@@ -3,7 +3,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_EXT_control_flow_attributes : require
-#include "include/weight_storage.glsl"
+#include "include/storage_types.glsl"
 // 2-D convolution exactly as conv2d.comp computes it (same layouts, push constants and
 // bindings), for devices whose subgroups hold at least 8 invocations and can broadcast
 // (Conv2dLayer picks it). On a CPU driver (lavapipe) every buffer load is a loop over the
@@ -77,7 +77,7 @@ void main() {
       [[unroll]] for (uint t = 0; t < WINDOW; ++t) {
         // Padding reads a clamped (valid) address and counts as zero: no divergent branch.
         const int iw = iw0 + int(t);
-        const float v = x[row + uint(clamp(iw, 0, int(p.in_width) - 1))];
+        const float v = float(x[row + uint(clamp(iw, 0, int(p.in_width) - 1))]);
         window[t] = (row_inside && iw >= 0 && iw < int(p.in_width)) ? v : 0.0;
       }
       [[unroll]] for (uint kw = 0; kw < KERNEL_W; ++kw) {
@@ -96,7 +96,7 @@ void main() {
       if (uint(ow0) + q >= p.out_width) break;
       float value = acc[j * PIXELS + q] + b[oc0 + j];
       if (RELU) value = max(value, 0.0);
-      y[out_base + uint(ow0) + q] = value;
+      y[out_base + uint(ow0) + q] = act_t(value);
     }
   }
 }

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_samplerless_texture_functions : require
+#include "include/storage_types.glsl"
 // 2-D convolution as conv2d.comp computes it (NCHW fp32 activations, bias, fused ReLU,
 // grouped, strided, padded, dilated), with both operands read through uniform texel
 // buffers. On a CPU driver (lavapipe 22.3) a storage-buffer load is a loop over the SIMD
@@ -41,10 +42,10 @@ layout(push_constant) uniform Params {
   uint groups;
 } p;
 
-layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F, NCHW
+layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F (R16F: fp16 activations), NCHW
 layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F (RGBA16F: fp16 weights), packed as above
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 3) writeonly restrict buffer Output { act_t y[]; };
 
 // The register tile: module scope, so that the kernel-row function below adds to it.
 vec4 acc[CHANNEL_VECS * PIXELS];
@@ -122,7 +123,7 @@ void main() {
         if (uint(ow0) + q >= p.out_width) break;
         float value = acc[c * PIXELS + q][k] + bias;
         if (RELU) value = max(value, 0.0);
-        y[out_base + q] = value;
+        y[out_base + q] = act_t(value);
       }
     }
   }

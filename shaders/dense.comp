@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-#include "include/weight_storage.glsl"
+#include "include/storage_types.glsl"
 // Dense (fully connected) layer, y[b][o] = sum_i W[o][i] x[b][i] + bias[o], for a batch
 // of BATCH rows, with an optional fused ReLU. W is [out][in] row-major (PyTorch Linear /
 // ONNX Gemm with transB = 1).
@@ -21,10 +21,10 @@ layout(push_constant) uniform Params {
   uint in_features, out_features, row_begin, row_count;
 } p;
 
-layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
+layout(set = 0, binding = 0) readonly restrict buffer Input { act_t x[]; };
 layout(set = 0, binding = 1) readonly restrict buffer Weight { weight_t w[]; };
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 3) writeonly restrict buffer Output { act_t y[]; };
 
 // The local size must be a power of two (the host checks it).
 shared float partial[ROWS * BATCH * gl_WorkGroupSize.x];
@@ -40,7 +40,7 @@ void main() {
     for (uint r = 0; r < ROWS; ++r) w_base[r] = min(first + r, p.row_count - 1) * p.in_features;
     for (uint i = lane; i < p.in_features; i += lanes) {
       float xs[BATCH];
-      for (uint s = 0; s < BATCH; ++s) xs[s] = x[s * p.in_features + i];
+      for (uint s = 0; s < BATCH; ++s) xs[s] = float(x[s * p.in_features + i]);
       for (uint r = 0; r < ROWS; ++r) {
         const float weight = float(w[w_base[r] + i]);
         for (uint s = 0; s < BATCH; ++s) acc[r * BATCH + s] += weight * xs[s];
@@ -60,7 +60,7 @@ void main() {
         const uint o = p.row_begin + first + r;
         float v = partial[lane * lanes] + b[o];
         if (RELU) v = max(v, 0.0);
-        y[s * p.out_features + o] = v;
+        y[s * p.out_features + o] = act_t(v);
       }
     }
     barrier();  // partial[] is reused by the next rows

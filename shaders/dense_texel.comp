@@ -1,6 +1,8 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_samplerless_texture_functions : require
+#include "include/storage_types.glsl"
 // Dense (fully connected) layer as dense.comp computes it, y[b][o] = sum_i W[o][i] x[b][i]
 // + bias[o] for a batch of BATCH rows with an optional fused ReLU, for in_features a
 // multiple of 4: one output row per invocation, both operands read through RGBA32F
@@ -22,10 +24,10 @@ layout(push_constant) uniform Params {
   uint out_features, row_begin, row_count;
 } p;
 
-layout(set = 0, binding = 0) uniform textureBuffer x;  // RGBA32F, [BATCH][IN_VECS]
+layout(set = 0, binding = 0) uniform textureBuffer x;  // RGBA32F (RGBA16F: fp16 activations), [BATCH][IN_VECS]
 layout(set = 0, binding = 1) uniform textureBuffer w;  // RGBA32F (RGBA16F: fp16 weights), [row_count][IN_VECS]
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 3) writeonly restrict buffer Output { act_t y[]; };
 
 void main() {
   const uint row = gl_GlobalInvocationID.x;
@@ -49,6 +51,6 @@ void main() {
   [[unroll]] for (uint s = 0; s < BATCH; ++s) {
     float v = acc[s].x + acc[s].y + acc[s].z + acc[s].w + bias;
     if (RELU) v = max(v, 0.0);
-    y[s * p.out_features + o] = v;
+    y[s * p.out_features + o] = act_t(v);
   }
 }

@@ -7,10 +7,11 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_samplerless_texture_functions : require
+#include "include/storage_types.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;
 
-layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F
+layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F (R16F: fp16 activations)
 float load_input(uint index) { return texelFetch(x, int(index)).r; }
 
 #include "include/lrn_main.glsl"

@@ -18,7 +18,7 @@ layout(push_constant) uniform Params {
   uint groups;
 } p;
 
-layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F, NCHW
+layout(set = 0, binding = 0) uniform textureBuffer x;  // R32F (R16F: fp16 activations), NCHW
 layout(set = 0, binding = 1) writeonly restrict buffer Transformed { vec4 v[]; };
 
 void main() {

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_samplerless_texture_functions : require
+#include "include/storage_types.glsl"
 // Winograd F(2x2, 3x3), pass 3 of 3 (include/winograd_interface.glsl): y = A^T M A, plus
 // bias and the fused ReLU, for 4 output channels of one 2x2 tile per invocation; outputs
 // past the map's edge (odd sizes) are not written.
@@ -19,7 +20,7 @@ layout(push_constant) uniform Params {
 
 layout(set = 0, binding = 0) uniform textureBuffer m;  // RGBA32F [16][tiles][blocks * CHANNEL_VECS]
 layout(set = 0, binding = 1) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 2) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 2) writeonly restrict buffer Output { act_t y[]; };
 
 void main() {
   const uint tile = gl_GlobalInvocationID.x;
@@ -59,7 +60,7 @@ void main() {
         if (ox + j >= p.out_width) break;
         float value = r[i * 2 + j][k] + bias;
         if (RELU) value = max(value, 0.0);
-        y[base + (oy + i) * p.out_width + ox + j] = value;
+        y[base + (oy + i) * p.out_width + ox + j] = act_t(value);
       }
     }
   }

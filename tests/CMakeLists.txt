@@ -17,7 +17,7 @@ endfunction()
 
 vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp runtime_sequence_test.cpp
   runtime_fault_test.cpp)
-vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp fp16_weights_test.cpp)
+vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp fp16_storage_test.cpp)
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp kernel_tuner_test.cpp)
 vkservo_test(onnx_tests onnx_import_test.cpp)
 # Exports as PyTorch writes them, generated into the build tree first (needs Debian's

@@ -152,9 +152,13 @@ std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInf
 
 std::string Conv2dLayer::precision_limit(ConvKernel kernel, const runtime::DeviceInfo& device, Precision precision) {
   if (precision == Precision::fp32) return {};
-  if (reads_texel_weights(kernel))
-    return device.texel_buffers_fp16 ? std::string() : "its fp16 weights need RGBA16F uniform texel buffers, which the device lacks";
-  return device.storage_buffer_16bit ? std::string() : "its fp16 weights need storageBuffer16BitAccess, which the device lacks";
+  if (reads_texel_weights(kernel) && !device.texel_buffers_fp16)
+    return "its fp16 weights need RGBA16F uniform texel buffers, which the device lacks";
+  if (precision == Precision::fp16 && !device.storage_buffer_16bit)
+    return "its fp16 activations need storageBuffer16BitAccess, which the device lacks";
+  if (!reads_texel_weights(kernel) && !device.storage_buffer_16bit)
+    return "its fp16 weights need storageBuffer16BitAccess, which the device lacks";
+  return {};
 }
 
 bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
@@ -176,8 +180,7 @@ bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
                          std::vector<float> weight, std::vector<float> bias, ConvKernel kernel,
                          const Shape4& largest_input, Precision precision)
-    : Layer(context, std::move(name)), weights_(weights), params_(params), weight_count_(weight.size()),
-      precision_(precision) {
+    : Layer(context, std::move(name), precision), weights_(weights), params_(params), weight_count_(weight.size()) {
   const Conv2dParams& p = params_;
   if (p.out_channels == 0 || p.groups == 0) fail("out_channels and groups must be positive");
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0 || p.dilation_h == 0 ||
@@ -199,7 +202,7 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
     channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;
     weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
   }
-  weight_ = weights_.add(name_ + ".weight", std::move(weight), precision_ == Precision::fp16_weights);
+  weight_ = weights_.add(name_ + ".weight", std::move(weight), holds_fp16_weights(precision_));
   bias_ = weights_.add(name_ + ".bias", std::move(bias));
 }
 
@@ -226,10 +229,14 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
-  const bool fp16 = precision_ == Precision::fp16_weights;
+  const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
+  // The storage-buffer variants: fp32, fp16 weights (_w16), fp16 weights and activations (_h16).
+  auto storage_variant = [&](shaders::ShaderId f32, shaders::ShaderId w16, shaders::ShaderId h16) {
+    return half ? h16 : fp16 ? w16 : f32;
+  };
   if (kernel_ == ConvKernel::winograd) {
     winograd::record(context_, sequence, arena, p, in_per_group_, i, o,
-                     {in, weight, bias, out, check_workspace(workspace, i)}, name_, fp16);
+                     {in, weight, bias, out, check_workspace(workspace, i)}, name_, precision_);
     return;
   }
   if (channel_vecs_ > 0) {
@@ -238,9 +245,11 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
     const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
     const runtime::ComputePipeline& pipeline = context_.pipeline(
-        {shaders::ShaderId::conv2d_texel, 4, sizeof(TexelConvPush), {kTilesPerWorkgroup, 1, 1},
+        {half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel, 4, sizeof(TexelConvPush),
+         {kTilesPerWorkgroup, 1, 1},
          {p.relu ? 1u : 0u, pixels, channel_vecs_, p.kernel_h, p.kernel_w, p.stride_w, p.dilation_w, in_per_group_},
-         {VK_FORMAT_R32_SFLOAT, fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
+         {half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT,
+          fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
     const TexelConvPush push{i.n, i.c, i.h, i.w, o.c, o.h, o.w, p.stride_h, p.pad_top, p.pad_left, p.dilation_h, p.groups};
     const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
@@ -258,9 +267,13 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
                                         kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
                                   : kTilesPerWorkgroup;
   const runtime::ComputePipeline& pipeline =
-      subgroup ? context_.pipeline({fp16 ? shaders::ShaderId::conv2d_subgroup_w16 : shaders::ShaderId::conv2d_subgroup, 4, sizeof(ConvPush), {local, 1, 1},
+      subgroup ? context_.pipeline({storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
+                                                    shaders::ShaderId::conv2d_subgroup_h16),
+                                    4, sizeof(ConvPush), {local, 1, 1},
                                     {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
-               : context_.pipeline({fp16 ? shaders::ShaderId::conv2d_w16 : shaders::ShaderId::conv2d, 4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
+               : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
+                                                    shaders::ShaderId::conv2d_h16),
+                                    4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
                                     {channels, p.relu ? 1u : 0u, pixels}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,

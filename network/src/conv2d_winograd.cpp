@@ -116,14 +116,16 @@ uint64_t workspace_bytes(runtime::Context& context, const Conv2dParams& params, 
 
 void record(runtime::Context& context, runtime::Sequence& sequence, runtime::DescriptorArena& arena,
             const Conv2dParams& p, uint32_t in_per_group, const Shape4& i, const Shape4& o, const Bindings& b,
-            const std::string& layer, bool fp16_weights) {
+            const std::string& layer, Precision precision) {
+  const bool fp16_weights = holds_fp16_weights(precision), half = precision == Precision::fp16;
   const Geometry g = geometry(context, p, in_per_group, i, o);
   const runtime::BufferSlice transformed = b.workspace.sub(0, g.transformed_bytes);
   const runtime::BufferSlice product = b.workspace.sub(g.product_offset, g.product_bytes);
   constexpr VkFormat r32 = VK_FORMAT_R32_SFLOAT, rgba32 = VK_FORMAT_R32G32B32A32_SFLOAT, storage = VK_FORMAT_UNDEFINED;
   {
     const runtime::ComputePipeline& pipeline = context.pipeline(
-        {shaders::ShaderId::winograd_input, 2, sizeof(InputPush), {kWorkgroup, 1, 1}, {in_per_group}, {r32, storage}});
+        {shaders::ShaderId::winograd_input, 2, sizeof(InputPush), {kWorkgroup, 1, 1}, {in_per_group},
+         {half ? VK_FORMAT_R16_SFLOAT : r32, storage}});
     const runtime::BufferSlice bindings[] = {b.input, transformed};
     const InputPush push{i.c, i.h, i.w, g.tiles_y, g.tiles_x, g.tiles, p.pad_top, p.pad_left, p.groups};
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
@@ -146,7 +148,8 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
   }
   {
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({shaders::ShaderId::winograd_output, 3, sizeof(OutputPush), {kWorkgroup, 1, 1},
+        context.pipeline({half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output, 3,
+                          sizeof(OutputPush), {kWorkgroup, 1, 1},
                           {p.relu ? 1u : 0u, kChannelVecs}, {rgba32, storage, storage}});
     const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
     const OutputPush push{o.c, o.h, o.w, g.tiles_y, g.tiles_x, g.tiles, g.blocks, g.blocks_per_group, p.groups};

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/op_params.hpp"
 #include "vkservo/network/shape.hpp"
 
@@ -41,6 +42,6 @@ struct Bindings {
 };
 void record(runtime::Context& context, runtime::Sequence& sequence, runtime::DescriptorArena& arena,
             const Conv2dParams& params, uint32_t in_per_group, const Shape4& input, const Shape4& output,
-            const Bindings& bindings, const std::string& layer, bool fp16_weights = false);
+            const Bindings& bindings, const std::string& layer, Precision precision);
 
 }  // namespace vkservo::network::winograd

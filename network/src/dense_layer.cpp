@@ -39,7 +39,7 @@ uint32_t portable_local_size(const runtime::DeviceInfo& info, uint32_t batch) {
 
 DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted, uint32_t in_features,
                           const std::string& layer, uint64_t input_elements, Precision precision) {
-  const bool fp16 = precision == Precision::fp16_weights;
+  const bool fp16 = holds_fp16_weights(precision);
   const bool texel = DenseLayer::runs_on(DenseKernel::texel, device, in_features, input_elements, precision);
   const bool portable = DenseLayer::runs_on(DenseKernel::portable, device, in_features, input_elements, precision);
   const std::string refused = "layer " + layer + " (Dense): kernel '" + std::string(name(wanted)) + "' cannot run ";
@@ -51,14 +51,15 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
                        : in_features % 4 ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
                                          : "here: its input would be a texel view past the device's "
                                            "maxTexelBufferElements " + std::to_string(device.max_texel_buffer_elements)));
-  if (wanted == DenseKernel::portable && !portable)
-    throw ShaderError(refused + "on " + device.name + ": its fp16 weights need storageBuffer16BitAccess");
+  if (wanted != DenseKernel::automatic && !(wanted == DenseKernel::texel ? texel : portable))
+    throw ShaderError(refused + "on " + device.name + ": its fp16 " +
+                      (precision == Precision::fp16 ? "activations" : "weights") + " need storageBuffer16BitAccess");
   // Automatic also wants one weight row within a texel view (forced, the constructor says why not).
   if (wanted == DenseKernel::automatic) {
     if (texel && (in_features / 4 <= device.max_texel_buffer_elements || !portable)) return DenseKernel::texel;
     if (!portable)
       throw ShaderError("layer " + layer + " (Dense): precision " + std::string(name(precision)) + " cannot run on " +
-                        device.name + ": fp16 weights need storageBuffer16BitAccess or RGBA16F uniform texel buffers");
+                        device.name + ": fp16 " + (precision == Precision::fp16 ? "activations need storageBuffer16BitAccess" : "weights need storageBuffer16BitAccess or RGBA16F uniform texel buffers"));
     return DenseKernel::portable;
   }
   return wanted;
@@ -74,7 +75,8 @@ std::string DenseLayer::tile(DenseKernel kernel) {
 
 bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
                          uint64_t input_elements, Precision precision) {
-  const bool fp16 = precision == Precision::fp16_weights;
+  const bool fp16 = holds_fp16_weights(precision);
+  if (precision == Precision::fp16 && !device.storage_buffer_16bit) return false;  // every variant writes fp16
   if (kernel == DenseKernel::portable) return !fp16 || device.storage_buffer_16bit;
   if (kernel != DenseKernel::texel) return true;
   return device.texel_buffers && (!fp16 || device.texel_buffers_fp16) && in_features % 4 == 0 &&
@@ -84,7 +86,7 @@ bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
                        std::vector<float> weight, std::vector<float> bias, DenseKernel kernel,
                        const Shape4& largest_input, Precision precision)
-    : Layer(context, std::move(name)), weights_(weights), params_(params), precision_(precision) {
+    : Layer(context, std::move(name), precision), weights_(weights), params_(params) {
   const uint32_t out = params_.out_features;
   if (out == 0) fail("out_features must be positive");
   if (weight.empty() || weight.size() % out != 0)
@@ -99,7 +101,7 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
 
   // Rows per chunk: as many as one binding (and one allocation) may hold, spread evenly.
   const bool texel = kernel_ == DenseKernel::texel;
-  const bool fp16 = precision_ == Precision::fp16_weights;
+  const bool fp16 = holds_fp16_weights(precision_);
   const uint64_t row_bytes = uint64_t{in_features_} * weight_element_bytes(precision_);
   const uint64_t range = texel ? info.max_texel_buffer_elements * (fp16 ? 8 : 16) : info.max_storage_buffer_range;
   const uint64_t max_rows = std::min(range, info.max_memory_allocation_size) / row_bytes;
@@ -136,14 +138,15 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
                         const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == DenseKernel::texel;
-  const bool fp16 = precision_ == Precision::fp16_weights;
+  const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
-      texel ? context_.pipeline({shaders::ShaderId::dense_texel, 4, sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
+      texel ? context_.pipeline({half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel, 4,
+                                 sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
-                                 {VK_FORMAT_R32G32B32A32_SFLOAT,
+                                 {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
                                   fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
+            : context_.pipeline({half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}, {},
                                  static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);

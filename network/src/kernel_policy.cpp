@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/runtime/device_info.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -18,8 +19,8 @@ constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
     {{Tuning::off, "off"}, {Tuning::records, "records"}, {Tuning::measure, "measure"}}};
 constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
     {{DenseKernel::automatic, "auto"}, {DenseKernel::portable, "portable"}, {DenseKernel::texel, "texel"}}};
-constexpr std::array<std::pair<Precision, std::string_view>, 2> kPrecisionNames{
-    {{Precision::fp32, "fp32"}, {Precision::fp16_weights, "fp16-weights"}}};
+constexpr std::array<std::pair<Precision, std::string_view>, 3> kPrecisionNames{
+    {{Precision::fp32, "fp32"}, {Precision::fp16_weights, "fp16-weights"}, {Precision::fp16, "fp16"}}};
 
 template <typename Kernel, size_t N>
 Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, std::string_view text,
@@ -56,6 +57,15 @@ std::string_view name(Precision precision) { return lookup(kPrecisionNames, prec
 Precision parse_precision(std::string_view text, const std::string& what) { return parse(kPrecisionNames, text, what); }
 
 bool runs_on(WindowKernel kernel, bool texel_buffers) { return kernel != WindowKernel::texel || texel_buffers; }
+
+bool texel_reads_at(Precision precision, const runtime::DeviceInfo& device) {
+  return device.texel_buffers && (precision != Precision::fp16 || device.texel_buffers_fp16);
+}
+
+std::string activation_limit(Precision precision, const runtime::DeviceInfo& device) {
+  if (precision != Precision::fp16 || device.storage_buffer_16bit) return {};
+  return "fp16 activations need storageBuffer16BitAccess, which " + device.name + " lacks";
+}
 
 WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer,
                                    uint64_t input_texels, uint64_t max_texel_elements) {

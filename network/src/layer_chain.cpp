@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "vkservo/network/half_float.hpp"
 #include "vkservo/network/layer_factory.hpp"
 
 #include "vkservo/runtime/context.hpp"
@@ -38,8 +39,9 @@ void LayerChain::build() {
     buffers += layer->descriptor_buffers();
   }
   weights_.upload();
+  const uint32_t element = activation_element_bytes(policy_.precision);
   for (size_t i = 0; i < shapes_.size(); ++i)
-    activations_.emplace_back(context_, shapes_[i].bytes(), runtime::MemoryUse::device,
+    activations_.emplace_back(context_, shapes_[i].bytes(element), runtime::MemoryUse::device,
                               i == 0 ? "input" : layers_[i - 1]->name() + " output");
   uint64_t workspace_bytes = 0;  // one workspace, used by one layer at a time
   for (size_t i = 0; i < layers_.size(); ++i)
@@ -50,8 +52,8 @@ void LayerChain::build() {
   descriptors_ = std::make_unique<runtime::DescriptorArena>(context_, sets, buffers);
   auto sequence = std::make_unique<runtime::Sequence>(context_, timestamps_);
   for (size_t i = 0; i < layers_.size(); ++i) {
-    layers_[i]->record(*sequence, *descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i]},
-                       {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1]}, workspace);
+    layers_[i]->record(*sequence, *descriptors_, {runtime::BufferSlice::whole(activations_[i]), shapes_[i], element},
+                       {runtime::BufferSlice::whole(activations_[i + 1]), shapes_[i + 1], element}, workspace);
   }
   sequence->finish();
   sequence_ = std::move(sequence);
@@ -62,10 +64,15 @@ std::vector<float> LayerChain::run(std::span<const float> input) {
   if (input.size() != input_shape_.elements())
     throw InputError(std::to_string(input.size()) + " input values given for the shape " + input_shape_.str() + " (" +
                      std::to_string(input_shape_.elements()) + " values)");
-  runtime::upload(context_, runtime::BufferSlice::whole(activations_.front()), input);
+  // fp16 activations (--precision fp16): the input is rounded on the way in, the output widened on the way out.
+  const uint32_t element = activation_element_bytes(policy_.precision);
+  runtime::upload(context_, runtime::BufferSlice::whole(activations_.front()),
+                  std::span<const std::byte>(to_bytes(input, element)));
   sequence_->run();
+  std::vector<std::byte> bytes(shapes_.back().bytes(element));
+  runtime::download(context_, runtime::BufferSlice::whole(activations_.back()), std::span<std::byte>(bytes));
   std::vector<float> output(shapes_.back().elements());
-  runtime::download(context_, runtime::BufferSlice::whole(activations_.back()), std::span<float>(output));
+  load_values(bytes.data(), output, element);
   return output;
 }
 

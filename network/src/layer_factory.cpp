@@ -38,16 +38,16 @@ std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weight
     }
     WindowKernel window_kernel() const {
       const bool fits = policy.input.elements() <= context.info().max_texel_buffer_elements;
-      return record_fails(runs_on(policy.window, context.info().texel_buffers) &&
+      return record_fails(runs_on(policy.window, texel_reads_at(policy.precision, context.info())) &&
                           (policy.window != WindowKernel::texel || fits))
                  ? WindowKernel::automatic
                  : policy.window;
     }
     std::unique_ptr<Layer> operator()(const MaxPool2dParams& p) {
-      return std::make_unique<MaxPool2dLayer>(context, d.name, p, window_kernel(), policy.input);
+      return std::make_unique<MaxPool2dLayer>(context, d.name, p, window_kernel(), policy.input, policy.precision);
     }
     std::unique_ptr<Layer> operator()(const LrnParams& p) {
-      return std::make_unique<LrnLayer>(context, d.name, p, window_kernel(), policy.input);
+      return std::make_unique<LrnLayer>(context, d.name, p, window_kernel(), policy.input, policy.precision);
     }
   } visitor{context, weights, desc, policy};
   const OpParams params = desc.params;

@@ -24,9 +24,10 @@ struct LrnPush {  // matches shaders/include/lrn_main.glsl
 std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
 
 LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel,
-                    const Shape4& largest_input)
-    : Layer(context, std::move(name)), params_(params) {
-  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (LRN)", largest_input.elements(),
+                    const Shape4& largest_input, Precision precision)
+    : Layer(context, std::move(name), precision), params_(params) {
+  check_activation_support();
+  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (LRN)", largest_input.elements(),
                                   context_.info().max_texel_buffer_elements);
   if (params_.size == 0 || params_.size > kMaxSize)
     fail("size " + std::to_string(params_.size) + " is outside 1-" + std::to_string(kMaxSize) +
@@ -45,12 +46,14 @@ Shape4 LrnLayer::output_shape(const Shape4& input) const {
 void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,
                       const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
-  const bool texel = kernel_ == WindowKernel::texel;
+  const bool texel = kernel_ == WindowKernel::texel, half = fp16_activations();
   const bool three_quarters = params_.beta == 0.75f;
+  using shaders::ShaderId;
+  const ShaderId shader =
+      texel ? (half ? ShaderId::lrn_texel_h16 : ShaderId::lrn_texel) : (half ? ShaderId::lrn_h16 : ShaderId::lrn);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {texel ? shaders::ShaderId::lrn_texel : shaders::ShaderId::lrn, 2, sizeof(LrnPush), {kLocalSize, 1, 1},
-       {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
-       texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
+      {shader, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
+       texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;
   const uint64_t invocations =

@@ -19,9 +19,10 @@ struct PoolPush {  // matches shaders/include/maxpool2d_main.glsl
 }  // namespace
 
 MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel,
-                                const Shape4& largest_input)
-    : Layer(context, std::move(name)), params_(params) {
-  kernel_ = resolve_window_kernel(kernel, context_.info().texel_buffers, name_ + " (MaxPool2d)", largest_input.elements(),
+                                const Shape4& largest_input, Precision precision)
+    : Layer(context, std::move(name), precision), params_(params) {
+  check_activation_support();
+  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (MaxPool2d)", largest_input.elements(),
                                   context_.info().max_texel_buffer_elements);
   const MaxPool2dParams& p = params_;
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0)
@@ -46,10 +47,13 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
                             const TensorView& output, const runtime::BufferSlice& /*workspace: none*/) const {
   const auto [in, out] = check_tensors(input, output);
   const MaxPool2dParams& p = params_;
-  const bool texel = kernel_ == WindowKernel::texel;
+  const bool texel = kernel_ == WindowKernel::texel, half = fp16_activations();
+  using shaders::ShaderId;
+  const ShaderId shader = texel ? (half ? ShaderId::maxpool2d_texel_h16 : ShaderId::maxpool2d_texel)
+                                : (half ? ShaderId::maxpool2d_h16 : ShaderId::maxpool2d);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {texel ? shaders::ShaderId::maxpool2d_texel : shaders::ShaderId::maxpool2d, 2, sizeof(PoolPush), {kLocalSize, 1, 1},
-       {p.kernel_h, p.kernel_w}, texel ? std::vector<VkFormat>{VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
+      {shader, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {p.kernel_h, p.kernel_w},
+       texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;

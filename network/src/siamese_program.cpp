@@ -6,6 +6,7 @@
 
 #include "vkservo/network/activation_plan.hpp"
 #include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/half_float.hpp"
 #include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_factory.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -24,7 +25,7 @@ Shape4 with_batch(Shape4 shape, uint32_t batch) {
 
 SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy)
     : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context),
-      precision_(policy.precision) {
+      precision_(policy.precision), element_(activation_element_bytes(policy.precision)) {
   if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
   std::vector<KernelPolicy> policies = tuned_policies(policy);
@@ -37,7 +38,8 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
     arm_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
     arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
   }
-  feature_bytes_ = arm_shapes_.back().features() * sizeof(float);
+  feature_count_ = arm_shapes_.back().features();
+  feature_bytes_ = feature_count_ * element_;
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
   for (LayerDesc& layer : desc_.head) {
     policies[next_policy].input = head_shapes_.back();
@@ -115,9 +117,9 @@ void SiameseProgram::plan() {
   const uint32_t k = static_cast<uint32_t>(arm_.size());
   const uint32_t m = static_cast<uint32_t>(head_.size());
   std::vector<TensorLifetime> tensors;
-  for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_shapes_[i].bytes(), i, i + 1});
+  for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_shapes_[i].bytes(element_), i, i + 1});
   tensors.push_back({feature_bytes_, k, k + 1});
-  for (uint32_t j = 1; j <= m; ++j) tensors.push_back({head_shapes_[j].bytes(), k + j, k + j + 1});
+  for (uint32_t j = 1; j <= m; ++j) tensors.push_back({head_shapes_[j].bytes(element_), k + j, k + j + 1});
   for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_[i]->workspace_bytes(arm_shapes_[i]), i + 1, i + 1});
   for (uint32_t j = 0; j < m; ++j) tensors.push_back({head_[j]->workspace_bytes(head_shapes_[j]), k + 1 + j, k + 1 + j});
   const uint64_t alignment = std::max<uint64_t>(
@@ -134,8 +136,9 @@ void SiameseProgram::plan() {
   using runtime::MemoryUse;
   activations_ = std::make_unique<runtime::Buffer>(context_, plan.total_bytes, MemoryUse::device, "activations");
   features_ = std::make_unique<runtime::Buffer>(context_, 2 * feature_bytes_, MemoryUse::device, "features");
-  staging_in_ = std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(), MemoryUse::upload, "images in");
-  staging_out_ = std::make_unique<runtime::Buffer>(context_, head_shapes_.back().bytes(), MemoryUse::readback, "pose out");
+  staging_in_ = std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(element_), MemoryUse::upload, "images in");
+  staging_out_ =
+      std::make_unique<runtime::Buffer>(context_, head_shapes_.back().bytes(element_), MemoryUse::readback, "pose out");
 }
 
 runtime::BufferSlice SiameseProgram::workspace(const runtime::BufferSlice& arena, size_t layer) const {
@@ -145,7 +148,7 @@ runtime::BufferSlice SiameseProgram::workspace(const runtime::BufferSlice& arena
 
 void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uint32_t staging_slot,
                                 uint32_t feature_slot) {
-  const uint64_t image_bytes = image_shape_.bytes();
+  const uint64_t image_bytes = image_shape_.bytes(element_);
   const runtime::BufferSlice arena = runtime::BufferSlice::whole(*activations_);
   sequence.copy(runtime::BufferSlice::whole(*staging_in_).sub(staging_slot * image_bytes, batch * image_bytes),
                 arena.sub(arm_offsets_[0], batch * image_bytes), "images in");
@@ -157,9 +160,10 @@ void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uin
     // The last layer writes the feature slot itself where it can be bound (the planned
     // tensor K holds one image's features only, so it is not sliced at batch 2).
     const runtime::BufferSlice destination = i + 1 == arm_.size() && direct
-                                                 ? features.sub(slot_offset, out.bytes())
-                                                 : arena.sub(arm_offsets_[i + 1], out.bytes());
-    arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes()), in}, {destination, out},
+                                                 ? features.sub(slot_offset, out.bytes(element_))
+                                                 : arena.sub(arm_offsets_[i + 1], out.bytes(element_));
+    arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes(element_)), in, element_},
+                    {destination, out, element_},
                     workspace(arena, i));
   }
   if (!direct)  // the slot's offset is not a legal binding offset on this device: copy instead
@@ -172,11 +176,12 @@ void SiameseProgram::record_head(runtime::Sequence& sequence) {
   for (size_t j = 0; j < head_.size(); ++j) {
     const Shape4 in = head_shapes_[j], out = head_shapes_[j + 1];
     const runtime::BufferSlice source =
-        j == 0 ? runtime::BufferSlice::whole(*features_) : arena.sub(head_offsets_[j], in.bytes());
-    head_[j]->record(sequence, *descriptors_, {source, in}, {arena.sub(head_offsets_[j + 1], out.bytes()), out},
+        j == 0 ? runtime::BufferSlice::whole(*features_) : arena.sub(head_offsets_[j], in.bytes(element_));
+    head_[j]->record(sequence, *descriptors_, {source, in, element_},
+                     {arena.sub(head_offsets_[j + 1], out.bytes(element_)), out, element_},
                      workspace(arena, arm_.size() + j));
   }
-  sequence.copy(arena.sub(head_offsets_.back(), head_shapes_.back().bytes()),
+  sequence.copy(arena.sub(head_offsets_.back(), head_shapes_.back().bytes(element_)),
                 runtime::BufferSlice::whole(*staging_out_), "pose out");
 }
 
@@ -189,23 +194,23 @@ void SiameseProgram::check_image(std::span<const float> image, const char* role)
 
 PoseVector SiameseProgram::read_output() const {
   PoseVector pose{};
-  std::memcpy(pose.data(), staging_out_->mapped(), sizeof(pose));
+  load_values(staging_out_->mapped(), pose, element_);
   return pose;
 }
 
 PoseVector SiameseProgram::run_pair(std::span<const float> image_a, std::span<const float> image_b) {
   check_image(image_a, "image A");
   check_image(image_b, "image B");
-  const uint64_t bytes = image_shape_.bytes();
-  std::memcpy(staging_in_->mapped() + slot_of_a() * bytes, image_a.data(), bytes);
-  std::memcpy(staging_in_->mapped() + (1 - slot_of_a()) * bytes, image_b.data(), bytes);
+  const uint64_t bytes = image_shape_.bytes(element_);
+  store_values(image_a, staging_in_->mapped() + slot_of_a() * bytes, element_);
+  store_values(image_b, staging_in_->mapped() + (1 - slot_of_a()) * bytes, element_);
   pair_->run();
   return read_output();
 }
 
 void SiameseProgram::encode_reference(std::span<const float> image_a) {
   check_image(image_a, "reference image");
-  std::memcpy(staging_in_->mapped(), image_a.data(), image_shape_.bytes());
+  store_values(image_a, staging_in_->mapped(), element_);
   encode_->run();
   has_reference_ = true;
 }
@@ -213,7 +218,7 @@ void SiameseProgram::encode_reference(std::span<const float> image_a) {
 PoseVector SiameseProgram::estimate(std::span<const float> image_b) {
   if (!has_reference_) throw InputError("estimate() needs a reference: call encode_reference() first");
   check_image(image_b, "current image");
-  std::memcpy(staging_in_->mapped(), image_b.data(), image_shape_.bytes());
+  store_values(image_b, staging_in_->mapped(), element_);
   estimate_->run();
   return read_output();
 }
@@ -221,9 +226,11 @@ PoseVector SiameseProgram::estimate(std::span<const float> image_b) {
 std::vector<float> SiameseProgram::encode_features(std::span<const float> image) {
   encode_reference(image);
   has_reference_ = false;  // the slot is the caller's now
-  std::vector<float> features(feature_count());
+  std::vector<std::byte> bytes(feature_bytes_);
   runtime::download(context_, runtime::BufferSlice::whole(*features_).sub(slot_of_a() * feature_bytes_, feature_bytes_),
-                    std::span<float>(features));
+                    std::span<std::byte>(bytes));
+  std::vector<float> features(feature_count());
+  load_values(bytes.data(), features, element_);
   return features;
 }
 
@@ -231,8 +238,10 @@ PoseVector SiameseProgram::run_head(std::span<const float> features_a, std::span
   if (features_a.size() != feature_count() || features_b.size() != feature_count())
     throw InputError("run_head() takes " + std::to_string(feature_count()) + " features per image");
   const runtime::BufferSlice all = runtime::BufferSlice::whole(*features_);
-  runtime::upload(context_, all.sub(slot_of_a() * feature_bytes_, feature_bytes_), features_a);
-  runtime::upload(context_, all.sub((1 - slot_of_a()) * feature_bytes_, feature_bytes_), features_b);
+  runtime::upload(context_, all.sub(slot_of_a() * feature_bytes_, feature_bytes_),
+                  std::span<const std::byte>(to_bytes(features_a, element_)));
+  runtime::upload(context_, all.sub((1 - slot_of_a()) * feature_bytes_, feature_bytes_),
+                  std::span<const std::byte>(to_bytes(features_b, element_)));
   has_reference_ = false;
   head_only_->run();
   return read_output();
@@ -253,8 +262,8 @@ ProgramReport SiameseProgram::report() const {
   report.precision = precision_;
   report.weight_bytes = weights_.allocated_bytes();
   report.activation_bytes = activations_->size();
-  for (size_t i = 0; i < arm_.size(); ++i) report.unplanned_activation_bytes += arm_shapes_[i].bytes();
-  for (size_t j = 1; j < head_shapes_.size(); ++j) report.unplanned_activation_bytes += head_shapes_[j].bytes();
+  for (size_t i = 0; i < arm_.size(); ++i) report.unplanned_activation_bytes += arm_shapes_[i].bytes(element_);
+  for (size_t j = 1; j < head_shapes_.size(); ++j) report.unplanned_activation_bytes += head_shapes_[j].bytes(element_);
   report.feature_bytes = features_->size();
   report.staging_bytes = staging_in_->size() + staging_out_->size();
   report.device_bytes = report.weight_bytes + report.activation_bytes + report.feature_bytes + report.staging_bytes;
@@ -287,8 +296,8 @@ std::string ProgramReport::str() const {
   };
   table("arm (both images as one batch of 2, shared weights):", arm);
   table("head (on the two arms' features, concatenated in place):", head);
-  out << "precision: " << name(precision) << " (weights " << (precision == Precision::fp32 ? "fp32" : "fp16")
-      << "; biases, activations and arithmetic fp32)\n";
+  out << "precision: " << name(precision) << " (weights " << (holds_fp16_weights(precision) ? "fp16" : "fp32")
+      << ", activations " << (precision == Precision::fp16 ? "fp16" : "fp32") << "; biases and arithmetic fp32)\n";
   out << "device memory: weights " << bytes(weight_bytes) << ", activations " << bytes(activation_bytes)
       << " (planned from lifetimes; " << bytes(unplanned_activation_bytes) << " without), features "
       << bytes(feature_bytes) << ", staging " << bytes(staging_bytes) << "; total " << bytes(device_bytes) << "\n";

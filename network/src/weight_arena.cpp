@@ -1,12 +1,12 @@
 #include "vkservo/network/weight_arena.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/half_float.hpp"
 #include "vkservo/runtime/transfer.hpp"
 
 namespace vkservo::network {
@@ -21,19 +21,13 @@ WeightArena::~WeightArena() = default;
 WeightArena::Handle WeightArena::add(std::string label, std::vector<float> values, bool fp16) {
   if (uploaded_) throw InputError("weight " + label + " added after the weights were uploaded");
   if (values.empty()) throw InputError("weight " + label + " is empty");
-  std::vector<std::byte> host(values.size() * (fp16 ? sizeof(uint16_t) : sizeof(float)));
-  if (fp16) {
-    for (size_t i = 0; i < values.size(); ++i) {
+  if (fp16)
+    for (size_t i = 0; i < values.size(); ++i)
       // Past fp16's largest finite value a weight would become infinite: a wrong answer, never silent.
-      if (!(std::abs(values[i]) <= 65504.0f))
+      if (!(std::abs(values[i]) <= kHalfMax))
         throw InputError("weight " + label + "[" + std::to_string(i) + "] = " + std::to_string(values[i]) +
                          " does not fit fp16 (largest 65504): use precision fp32");
-      const uint16_t bits = Eigen::half(values[i]).x;
-      std::memcpy(host.data() + i * sizeof bits, &bits, sizeof bits);
-    }
-  } else {
-    std::memcpy(host.data(), values.data(), host.size());
-  }
+  std::vector<std::byte> host = to_bytes(values, fp16 ? 2 : 4);
   std::vector<float>().swap(values);
   const uint64_t bytes = host.size();
   bytes_ += bytes;

@@ -88,10 +88,12 @@ DeviceInfo query_device(VkPhysicalDevice handle, uint32_t index) {
     vkGetPhysicalDeviceFormatProperties(handle, format, &format_properties);
     if (!(format_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT)) info.texel_buffers = false;
   }
-  VkFormatProperties half_properties{};
-  vkGetPhysicalDeviceFormatProperties(handle, VK_FORMAT_R16G16B16A16_SFLOAT, &half_properties);
-  info.texel_buffers_fp16 =
-      info.texel_buffers && (half_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) != 0;
+  info.texel_buffers_fp16 = info.texel_buffers;
+  for (VkFormat format : {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT}) {
+    VkFormatProperties format_properties{};
+    vkGetPhysicalDeviceFormatProperties(handle, format, &format_properties);
+    if (!(format_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT)) info.texel_buffers_fp16 = false;
+  }
   info.max_push_constants_size = limits.maxPushConstantsSize;
   info.max_compute_shared_memory_size = limits.maxComputeSharedMemorySize;
   info.max_compute_workgroup_invocations = limits.maxComputeWorkGroupInvocations;
@@ -221,7 +223,7 @@ std::string describe(const DeviceInfo& d) {
       << (d.subgroup_broadcast ? " (broadcast in compute)" : "") << "\n"
       << "    shaderFloat16                 " << (d.shader_float16 ? "yes" : "no") << "\n"
       << "    storageBuffer16BitAccess      " << (d.storage_buffer_16bit ? "yes" : "no") << "\n"
-      << "    RGBA16F uniform texel buffers " << (d.texel_buffers_fp16 ? "yes" : "no") << "\n"
+      << "    R16F/RGBA16F texel buffers    " << (d.texel_buffers_fp16 ? "yes" : "no") << "\n"
       << "    timestamps                    "
       << (d.timestamps ? "yes (" + std::to_string(d.timestamp_valid_bits) + " bits, " + std::to_string(d.timestamp_period_ns) + " ns/tick)"
                        : std::string("no"))

@@ -34,11 +34,12 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
     throw ShaderError("shader " + shader + " reads uniform texel buffers, which " + info.name +
                       " does not offer for R32F and RGBA32F");
   for (VkFormat format : desc.texel_formats)
-    if (format == VK_FORMAT_R16G16B16A16_SFLOAT && !info.texel_buffers_fp16)
-      throw ShaderError("shader " + shader + " reads RGBA16F uniform texel buffers, which " + info.name + " does not offer");
-  // The _w16 variants declare 16-bit storage; without the feature the shader module is invalid.
-  if (shader.ends_with("_w16") && !info.storage_buffer_16bit)
-    throw ShaderError("shader " + shader + " reads fp16 weights from a storage buffer, which needs "
+    if ((format == VK_FORMAT_R16G16B16A16_SFLOAT || format == VK_FORMAT_R16_SFLOAT) && !info.texel_buffers_fp16)
+      throw ShaderError("shader " + shader + " reads R16F or RGBA16F uniform texel buffers, which " + info.name +
+                        " does not offer");
+  // The _w16 and _h16 variants declare 16-bit storage; without the feature the module is invalid.
+  if ((shader.ends_with("_w16") || shader.ends_with("_h16")) && !info.storage_buffer_16bit)
+    throw ShaderError("shader " + shader + " holds fp16 values in storage buffers, which needs "
                       "storageBuffer16BitAccess; " + info.name + " lacks it");
 }
 

@@ -7,7 +7,7 @@ layout(push_constant) uniform Params {
   uint groups;
 } p;
 
-layout(set = 0, binding = 0) readonly restrict buffer Input { float x[]; };
-layout(set = 0, binding = 1) readonly restrict buffer Weight { weight_t w[]; };  // weight_storage.glsl
+layout(set = 0, binding = 0) readonly restrict buffer Input { act_t x[]; };  // storage_types.glsl
+layout(set = 0, binding = 1) readonly restrict buffer Weight { weight_t w[]; };  // storage_types.glsl
 layout(set = 0, binding = 2) readonly restrict buffer Bias { float b[]; };
-layout(set = 0, binding = 3) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 3) writeonly restrict buffer Output { act_t y[]; };

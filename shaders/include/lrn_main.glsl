@@ -17,7 +17,7 @@ layout(push_constant) uniform Params {
   float alpha_over_size, beta, bias;
 } p;
 
-layout(set = 0, binding = 1) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 1) writeonly restrict buffer Output { act_t y[]; };
 
 #include "include/linear_index.glsl"
 
@@ -50,6 +50,6 @@ void main() {
     } else {
       scale = pow(s, -p.beta);
     }
-    y[base + c * p.plane] = x[r + uint(BEFORE)] * scale;
+    y[base + c * p.plane] = act_t(x[r + uint(BEFORE)] * scale);
   }
 }

@@ -15,7 +15,7 @@ layout(push_constant) uniform Params {
   uint stride_h, stride_w, pad_top, pad_left;
 } p;
 
-layout(set = 0, binding = 1) writeonly restrict buffer Output { float y[]; };
+layout(set = 0, binding = 1) writeonly restrict buffer Output { act_t y[]; };
 
 #include "include/linear_index.glsl"
 
@@ -56,5 +56,5 @@ void main() {
   } else {
     for (uint kh = 0; kh < KERNEL_H; ++kh) best = fold_row(best, base, ih0 + int(kh), iw0);
   }
-  y[index] = best;
+  y[index] = act_t(best);
 }

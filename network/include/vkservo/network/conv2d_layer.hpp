@@ -34,9 +34,8 @@ class Conv2dLayer : public Layer {
   // fp32; fp16 weights need 16-bit storage or RGBA16F texels, as the variant reads them).
   static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
                       Precision precision = Precision::fp32);
-  // What the device lacks to hold `kernel`'s weights at `precision` (empty: nothing).
+  // What the device lacks to hold `kernel`'s weights and activations at `precision` (empty: nothing).
   static std::string precision_limit(ConvKernel kernel, const runtime::DeviceInfo& device, Precision precision);
-  Precision precision() const { return precision_; }
   // Why `kernel` cannot bind its texel views (weights; the input and Winograd's transformed
   // input when `input` has elements) within the device's maxTexelBufferElements; empty
   // when it can, or when it binds no texel views.
@@ -61,7 +60,6 @@ class Conv2dLayer : public Layer {
   uint64_t weight_count_;
   uint32_t in_per_group_;
   ConvKernel kernel_;
-  Precision precision_;
   uint32_t channel_vecs_ = 0;  // texel kernel: output channels / 4 per invocation
   WeightArena::Handle weight_, bias_;
 };

@@ -33,10 +33,10 @@ class DenseLayer : public Layer {
   // Whether `kernel` can run on the device for `in_features` inputs.
   // With `input_elements` (0: not known) the texel kernel's input view must fit the
   // device's maxTexelBufferElements too (its weights are split over views by rows).
-  // fp16 weights need 16-bit storage (portable) or RGBA16F texels (texel).
+  // fp16 weights need 16-bit storage (portable) or RGBA16F texels (texel); fp16 activations
+  // 16-bit storage (both) and RGBA16F texels (texel).
   static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
                       uint64_t input_elements = 0, Precision precision = Precision::fp32);
-  Precision precision() const { return precision_; }
   // What one invocation (texel) or workgroup (portable) of `kernel` computes, for the tuner's table.
   static std::string tile(DenseKernel kernel);
   std::string variant() const override { return std::string(network::name(kernel_)); }
@@ -60,7 +60,6 @@ class DenseLayer : public Layer {
   DenseParams params_;
   uint32_t in_features_;
   DenseKernel kernel_;
-  Precision precision_;
   std::vector<Chunk> chunks_;
   WeightArena::Handle bias_;
 };

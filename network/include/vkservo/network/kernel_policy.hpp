@@ -11,6 +11,10 @@
 #include <string>
 #include <string_view>
 
+namespace vkservo::runtime {
+struct DeviceInfo;
+}
+
 namespace vkservo::network {
 
 enum class ConvKernel {
@@ -36,13 +40,16 @@ enum class WindowKernel {
   texel,     // lrn_texel.comp, maxpool2d_texel.comp: the input through an R32F texel buffer
 };
 
-// How conv and dense weights are held on the device (--precision). Biases, activations
-// and arithmetic are fp32 in every mode.
+// How weights and activations are held on the device (--precision). Biases and
+// arithmetic are fp32 in every mode; values are rounded to fp16 (nearest even) when stored.
 enum class Precision {
   fp32,
-  fp16_weights,  // weights rounded to fp16: half their bytes. The storage-buffer variants
-                 // need storageBuffer16BitAccess, the texel ones RGBA16F uniform texel
-                 // buffers; a variant whose need the device lacks is not picked.
+  fp16_weights,  // conv and dense weights in fp16: half their bytes. The storage-buffer
+                 // variants need storageBuffer16BitAccess, the texel ones RGBA16F uniform
+                 // texel buffers; a variant whose need the device lacks is not picked.
+  fp16,          // the weights and every activation (the images in, the features, the pose
+                 // out) in fp16: every variant needs storageBuffer16BitAccess, the texel
+                 // ones R16F and RGBA16F texel buffers too.
 };
 
 // What a program does about tuning records for its automatic layers.
@@ -70,7 +77,7 @@ struct KernelPolicy {
 
   // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel|texel16|winograd,
   // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_WINDOW_KERNEL=auto|portable|texel (LRN
-  // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights
+  // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights|fp16
   // (unset: auto, records and fp32); InputError
   // naming the variable and the value otherwise.
   static KernelPolicy from_environment();
@@ -81,8 +88,10 @@ std::string_view name(DenseKernel kernel);
 std::string_view name(WindowKernel kernel);
 std::string_view name(Precision precision);
 Precision parse_precision(std::string_view text, const std::string& what);
-// Bytes of one weight held at `precision`.
-inline uint64_t weight_element_bytes(Precision precision) { return precision == Precision::fp16_weights ? 2 : 4; }
+inline bool holds_fp16_weights(Precision precision) { return precision != Precision::fp32; }
+// Bytes of one weight, and of one activation, held at `precision`.
+inline uint64_t weight_element_bytes(Precision precision) { return holds_fp16_weights(precision) ? 2 : 4; }
+inline uint32_t activation_element_bytes(Precision precision) { return precision == Precision::fp16 ? 2 : 4; }
 // InputError naming `what` and the accepted names.
 ConvKernel parse_conv_kernel(std::string_view text, const std::string& what);
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what);
@@ -92,6 +101,10 @@ WindowKernel parse_window_kernel(std::string_view text, const std::string& what)
 // `input_texels`: the R32F texels of the largest input (0: not known), held against
 // `max_texel_elements`.
 bool runs_on(WindowKernel kernel, bool texel_buffers);
+// Whether a window layer's variant can hold its activations at `precision` on `device`
+// (texel: R16F views for fp16), and what the device lacks for any variant (empty: nothing).
+bool texel_reads_at(Precision precision, const runtime::DeviceInfo& device);
+std::string activation_limit(Precision precision, const runtime::DeviceInfo& device);
 WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, const std::string& layer,
                                    uint64_t input_texels = 0, uint64_t max_texel_elements = 0);
 Tuning parse_tuning(std::string_view text, const std::string& what);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 
+#include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/shape.hpp"
 
 namespace vkservo::runtime {
@@ -25,7 +26,9 @@ namespace vkservo::network {
 
 class Layer {
  public:
-  Layer(runtime::Context& context, std::string name) : context_(context), name_(std::move(name)) {}
+  // `precision`: how its weights and the activations it reads and writes are held.
+  Layer(runtime::Context& context, std::string name, Precision precision = Precision::fp32)
+      : context_(context), name_(std::move(name)), precision_(precision) {}
   virtual ~Layer() = default;
   Layer(const Layer&) = delete;
   Layer& operator=(const Layer&) = delete;
@@ -34,6 +37,7 @@ class Layer {
   virtual std::string kind() const = 0;
   // The kernel variant it runs, for layers that have several ("texel", "portable", ...).
   virtual std::string variant() const { return {}; }
+  Precision precision() const { return precision_; }
 
   virtual Shape4 output_shape(const Shape4& input) const = 0;
   // What one record() takes from the descriptor arena.
@@ -51,15 +55,20 @@ class Layer {
  protected:
   // Throws InputError "layer <name> (<kind>): <what>".
   [[noreturn]] void fail(const std::string& what) const;
-  // Checks the tensors against output_shape() and their slices against their sizes;
-  // returns the slices trimmed to the tensors.
+  // Checks the tensors against output_shape(), their element size against the precision
+  // and their slices against their sizes; returns the slices trimmed to the tensors.
   std::pair<runtime::BufferSlice, runtime::BufferSlice> check_tensors(const TensorView& input,
                                                                       const TensorView& output) const;
   // The first workspace_bytes(input) of `workspace`, or an error naming the layer when it is short.
   runtime::BufferSlice check_workspace(const runtime::BufferSlice& workspace, const Shape4& input) const;
 
+  // InputError naming the layer where the device cannot hold activations at its precision.
+  void check_activation_support() const;
+  bool fp16_activations() const { return precision_ == Precision::fp16; }
+
   runtime::Context& context_;
   std::string name_;
+  Precision precision_;
 };
 
 }  // namespace vkservo::network

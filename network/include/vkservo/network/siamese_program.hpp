@@ -60,7 +60,8 @@ class SiameseProgram {
                  const KernelPolicy& policy = KernelPolicy::from_environment());
   ~SiameseProgram();
 
-  // Images are preprocessed tensors of image_shape() (C x H x W floats each).
+  // Images are preprocessed tensors of image_shape() (C x H x W floats each; at precision
+  // fp16 they are rounded to fp16 on the way in, as the features and the pose are).
   PoseVector run_pair(std::span<const float> image_a, std::span<const float> image_b);
   void encode_reference(std::span<const float> image_a);
   bool has_reference() const { return has_reference_; }
@@ -71,7 +72,7 @@ class SiameseProgram {
   // per pair. encode_features() leaves no reference encoded.
   std::vector<float> encode_features(std::span<const float> image);
   PoseVector run_head(std::span<const float> features_a, std::span<const float> features_b);
-  uint64_t feature_count() const { return feature_bytes_ / sizeof(float); }
+  uint64_t feature_count() const { return feature_count_; }
 
   Shape4 image_shape() const { return image_shape_; }
   Precision precision() const { return precision_; }
@@ -104,12 +105,13 @@ class SiameseProgram {
   std::vector<Shape4> arm_shapes_, head_shapes_;  // inputs of each layer, then the output (pair recording)
   std::vector<uint64_t> arm_offsets_, head_offsets_;  // of those tensors in the activation buffer
   std::vector<std::pair<uint64_t, uint64_t>> workspaces_;  // offset and bytes per layer, arm then head
-  uint64_t feature_bytes_ = 0;  // one image's features
+  uint64_t feature_count_ = 0, feature_bytes_ = 0;  // one image's features
   std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;
   bool has_reference_ = false;
   Precision precision_;
+  uint32_t element_;  // bytes of one activation value (2 at precision fp16)
   std::filesystem::path tuning_file_;
 };
 

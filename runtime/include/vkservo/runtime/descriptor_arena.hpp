@@ -15,7 +15,7 @@ namespace vkservo::runtime {
 class Context;
 class ComputePipeline;
 
-// Bytes of one texel of the formats texel-buffer kernels read (R32F, RGBA32F; RGBA16F for fp16 weights).
+// Bytes of one texel of the formats texel-buffer kernels read (R32F, RGBA32F; R16F and RGBA16F for fp16 storage).
 constexpr uint64_t texel_bytes(VkFormat format) {
   switch (format) {
     case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;

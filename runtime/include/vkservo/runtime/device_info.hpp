@@ -32,7 +32,7 @@ struct DeviceInfo {
   // Uniform texel buffers (textureBuffer) of R32F and RGBA32F: on CPU drivers a texel fetch
   // is a vector gather where a storage-buffer load is a loop over the lanes.
   bool texel_buffers = false;
-  bool texel_buffers_fp16 = false;  // RGBA16F uniform texel buffers too (fp16 weights for the texel kernels)
+  bool texel_buffers_fp16 = false;  // R16F and RGBA16F uniform texel buffers too (fp16 storage for the texel kernels)
   uint64_t max_texel_buffer_elements = 0;
   uint64_t min_texel_buffer_offset_alignment = 0;
   uint32_t max_push_constants_size = 0;

@@ -1,0 +1,272 @@
+// --precision fp16-weights (conv and dense weights held as fp16) and fp16 (every
+// activation too); arithmetic in fp32 in both.
+//
+// Two independent checks per kernel variant and precision, on fresh random data:
+//  - exact semantics: with weights (and, at fp16, inputs) that are already fp16 values
+//    (rounded here by OpenCV's cv::float16_t, not by the library's converter), holding
+//    them as fp16 loses nothing: the device must match the CPU reference within the fp32
+//    tolerance, plus at fp16 the rounding of the output itself (u = 2^-11 of its value).
+//    A wrong conversion, a misread half or a texel format mix-up gives errors of order 1.
+//  - the rounding bound: on values that are not fp16 values, each product w * x gains a
+//    relative error of at most u per rounded factor, so the error is at most a few u
+//    times the sum of the terms' magnitudes, the scale the comparison divides by.
+// And the weights really take half the bytes (the biases stay fp32).
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+
+#include "op_test_util.hpp"
+#include "vkservo/core/error.hpp"
+#include "vkservo/network/conv2d_layer.hpp"
+#include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/layer_chain.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace vkservo::testing {
+namespace {
+
+using network::Conv2dParams;
+using network::DenseParams;
+using network::LrnParams;
+using network::MaxPool2dParams;
+using network::OpCase;
+using network::Precision;
+
+constexpr double kHalfRoundoff = 1.0 / 2048;  // 2^-11
+
+Conv2dParams conv(uint32_t out, uint32_t k, uint32_t stride, uint32_t pad, uint32_t groups = 1, bool relu = false) {
+  Conv2dParams p;
+  p.out_channels = out;
+  p.kernel_h = p.kernel_w = k;
+  p.stride_h = p.stride_w = stride;
+  p.pad_top = p.pad_left = p.pad_bottom = p.pad_right = pad;
+  p.groups = groups;
+  p.relu = relu;
+  return p;
+}
+
+// Shapes that cover each variant's edges: tiles cut short, groups, strides, 11x11, 3x3
+// stride 1 (Winograd), rows past the texel kernel's unroll, LRN windows past the channels.
+std::vector<OpCase> conv_cases() {
+  return {OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(27, 5, 3, 2, 3, true)},
+          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(24, 11, 4, 0)},
+          OpCase{"k3_s1_pad1_groups2", {2, 32, 11, 13}, conv(40, 3, 1, 1, 2, true)}};
+}
+std::vector<OpCase> dense_cases() {
+  return {OpCase{"odd_1001_to_37", {1, 1001, 1, 1}, DenseParams{37, false}},
+          OpCase{"batch2_1728_to_260", {2, 1728, 1, 1}, DenseParams{260, true}},
+          OpCase{"batch3_132_to_9", {3, 132, 1, 1}, DenseParams{9, true}}};
+}
+std::vector<OpCase> window_cases() {
+  MaxPool2dParams pool;
+  pool.kernel_h = pool.kernel_w = 3;
+  pool.stride_h = pool.stride_w = 2;
+  pool.ceil_mode = true;
+  return {OpCase{"pool3_s2_ceil", {2, 5, 13, 11}, pool},
+          OpCase{"lrn5_strong_alpha", {2, 16, 7, 9}, LrnParams{5, 2.0f, 0.75f, 1.0f}},
+          OpCase{"lrn7_beyond_channels", {1, 3, 9, 9}, LrnParams{7, 3.0f, 1.0f, 0.5f}}};
+}
+
+enum class Kernel {
+  conv_portable, conv_subgroup, conv_texel, conv_texel16, conv_winograd, dense_portable, dense_texel,
+  window_portable, window_texel
+};
+struct Case {
+  Kernel kernel;
+  OpCase op;
+  Precision precision;
+};
+std::string kernel_name(Kernel k) {
+  constexpr const char* names[] = {"conv_portable", "conv_subgroup", "conv_texel",     "conv_texel16",  "conv_winograd",
+                                   "dense_portable", "dense_texel",  "window_portable", "window_texel"};
+  return names[static_cast<int>(k)];
+}
+network::ConvKernel conv_kernel(Kernel k) {
+  constexpr network::ConvKernel kernels[] = {network::ConvKernel::portable, network::ConvKernel::subgroup,
+                                             network::ConvKernel::texel, network::ConvKernel::texel16,
+                                             network::ConvKernel::winograd};
+  return kernels[static_cast<int>(k)];
+}
+bool is_dense(Kernel k) { return k == Kernel::dense_portable || k == Kernel::dense_texel; }
+bool is_window(Kernel k) { return k == Kernel::window_portable || k == Kernel::window_texel; }
+bool is_conv(Kernel k) { return !is_dense(k) && !is_window(k); }
+
+std::vector<Case> cases() {
+  std::vector<Case> result;
+  for (Precision precision : {Precision::fp16_weights, Precision::fp16}) {
+    for (Kernel k : {Kernel::conv_portable, Kernel::conv_subgroup, Kernel::conv_texel, Kernel::conv_texel16,
+                     Kernel::conv_winograd})
+      for (const OpCase& op : conv_cases())
+        if (network::Conv2dLayer::takes(conv_kernel(k), std::get<Conv2dParams>(op.params)))
+          result.push_back({k, op, precision});
+    for (Kernel k : {Kernel::dense_portable, Kernel::dense_texel})
+      for (const OpCase& op : dense_cases())
+        if (k == Kernel::dense_portable || op.input.features() % 4 == 0) result.push_back({k, op, precision});
+  }
+  // LRN and pooling hold no weights: fp16 activations only.
+  for (Kernel k : {Kernel::window_portable, Kernel::window_texel})
+    for (const OpCase& op : window_cases()) result.push_back({k, op, Precision::fp16});
+  return result;
+}
+
+network::KernelPolicy policy_for(Kernel k, Precision precision) {
+  network::KernelPolicy policy;
+  policy.tuning = network::Tuning::off;
+  policy.precision = precision;
+  if (is_dense(k)) policy.dense = k == Kernel::dense_texel ? network::DenseKernel::texel : network::DenseKernel::portable;
+  else if (is_window(k)) policy.window = k == Kernel::window_texel ? network::WindowKernel::texel : network::WindowKernel::portable;
+  else policy.conv = conv_kernel(k);
+  return policy;
+}
+
+float to_half_and_back(float v) { return static_cast<float>(cv::float16_t(v)); }
+
+class Fp16Storage : public VulkanTest, public ::testing::WithParamInterface<Case> {
+ protected:
+  void SetUp() override {
+    VulkanTest::SetUp();
+    if (IsSkipped()) return;
+    const Case& c = GetParam();
+    const runtime::DeviceInfo& device = context().info();
+    const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
+    bool runs = true;
+    if (is_dense(c.kernel))
+      runs = network::DenseLayer::runs_on(policy.dense, device, c.op.input.features(), c.op.input.elements(), c.precision);
+    else if (is_conv(c.kernel))
+      runs = network::Conv2dLayer::runs_on(policy.conv, device, std::get<Conv2dParams>(c.op.params), c.precision);
+    else
+      runs = network::activation_limit(c.precision, device).empty() &&
+             (c.kernel == Kernel::window_portable || network::texel_reads_at(c.precision, device));
+    if (!runs)
+      GTEST_SKIP() << device.name << " cannot run " << kernel_name(c.kernel) << " at precision "
+                   << network::name(c.precision) << " (vkservo devices says why)";
+  }
+};
+
+// The weight bytes the layer holds at `precision` (made, not run: no pipeline is built).
+uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const reference::OpData& data, Precision precision) {
+  network::WeightArena arena(context);
+  const network::KernelPolicy policy = policy_for(c.kernel, precision);
+  if (is_dense(c.kernel))
+    network::DenseLayer(context, arena, c.op.name, std::get<DenseParams>(c.op.params), data.weight, data.bias,
+                        policy.dense, c.op.input, precision);
+  else
+    network::Conv2dLayer(context, arena, c.op.name, std::get<Conv2dParams>(c.op.params), data.weight, data.bias,
+                         policy.conv, c.op.input, precision);
+  return arena.bytes();
+}
+
+// The bound on the error (relative to the sum of the terms' magnitudes) of holding values
+// as fp16, in units of u: one rounding per weight; at fp16 also one per input and one of
+// the output (|y| <= the scale): 1u and 3u. Winograd rounds U = G g G^T (and, at fp16,
+// its inputs before V = B^T d B), sums the output transform adds back with coefficients
+// up to 1: the same argument over its own sums gives a few u; 4u holds with a margin over
+// the largest errors measured (0.93u and 0.51u). LRN, y = x (k + a sum x^2)^-beta, gains
+// (1 + 2 beta) u from its rounded inputs and u from its own rounding: 4u at beta = 1
+// (measured 1.9u); a max is exact on rounded inputs: 1u (measured 0.95u). The direct
+// kernels measured under 0.35u (fp16-weights) and 0.6u (fp16).
+double rounding_bound(const Case& c) {
+  const bool activations = c.precision == Precision::fp16;
+  if (is_window(c.kernel)) return std::holds_alternative<LrnParams>(c.op.params) ? 4 : 1;
+  if (c.kernel == Kernel::conv_winograd) return 4;
+  return activations ? 3 : 1;
+}
+
+TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
+  const Case& c = GetParam();
+  const bool activations = c.precision == Precision::fp16;
+  const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
+  const reference::OpData data = reference::random_op_data(c.op, seed());
+  const reference::OpCheck rounded = reference::check_op(context(), c.op, data, 1, policy);
+  EXPECT_LE(rounded.comparison.max_error, rounding_bound(c) * kHalfRoundoff + kFp32Tolerance)
+      << "values as drawn: " << rounded.comparison.str();
+  // Winograd rounds its transformed weights, which are not half values even when the
+  // kernel's are: the bound above is its check.
+  if (c.kernel != Kernel::conv_winograd) {
+    reference::OpData halves = data;
+    for (float& w : halves.weight) w = to_half_and_back(w);
+    if (activations)
+      for (float& x : halves.input) x = to_half_and_back(x);
+    const reference::OpCheck exact = reference::check_op(context(), c.op, halves, 1, policy);
+    EXPECT_LE(exact.comparison.max_error, (activations ? kHalfRoundoff : 0) + kFp32Tolerance)
+        << "half-valued weights and inputs: " << exact.comparison.str();
+  }
+  if (is_window(c.kernel)) return;
+  const uint64_t bias_bytes = data.bias.empty() ? 0 : data.bias.size() * sizeof(float);
+  const uint64_t half = stored_weight_bytes(context(), c, data, c.precision);
+  const uint64_t full = stored_weight_bytes(context(), c, data, Precision::fp32);
+  EXPECT_EQ(half - bias_bytes, (full - bias_bytes) / 2) << "fp16: " << half << " bytes, fp32: " << full;
+  EXPECT_EQ(rounded.stored_weight_bytes, half);
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, Fp16Storage, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(info.param.precision == Precision::fp16 ? "fp16_" : "fp16weights_") +
+                                  kernel_name(info.param.kernel) + "_" + info.param.op.name;
+                         });
+
+class Fp16WeightErrors : public VulkanTest {};
+
+TEST_F(Fp16WeightErrors, AWeightPastHalfRangeIsRefusedNamingIt) {
+  const OpCase op{"huge", {1, 8, 1, 1}, DenseParams{2, false}};
+  reference::OpData data = reference::random_op_data(op, seed());
+  data.weight[5] = 1e6f;
+  try {
+    reference::check_op(context(), op, data, 1, policy_for(Kernel::dense_portable, Precision::fp16_weights));
+    FAIL() << "a weight of 1e6 was held as fp16";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.weight[5]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("65504"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Fp16WeightErrors, ADeviceWithoutHalfStorageRefusesNamingWhatItLacks) {
+  runtime::ContextOptions options = validated_options(&messages_);
+  options.limits.fp16 = false;
+  std::unique_ptr<runtime::Context> small;
+  try {
+    small = std::make_unique<runtime::Context>(options);
+  } catch (const DeviceError& error) {
+    VKSERVO_SKIP_WITHOUT_DEVICE(error.what());
+  }
+  EXPECT_FALSE(small->info().storage_buffer_16bit);
+  EXPECT_FALSE(small->info().texel_buffers_fp16);
+  for (Precision precision : {Precision::fp16_weights, Precision::fp16})
+    for (Kernel k : {Kernel::conv_portable, Kernel::dense_portable, Kernel::window_portable}) {
+      if (is_window(k) && precision != Precision::fp16) continue;
+      const OpCase op = is_dense(k) ? dense_cases()[0] : is_window(k) ? window_cases()[1] : conv_cases()[0];
+      for (bool automatic : {true, false}) {
+        network::KernelPolicy policy = policy_for(k, precision);
+        if (automatic) policy = network::KernelPolicy{}, policy.precision = precision;
+        try {
+          reference::check_op(*small, op, reference::random_op_data(op, seed()), 1, policy);
+          ADD_FAILURE() << kernel_name(k) << " ran at " << network::name(precision) << " without 16-bit storage";
+        } catch (const ShaderError& e) {
+          const std::string what = e.what();
+          EXPECT_NE(what.find("layer " + op.name), std::string::npos) << what;
+          EXPECT_NE(what.find("storageBuffer16BitAccess"), std::string::npos) << what;
+          // Automatic looked at the texel variants too, and says what they lack.
+          if (automatic && precision == Precision::fp16_weights) {
+            EXPECT_NE(what.find("RGBA16F"), std::string::npos) << what;
+          }
+        }
+      }
+    }
+}
+
+TEST_F(Fp16WeightErrors, PrecisionNamesParseAndAnUnknownOneIsRefused) {
+  EXPECT_EQ(network::parse_precision("fp16-weights", "--precision"), Precision::fp16_weights);
+  EXPECT_EQ(network::parse_precision("fp32", "--precision"), Precision::fp32);
+  EXPECT_EQ(network::parse_precision("fp16", "--precision"), Precision::fp16);
+  EXPECT_EQ(network::name(Precision::fp16_weights), "fp16-weights");
+  try {
+    network::parse_precision("fp8", "--precision");
+    FAIL() << "fp8 was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--precision: unknown value 'fp8' (one of fp32, fp16-weights, fp16)"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vkservo::testing
