@@ -1,5 +1,5 @@
-// End-to-end: one image pair, one servo iteration with the cached reference (with fp32
-// and with fp16 weights, --precision fp16-weights), and a cold start (context + program)
+// End-to-end: one image pair, one servo iteration with the cached reference (at each
+// --precision: fp32, fp16-weights, fp16), and a cold start (context + program)
 // with and without the pipeline cache, all on the same model; OpenCV DNN on the same ONNX
 // file in the same process as the peer.
 //
@@ -13,10 +13,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <opencv2/dnn.hpp>
 #include <random>
 
+#include "vkservo/core/error.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/siamese_program.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -42,21 +44,22 @@ network::KernelPolicy with_precision(network::Precision precision) {
   return policy;
 }
 
-bool fp16_weights_run_on(const runtime::DeviceInfo& device) {
-  return device.storage_buffer_16bit || device.texel_buffers_fp16;
-}
 
 struct Shared {
   runtime::Context context;
   network::NetworkDesc desc = load();
   std::vector<float> a = random_image(desc, 1), b = random_image(desc, 2);
-  network::SiameseProgram program{context, desc, true, with_precision(network::Precision::fp32)};
-  std::unique_ptr<network::SiameseProgram> program_fp16 =
-      fp16_weights_run_on(context.info()) ? std::make_unique<network::SiameseProgram>(
-                                                context, desc, true, with_precision(network::Precision::fp16_weights))
-                                          : nullptr;
+  // Made on first use; null where the device cannot hold that precision (the row says so).
+  std::map<network::Precision, std::unique_ptr<network::SiameseProgram>> programs;
   network::SiameseProgram* at(network::Precision precision) {
-    return precision == network::Precision::fp32 ? &program : program_fp16.get();
+    auto [it, added] = programs.try_emplace(precision);
+    if (added) {
+      try {
+        it->second = std::make_unique<network::SiameseProgram>(context, desc, true, with_precision(precision));
+      } catch (const ShaderError&) {
+      }
+    }
+    return it->second.get();
   }
 };
 Shared& shared() {
@@ -66,7 +69,7 @@ Shared& shared() {
 
 void pair(benchmark::State& state, network::Precision precision) {
   network::SiameseProgram* program = shared().at(precision);
-  if (!program) return state.SkipWithError("this device holds no fp16 weights");
+  if (!program) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
   for (auto _ : state) benchmark::DoNotOptimize(program->run_pair(shared().a, shared().b));
   state.counters["device_ms"] = program->pair_sequence().total_milliseconds();
   state.counters["weight_MiB"] = static_cast<double>(program->report().weight_bytes) / (1 << 20);
@@ -74,7 +77,7 @@ void pair(benchmark::State& state, network::Precision precision) {
 
 void cached_iteration(benchmark::State& state, network::Precision precision) {
   network::SiameseProgram* program = shared().at(precision);
-  if (!program) return state.SkipWithError("this device holds no fp16 weights");
+  if (!program) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
   program->encode_reference(shared().a);
   for (auto _ : state) benchmark::DoNotOptimize(program->estimate(shared().b));
   state.counters["device_ms"] = program->estimate_sequence().total_milliseconds();
@@ -118,8 +121,8 @@ void opencv_pair(benchmark::State& state) {
 int main(int argc, char** argv) {
   using namespace vkservo::bench;
   using vkservo::network::Precision;
-  for (Precision precision : {Precision::fp32, Precision::fp16_weights}) {
-    const std::string suffix = precision == Precision::fp32 ? "" : "_fp16_weights";
+  for (Precision precision : {Precision::fp32, Precision::fp16_weights, Precision::fp16}) {
+    const std::string suffix = precision == Precision::fp32 ? "" : "_" + std::string(vkservo::network::name(precision));
     benchmark::RegisterBenchmark(("end_to_end/pair" + suffix).c_str(), pair, precision)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();

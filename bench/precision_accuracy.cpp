@@ -1,9 +1,9 @@
-// What --precision fp16-weights costs in accuracy and saves in memory, on a model and the
-// held-out test samples of `vkservo dataset` directories: every ordered pair of the first
-// n test samples per connector (as `vkservo eval` runs the single shot, one order, the
-// paper's way), estimated by the same model held at fp32 and at fp16 weights in one
-// process. Prints per axis each precision's mean error against the labels and how far
-// fp16 moves the estimate (median, 99th percentile, largest), then the device memory.
+// What --precision fp16-weights and fp16 cost in accuracy and save in memory, on a model
+// and the held-out test samples of `vkservo dataset` directories: every ordered pair of
+// the first n test samples per connector (as `vkservo eval` runs the single shot, one
+// order, the paper's way), estimated by the same model at each precision in one process.
+// Prints per precision and axis the mean error against the labels and how far the
+// precision moves the fp32 estimate (median, 99th percentile, largest), then the device memory.
 //
 //   build/bench/vkservo_bench_precision models/paper-w025.onnx build/lit1k [pairs per connector, default 2500]
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,15 +46,20 @@ int run(int argc, char** argv) {
   const std::filesystem::path data = argv[2];
   const int max_pairs = argc > 3 ? std::stoi(argv[3]) : 2500;
   vkservo::runtime::Context context;
-  vkservo::network::KernelPolicy policy = vkservo::network::KernelPolicy::from_environment();
-  policy.precision = vkservo::network::Precision::fp32;
-  vkservo::NetworkEstimator full(context, vkservo::network::import_onnx(model), false, policy);
-  policy.precision = vkservo::network::Precision::fp16_weights;
-  vkservo::NetworkEstimator half(context, vkservo::network::import_onnx(model), false, policy);
-  const vkservo::LabelConvention convention = full.convention();
+  using vkservo::network::Precision;
+  const Precision precisions[] = {Precision::fp32, Precision::fp16_weights, Precision::fp16};
+  constexpr int kPrecisions = 3;
+  std::vector<std::unique_ptr<vkservo::NetworkEstimator>> estimators;
+  for (Precision precision : precisions) {
+    vkservo::network::KernelPolicy policy = vkservo::network::KernelPolicy::from_environment();
+    policy.precision = precision;
+    estimators.push_back(
+        std::make_unique<vkservo::NetworkEstimator>(context, vkservo::network::import_onnx(model), false, policy));
+  }
+  const vkservo::LabelConvention convention = estimators[0]->convention();
 
-  Axes error_full{}, error_half{};
-  std::array<std::vector<double>, 6> moves;
+  std::array<Axes, kPrecisions> errors{};
+  std::array<std::array<std::vector<double>, 6>, kPrecisions> moves;
   std::vector<std::filesystem::path> connectors;
   for (const auto& entry : std::filesystem::directory_iterator(data))
     if (std::filesystem::exists(entry.path() / "labels.csv")) connectors.push_back(entry.path());
@@ -65,23 +71,23 @@ int run(int argc, char** argv) {
     for (const auto& s : vkservo::servo::sim::read_labels(dir))
       if (s.split == "test") test.push_back(s);
     const int n = std::min<int>(static_cast<int>(test.size()), static_cast<int>(std::sqrt(double(max_pairs))));
-    std::vector<std::vector<float>> features_full, features_half;
+    std::array<std::vector<std::vector<float>>, kPrecisions> features;
     for (int i = 0; i < n; ++i) {
       const cv::Mat image = vkservo::network::read_image((dir / test[i].file).string());
-      features_full.push_back(full.features(image));
-      features_half.push_back(half.features(image));
+      for (int p = 0; p < kPrecisions; ++p) features[p].push_back(estimators[p]->features(image));
     }
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         const Pose truth = vkservo::pair_label(test[i].t_d2e, test[j].t_d2e, convention);
-        const Pose a = full.delta(features_full[i], features_full[j]);
-        const Pose b = half.delta(features_half[i], features_half[j]);
-        const Axes ea = axes(vkservo::axis_errors(a, truth)), eb = axes(vkservo::axis_errors(b, truth));
-        const Axes move = axes(vkservo::axis_errors(b, a));
-        for (int k = 0; k < 6; ++k) {
-          error_full[k] += ea[k];
-          error_half[k] += eb[k];
-          moves[k].push_back(move[k]);
+        const Pose full = estimators[0]->delta(features[0][i], features[0][j]);
+        for (int p = 0; p < kPrecisions; ++p) {
+          const Pose estimate = p == 0 ? full : estimators[p]->delta(features[p][i], features[p][j]);
+          const Axes error = axes(vkservo::axis_errors(estimate, truth));
+          const Axes move = axes(vkservo::axis_errors(estimate, full));
+          for (int k = 0; k < 6; ++k) {
+            errors[p][k] += error[k];
+            moves[p][k].push_back(move[k]);
+          }
         }
         ++pairs;
       }
@@ -90,18 +96,20 @@ int run(int argc, char** argv) {
 
   const char* names[6] = {"x mm", "y mm", "z mm", "roll deg", "pitch deg", "yaw deg"};
   std::cout << "model " << model << ", " << pairs << " test pairs of " << connectors.size() << " connectors, device "
-            << context.info().name << "\n\n| axis | mean error fp32 | mean error fp16-weights | fp16 moves the estimate: median | 99th pct | largest |\n"
+            << context.info().name << "\n\n| precision | axis | mean error | moves the fp32 estimate: median | 99th pct | largest |\n"
             << "| --- | --- | --- | --- | --- | --- |\n"
             << std::fixed << std::setprecision(4);
-  for (int k = 0; k < 6; ++k)
-    std::cout << "| " << names[k] << " | " << error_full[k] / double(pairs) << " | " << error_half[k] / double(pairs)
-              << " | " << percentile(moves[k], 0.5) << " | " << percentile(moves[k], 0.99) << " | "
-              << percentile(moves[k], 1.0) << " |\n";
-  const auto memory = [](const vkservo::network::SiameseProgram& p) {
-    const auto r = p.report();
-    return std::to_string(r.weight_bytes / 1024) + " KiB weights, " + std::to_string(r.device_bytes / 1024) + " KiB in all";
-  };
-  std::cout << "\ndevice memory: fp32 " << memory(full.program()) << "; fp16-weights " << memory(half.program()) << "\n";
+  for (int p = 0; p < kPrecisions; ++p)
+    for (int k = 0; k < 6; ++k)
+      std::cout << "| " << vkservo::network::name(precisions[p]) << " | " << names[k] << " | "
+                << errors[p][k] / double(pairs) << " | " << percentile(moves[p][k], 0.5) << " | "
+                << percentile(moves[p][k], 0.99) << " | " << percentile(moves[p][k], 1.0) << " |\n";
+  std::cout << "\n| precision | weights KiB | activations KiB | device memory in all KiB |\n| --- | --- | --- | --- |\n";
+  for (int p = 0; p < kPrecisions; ++p) {
+    const auto r = estimators[p]->program().report();
+    std::cout << "| " << vkservo::network::name(precisions[p]) << " | " << r.weight_bytes / 1024 << " | "
+              << r.activation_bytes / 1024 << " | " << r.device_bytes / 1024 << " |\n";
+  }
   return 0;
 }
 

@@ -28,29 +28,18 @@ namespace {
 using network::Conv2dParams;
 using network::DenseParams;
 using network::LrnParams;
-using network::MaxPool2dParams;
 using network::OpCase;
 using network::Precision;
 
 constexpr double kHalfRoundoff = 1.0 / 2048;  // 2^-11
 
-Conv2dParams conv(uint32_t out, uint32_t k, uint32_t stride, uint32_t pad, uint32_t groups = 1, bool relu = false) {
-  Conv2dParams p;
-  p.out_channels = out;
-  p.kernel_h = p.kernel_w = k;
-  p.stride_h = p.stride_w = stride;
-  p.pad_top = p.pad_left = p.pad_bottom = p.pad_right = pad;
-  p.groups = groups;
-  p.relu = relu;
-  return p;
-}
-
 // Shapes that cover each variant's edges: tiles cut short, groups, strides, 11x11, 3x3
 // stride 1 (Winograd), rows past the texel kernel's unroll, LRN windows past the channels.
 std::vector<OpCase> conv_cases() {
-  return {OpCase{"k5_s3_groups3", {1, 9, 21, 20}, conv(27, 5, 3, 2, 3, true)},
-          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, conv(24, 11, 4, 0)},
-          OpCase{"k3_s1_pad1_groups2", {2, 32, 11, 13}, conv(40, 3, 1, 1, 2, true)}};
+  using network::square_conv;
+  return {OpCase{"k5_s3_groups3", {1, 9, 21, 20}, square_conv(27, 5, 3, 2, 3, true)},
+          OpCase{"k11_s4_like_conv1", {1, 3, 63, 61}, square_conv(24, 11, 4, 0, 1, false)},
+          OpCase{"k3_s1_pad1_groups2", {2, 32, 11, 13}, square_conv(40, 3, 1, 1, 2, true)}};
 }
 std::vector<OpCase> dense_cases() {
   return {OpCase{"odd_1001_to_37", {1, 1001, 1, 1}, DenseParams{37, false}},
@@ -58,11 +47,7 @@ std::vector<OpCase> dense_cases() {
           OpCase{"batch3_132_to_9", {3, 132, 1, 1}, DenseParams{9, true}}};
 }
 std::vector<OpCase> window_cases() {
-  MaxPool2dParams pool;
-  pool.kernel_h = pool.kernel_w = 3;
-  pool.stride_h = pool.stride_w = 2;
-  pool.ceil_mode = true;
-  return {OpCase{"pool3_s2_ceil", {2, 5, 13, 11}, pool},
+  return {OpCase{"pool3_s2_ceil", {2, 5, 13, 11}, network::square_pool(3, 2, true)},
           OpCase{"lrn5_strong_alpha", {2, 16, 7, 9}, LrnParams{5, 2.0f, 0.75f, 1.0f}},
           OpCase{"lrn7_beyond_channels", {1, 3, 9, 9}, LrnParams{7, 3.0f, 1.0f, 0.5f}}};
 }

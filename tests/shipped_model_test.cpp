@@ -23,7 +23,7 @@ namespace {
 // was shipped (0.63 mm, 0.32 deg, 0.27 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
 constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
-constexpr double kFp16BoundMm = 0.2, kFp16BoundDeg = 0.1;  // placeholder: set from the measurement below
+constexpr double kFp16BoundMm = 0.15, kFp16BoundDeg = 0.1;  // twice the largest move over the test pairs, below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
@@ -88,14 +88,15 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
 }
 
-// --precision fp16-weights on the same pairs: what holding the weights as fp16 moves each
-// estimate by. Over the 22 500 held-out test pairs (docs/evaluation.md, "fp16 weights")
-// the largest move was FP16_MAX_MM mm and FP16_MAX_DEG deg; the bounds are about twice that, far
-// below the model's own error, and far above what a misread weight would not exceed.
-TEST_F(ShippedModel, Fp16WeightsMoveEachEstimateByLittle) {
+// --precision fp16-weights and fp16 on the same pairs: what holding the weights (and the
+// activations) as fp16 moves each estimate by. Over the 22 500 held-out test pairs
+// (docs/benchmarks.md, "Precision") the largest move was 0.028 mm, 0.023 deg
+// (fp16-weights) and 0.064 mm, 0.046 deg (fp16); the bounds are about twice that: far below the
+// model's own error, far above nothing (an estimate identical to fp32's means nothing was
+// held as fp16), and a misread weight or activation moves estimates by millimetres.
+TEST_F(ShippedModel, Fp16StorageMovesEachEstimateByLittle) {
   const runtime::DeviceInfo& device = context().info();
-  if (!device.storage_buffer_16bit && !device.texel_buffers_fp16)
-    GTEST_SKIP() << device.name << " holds no fp16 weights (vkservo devices)";
+  if (!device.storage_buffer_16bit) GTEST_SKIP() << device.name << " has no 16-bit storage (vkservo devices)";
   const PairMaker paper_pairs = [](std::mt19937& rng, const servo::sim::Renderer&) {
     const Pose a = servo::sim::sample_pose(rng);
     return std::pair(a, servo::sim::sample_pose(rng));
@@ -103,23 +104,26 @@ TEST_F(ShippedModel, Fp16WeightsMoveEachEstimateByLittle) {
   network::KernelPolicy policy = network::KernelPolicy::from_environment();
   policy.precision = network::Precision::fp32;
   const Scores full = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, paper_pairs, policy);
-  policy.precision = network::Precision::fp16_weights;
-  const Scores half = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, paper_pairs, policy);
-  ASSERT_EQ(half.estimates.size(), full.estimates.size());
-  double worst_mm = 0, worst_deg = 0;
-  for (size_t i = 0; i < full.estimates.size(); ++i) {
-    const AxisErrors d = axis_errors(half.estimates[i], full.estimates[i]);
-    worst_mm = std::max({worst_mm, d.x_mm, d.y_mm, d.z_mm});
-    worst_deg = std::max({worst_deg, d.roll_deg, d.pitch_deg, d.yaw_deg});
+  for (network::Precision precision : {network::Precision::fp16_weights, network::Precision::fp16}) {
+    policy.precision = precision;
+    const Scores half = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, paper_pairs, policy);
+    ASSERT_EQ(half.estimates.size(), full.estimates.size());
+    double worst_mm = 0, worst_deg = 0;
+    for (size_t i = 0; i < full.estimates.size(); ++i) {
+      const AxisErrors d = axis_errors(half.estimates[i], full.estimates[i]);
+      worst_mm = std::max({worst_mm, d.x_mm, d.y_mm, d.z_mm});
+      worst_deg = std::max({worst_deg, d.roll_deg, d.pitch_deg, d.yaw_deg});
+    }
+    const std::string_view what = network::name(precision);
+    std::cout << what << " moves the " << full.pairs << " estimates by at most " << worst_mm << " mm, " << worst_deg
+              << " deg\n";
+    EXPECT_LT(worst_mm, kFp16BoundMm) << what;
+    EXPECT_LT(worst_deg, kFp16BoundDeg) << what;
+    EXPECT_GT(worst_mm + worst_deg, 0) << what << " gave the fp32 estimates bit for bit: was anything held as fp16?";
+    EXPECT_LT(half.model.mm / half.pairs, kBoundMm) << what;
+    EXPECT_LT(half.model.roll_pitch / half.pairs, kBoundRollPitchDeg) << what;
+    EXPECT_LT(half.model.yaw / half.pairs, kBoundYawDeg) << what;
   }
-  std::cout << "fp16 weights move the " << full.pairs << " estimates by at most " << worst_mm << " mm, " << worst_deg
-            << " deg\n";
-  EXPECT_LT(worst_mm, kFp16BoundMm);
-  EXPECT_LT(worst_deg, kFp16BoundDeg);
-  EXPECT_GT(worst_mm + worst_deg, 0) << "fp16 weights gave the fp32 estimates bit for bit: were they held as fp16?";
-  EXPECT_LT(half.model.mm / half.pairs, kBoundMm);
-  EXPECT_LT(half.model.roll_pitch / half.pairs, kBoundRollPitchDeg);
-  EXPECT_LT(half.model.yaw / half.pairs, kBoundYawDeg);
 }
 
 // The fine model (models/fine-w025.onnx) on the pairs it is for: one tilt, a move of up to
