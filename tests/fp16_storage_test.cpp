@@ -13,7 +13,10 @@
 // And the weights really take half the bytes (the biases stay fp32).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
+#include <span>
+#include <utility>
 
 #include "op_test_util.hpp"
 #include "vkservo/core/error.hpp"
@@ -157,14 +160,38 @@ double rounding_bound(const Case& c) {
   return activations ? 3 : 1;
 }
 
+// The largest error as a share of what fp16 storage allows, <= 1 to pass: `relative`
+// (in u) of each element's scale, plus the fp32 tolerance, plus at fp16 an absolute
+// 2 x 2^-24: fp16 holds values under 2^-14 (subnormals) on a fixed step of 2^-24, not a
+// relative one, so a tiny input or output is off by up to half that step (LRN's gain on
+// its input is at most 1 / bias^beta = 2 here). Also names the worst element.
+std::pair<double, std::string> share_of_bound(const reference::Result& expected, std::span<const float> got,
+                                              double relative, bool fp16_activations) {
+  const double absolute = fp16_activations ? 2.0 / (1 << 24) : 0.0;
+  double worst = 0;
+  std::string where;
+  for (size_t i = 0; i < got.size() && i < expected.value.size(); ++i) {
+    const double allowed = (relative * kHalfRoundoff + kFp32Tolerance) * expected.scale[i] + absolute;
+    const double share = std::abs(got[i] - expected.value[i]) / allowed;
+    if (!(share <= worst)) {
+      worst = share;
+      where = "element " + std::to_string(i) + ": got " + std::to_string(got[i]) + ", expected " +
+              std::to_string(expected.value[i]) + " (scale " + std::to_string(expected.scale[i]) + ")";
+    }
+  }
+  if (got.size() != expected.value.size()) return {INFINITY, "the output has the wrong size"};
+  return {worst, where};
+}
+
 TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
   const Case& c = GetParam();
   const bool activations = c.precision == Precision::fp16;
   const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
   const reference::OpData data = reference::random_op_data(c.op, seed());
   const reference::OpCheck rounded = reference::check_op(context(), c.op, data, 1, policy);
-  EXPECT_LE(rounded.comparison.max_error, rounding_bound(c) * kHalfRoundoff + kFp32Tolerance)
-      << "values as drawn: " << rounded.comparison.str();
+  const auto [share, where] =
+      share_of_bound(reference::reference_output(c.op, data), rounded.output, rounding_bound(c), activations);
+  EXPECT_LE(share, 1.0) << "values as drawn, worst at " << where << "; " << rounded.comparison.str();
   // Winograd rounds its transformed weights, which are not half values even when the
   // kernel's are: the bound above is its check.
   if (c.kernel != Kernel::conv_winograd) {
@@ -173,8 +200,10 @@ TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
     if (activations)
       for (float& x : halves.input) x = to_half_and_back(x);
     const reference::OpCheck exact = reference::check_op(context(), c.op, halves, 1, policy);
-    EXPECT_LE(exact.comparison.max_error, (activations ? kHalfRoundoff : 0) + kFp32Tolerance)
-        << "half-valued weights and inputs: " << exact.comparison.str();
+    const auto [exact_share, exact_where] =
+        share_of_bound(reference::reference_output(c.op, halves), exact.output, activations ? 1 : 0, activations);
+    EXPECT_LE(exact_share, 1.0) << "half-valued weights and inputs, worst at " << exact_where << "; "
+                                << exact.comparison.str();
   }
   if (is_window(c.kernel)) return;
   const uint64_t bias_bytes = data.bias.empty() ? 0 : data.bias.size() * sizeof(float);
@@ -193,6 +222,8 @@ INSTANTIATE_TEST_SUITE_P(Variants, Fp16Storage, ::testing::ValuesIn(cases()),
 class Fp16WeightErrors : public VulkanTest {};
 
 TEST_F(Fp16WeightErrors, AWeightPastHalfRangeIsRefusedNamingIt) {
+  if (!context().info().storage_buffer_16bit)
+    GTEST_SKIP() << context().info().name << " has no 16-bit storage: the layer is refused before its weights";
   const OpCase op{"huge", {1, 8, 1, 1}, DenseParams{2, false}};
   reference::OpData data = reference::random_op_data(op, seed());
   data.weight[5] = 1e6f;
