@@ -325,6 +325,18 @@ add_test(NAME readme.cpp_snippet_catches_a_stale_line COMMAND python3 ${CMAKE_CU
 set_tests_properties(readme.cpp_snippet_catches_a_stale_line PROPERTIES
   PASS_REGULAR_EXPRESSION "does not .in this order.: estimator.estimate_old.cv::imread.argv.3...;")
 
+# Every vkservo command in the README's and the docs' shell blocks parses: the subcommand
+# exists and has each flag named; the scripts they run exist. The stale fixture shows a
+# flag, a subcommand and a script that went away are each caught.
+add_test(NAME readme.commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py ${CMAKE_SOURCE_DIR}/README.md
+  $<TARGET_FILE:vkservo_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/docs/evaluation.md ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+  ${CMAKE_SOURCE_DIR}/docs/reliability.md ${CMAKE_SOURCE_DIR}/models/paper-w025.md ${CMAKE_SOURCE_DIR}/models/fine-w025.md
+  ${CMAKE_SOURCE_DIR}/models/wide-w025.md)
+add_test(NAME readme.commands_catches_stale_ones COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/stale_commands.md $<TARGET_FILE:vkservo_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(readme.commands_catches_stale_ones PROPERTIES PASS_REGULAR_EXPRESSION
+  "has no option --no-such-flag.*vkservo calibrate. is not a subcommand.*runs scripts/no_such_script.sh, which is not")
+
 # find_package(vkservo) as a user's project does it: the build installed into a fresh
 # prefix, a consumer configured, built and run against it (the shipped model, two
 # images), and the installed tool run elsewhere with the shipped model by name. Not in a
