@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libonnx-dev libprotobuf-dev protobuf-compiler
   python3-numpy python3-onnx python3-opencv python3-torch python3-tqdm python3-matplotlib
-  python3-dev pybind11-dev python3-pytest python3-torchvision
+  python3-dev pybind11-dev python3-pytest python3-torchvision python3-flake8
   libtcmalloc-minimal4
   clang libclang-rt-14-dev llvm-14
 )

@@ -325,6 +325,10 @@ add_test(NAME readme.cpp_snippet_catches_a_stale_line COMMAND python3 ${CMAKE_CU
 set_tests_properties(readme.cpp_snippet_catches_a_stale_line PROPERTIES
   PASS_REGULAR_EXPRESSION "does not .in this order.: estimator.estimate_old.cv::imread.argv.3...;")
 
+# The Python style (.flake8; python3-flake8 from scripts/setup.sh) of the tools, benchmark
+# and test scripts.
+add_test(NAME style.flake8 COMMAND /usr/bin/python3 -m flake8 tools bench tests python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
 # Every vkservo command in the README's and the docs' shell blocks parses: the subcommand
 # exists and has each flag named; the scripts they run exist. The stale fixture shows a
 # flag, a subcommand and a script that went away are each caught.

@@ -16,12 +16,14 @@ def main(path: str) -> None:
     context = data["context"]
     print(f"Run {context['date']} on {context.get('host_name', '?')}, "
           f"{context['num_cpus']} CPUs; medians of {rows[0].get('repetitions', 1) if rows else 0} repetitions.\n")
+
     def name_of(b):
         return (b["run_name"].replace("/min_time:0.500", "").replace("/manual_time", "")
                 .replace("/iterations:3", "").replace("/real_time", ""))
 
     # The peaks of the same run: each layer as a share of the silicon's and the driver's.
     peaks = {name_of(b): b for b in rows}
+
     def peak(name, key):
         return peaks.get(name, {}).get(key)
     fma_native, fma_driver = peak("native/fma_avx2", "GFLOP/s"), peak("roofline/peak_fma", "GFLOP/s")
@@ -43,6 +45,7 @@ def main(path: str) -> None:
         print(f"| {name} | {time} | {cells[0]} | {cells[1]} | "
               f"{share(flops, fma_native) if layer else ''} | {share(flops, fma_driver) if layer else ''} | "
               f"{share(bytes_, read_native) if layer else ''} | {share(bytes_, read_texel) if layer else ''} |")
+
 
 if __name__ == "__main__":
     main(sys.argv[1])

@@ -48,7 +48,8 @@ def main() -> None:
             b = torch.from_numpy(np.stack([data.groups[g][0][j] for g, _, j in chunk]))
             for (g, i, j), out in zip(chunk, net(a, b).numpy()):
                 truth = train.label(data.groups[g][1][i], data.groups[g][1][j])
-                rpy = train.rpy_deg(train.quaternion_to_matrix(out[3:])) - train.rpy_deg(train.quaternion_to_matrix(truth[3:]))
+                rpy = (train.rpy_deg(train.quaternion_to_matrix(out[3:]))
+                       - train.rpy_deg(train.quaternion_to_matrix(truth[3:])))
                 errors.append(np.concatenate([(out[:3] - truth[:3]) * 1000, rpy]))
     e = np.array(errors)
     print(f"{len(e)} validation pairs; mean absolute error " +

@@ -151,7 +151,8 @@ def reshape_zero_minus1(path: Path) -> None:
     """Each flatten's shape [1, -1] rewritten as ONNX's [0, -1] (0: copy the batch size)."""
     model = onnx.load(str(path))
     rewritten = 0
-    for tensor in list(model.graph.initializer) + [n.attribute[0].t for n in model.graph.node if n.op_type == "Constant"]:
+    constants = [n.attribute[0].t for n in model.graph.node if n.op_type == "Constant"]
+    for tensor in list(model.graph.initializer) + constants:
         if list(numpy_helper.to_array(tensor)) == [1, -1]:
             tensor.CopyFrom(numpy_helper.from_array(np.array([0, -1], np.int64), tensor.name))
             rewritten += 1
@@ -191,7 +192,8 @@ DYNAMIC = {"image_a": {0: "batch"}, "image_b": {0: "batch"}, "pose": {0: "batch"
 VARIANTS = {
     "published_vsnet": ("the published VSNet forward, `a.view(a.size(0), H * W * C)` (a Reshape to a constant [1, K])",
                         lambda: PublishedVSNet("view_size0_k"), {}, None),
-    "view_size0_minus1": ("`x.view(x.size(0), -1)`: a Reshape to [1, -1]", lambda: PublishedVSNet("view_size0_minus1"), {}, None),
+    "view_size0_minus1": ("`x.view(x.size(0), -1)`: a Reshape to [1, -1]",
+                          lambda: PublishedVSNet("view_size0_minus1"), {}, None),
     "view_minus1_k": ("`x.view(-1, K)`: a Reshape to [-1, K]", lambda: PublishedVSNet("view_minus1_k"), {}, None),
     "reshape_1_k": ("`torch.reshape(x, (1, K))`: a Reshape to [1, K]", lambda: PublishedVSNet("reshape_1_k"), {}, None),
     "reshape_0_minus1": ("a Reshape to ONNX's [0, -1] (0: the input's batch size)",
@@ -204,18 +206,21 @@ VARIANTS = {
                              lambda: PublishedVSNet("view_size0_minus1"), {"dynamic_axes": DYNAMIC}, None),
     "no_constant_folding": ("`do_constant_folding=False`: Constant nodes and a computed shape",
                             lambda: PublishedVSNet("view_size0_k"), {"do_constant_folding": False}, None),
-    "training_mode": ("exported with `training=TrainingMode.TRAINING`: Dropout nodes with training_mode (run as inference)",
+    "training_mode": ("exported with `training=TrainingMode.TRAINING`: Dropout nodes with training_mode "
+                      "(run as inference)",
                       lambda: PublishedVSNet("view_size0_k"), {"training": torch.onnx.TrainingMode.TRAINING}, None),
     "initializers_as_inputs": ("`keep_initializers_as_inputs=True`: weights listed as graph inputs too",
                                lambda: PublishedVSNet("view_size0_k"), {"keep_initializers_as_inputs": True}, None),
     "weights_as_constants": ("weights in Constant nodes instead of initializers",
                              lambda: PublishedVSNet("view_size0_k"), {}, weights_as_constants),
-    "torchvision_alexnet": ("the published class layout on `torchvision.models.alexnet()`: its `features`, avgpool unused",
+    "torchvision_alexnet": ("the published class layout on `torchvision.models.alexnet()`: its `features`, "
+                            "avgpool unused",
                             TorchvisionVSNet, {}, None),
 }
 for opset in range(9, 18):
     if opset != 13:  # 13 is every other variant's
-        VARIANTS[f"opset{opset}"] = (f"opset {opset}", lambda: PublishedVSNet("view_size0_k"), {"opset_version": opset}, None)
+        VARIANTS[f"opset{opset}"] = (f"opset {opset}", lambda: PublishedVSNet("view_size0_k"),
+                                     {"opset_version": opset}, None)
 
 
 def export(name: str, out: Path) -> str:

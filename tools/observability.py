@@ -92,6 +92,7 @@ def sideways_lookalike(input_width: int) -> None:
     print(f"  lit from the camera (--ring-light, --gloss), the highlight at the camera's foot lies {foot:.2f} px apart "
           f"in the two images: the light separates them")
 
+
 AXES = ["x mm", "y mm", "z mm", "roll deg", "pitch deg", "yaw deg"]
 
 
@@ -121,13 +122,14 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dataset", type=Path, help="a `vkservo dataset` directory of connector A1, A2 or A3")
     p.add_argument("--samples", type=int, default=600)
-    p.add_argument("--input-width", type=int, default=227, help="the network's input width (the image is resized to it)")
+    p.add_argument("--input-width", type=int, default=227,
+                   help="the network's input width (the image is resized to it)")
     args = p.parse_args()
     sideways_lookalike(args.input_width)
     if not args.dataset:
         return
     with open(args.dataset / "labels.csv") as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1 : args.samples + 1]
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))][1:args.samples + 1]
     features, labels = [], []
     for row in rows:
         found = blob_features(cv2.imread(str(args.dataset / row[0]), cv2.IMREAD_COLOR))
@@ -135,14 +137,16 @@ def main() -> None:
             features.append(found)
             labels.append(label_axes([float(v) for v in row[2:9]]))
     if len(features) < 20:
-        raise SystemExit(f"{args.dataset}: found the blue connector in only {len(features)} images (is it an A connector?)")
-    f, l = np.array(features), np.array(labels)
+        raise SystemExit(f"{args.dataset}: found the blue connector in only {len(features)} images "
+                         "(is it an A connector?)")
+    f, truth = np.array(features), np.array(labels)
     print(f"{len(f)} images of {args.dataset}; least squares on the connector's centre, length and angle")
     print(f"{'axis':<10} {'spread (std)':>12} {'unexplained':>12} {'explained':>10}")
     for k, name in enumerate(AXES):
-        coefficients, *_ = np.linalg.lstsq(f, l[:, k], rcond=None)
-        residual = (l[:, k] - f @ coefficients).std()
-        print(f"{name:<10} {l[:, k].std():12.2f} {residual:12.2f} {100 * (1 - residual ** 2 / l[:, k].var()):9.0f}%")
+        coefficients, *_ = np.linalg.lstsq(f, truth[:, k], rcond=None)
+        residual = (truth[:, k] - f @ coefficients).std()
+        explained = 100 * (1 - residual ** 2 / truth[:, k].var())
+        print(f"{name:<10} {truth[:, k].std():12.2f} {residual:12.2f} {explained:9.0f}%")
 
 
 if __name__ == "__main__":

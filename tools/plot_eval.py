@@ -44,8 +44,8 @@ def main(directory: Path, method: str = "one_order") -> None:
         thresholds = np.linspace(0, limit, 200)
         for n in names:
             values = data[n][:, k]
-            ax.plot(thresholds, [(values <= t).mean() for t in thresholds], label=n + (" (held out)" if n in held else ""),
-                    linestyle="--" if n in held else "-")
+            ax.plot(thresholds, [(values <= t).mean() for t in thresholds],
+                    label=n + (" (held out)" if n in held else ""), linestyle="--" if n in held else "-")
         ax.set_title(axis.replace("_", " (") + ")")
         ax.set_xlabel("threshold")
         ax.grid(alpha=0.3)

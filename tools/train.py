@@ -130,11 +130,13 @@ class Dataset:
             a_images.append(images[i])
             b_images.append(images[j])
             labels.append(label(poses[i], poses[j]))
-        return torch.from_numpy(np.stack(a_images)), torch.from_numpy(np.stack(b_images)), torch.from_numpy(np.stack(labels))
+        return (torch.from_numpy(np.stack(a_images)), torch.from_numpy(np.stack(b_images)),
+                torch.from_numpy(np.stack(labels)))
 
     def all_pairs(self, limit: int, rng: np.random.Generator):
         """Up to `limit` pairs, each pair of a connector's samples at most once."""
-        pairs = [(g, i, j) for g, (images, _) in enumerate(self.groups) for i in range(len(images)) for j in range(len(images))]
+        pairs = [(g, i, j) for g, (images, _) in enumerate(self.groups)
+                 for i in range(len(images)) for j in range(len(images))]
         rng.shuffle(pairs)
         return pairs[:limit]
 
@@ -193,7 +195,8 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--val-pairs", type=int, default=800)
     p.add_argument("--translation-weight", type=float, default=W_TRANSLATION,
-                   help="w of the loss (the paper's 0.99, translation in metres); lower gives rotation more of the gradient")
+                   help="w of the loss (the paper's 0.99, translation in metres); "
+                   "lower gives rotation more of the gradient")
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
@@ -256,7 +259,8 @@ def main() -> None:
         score = err[:3].mean() + err[3:].mean()  # mm + degrees
         history.append({"epoch": epoch + 1, "loss": running, "val_mm": err[:3].tolist(), "val_deg": err[3:].tolist(),
                         "lr": optimiser.param_groups[0]["lr"], "minutes": (time.time() - started) / 60})
-        print(f"epoch {epoch + 1}: loss {running:.5f}, validation error x/y/z {err[0]:.2f} {err[1]:.2f} {err[2]:.2f} mm, "
+        print(f"epoch {epoch + 1}: loss {running:.5f}, "
+              f"validation error x/y/z {err[0]:.2f} {err[1]:.2f} {err[2]:.2f} mm, "
               f"roll/pitch/yaw {err[3]:.2f} {err[4]:.2f} {err[5]:.2f} deg", flush=True)
         if score < best:
             best = score
