@@ -18,6 +18,7 @@ option(VKSERVO_BUILD_EXAMPLES "Build the examples (examples/)" ${PROJECT_IS_TOP_
 option(VKSERVO_BUILD_PYTHON "Build the Python module where pybind11 is found" ON)
 option(VKSERVO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VKSERVO_FUZZ "Build the libFuzzer targets (clang; implies VKSERVO_SANITIZE)" OFF)
+option(VKSERVO_WERROR "Treat compiler warnings as errors (CI: VKSERVO_WERROR=1 in .ci/run)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -27,6 +28,9 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # Vulkan structs are initialised as {sType} by design: the rest is zero.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(VKSERVO_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(VKSERVO_SANITIZE OR VKSERVO_FUZZ)
   # Any undefined behaviour ends the process (a test or fuzz run then fails), as a memory error does.
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
