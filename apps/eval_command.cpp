@@ -64,10 +64,8 @@ void print_hard_cases(const eval::HardCases& cases, bool known_tilt) {
   }
 }
 
-void print_report(const eval::EvalReport& report, const EvalCommandOptions& o, const Estimator& estimator) {
-  const network::NetworkDesc& desc = estimator.model();
-  std::cout << "model " << o.estimator.model << " (" << desc.architecture << ", " << desc.height << "x" << desc.width
-            << ") on " << estimator.device().name << "\n\nsingle shot, test pairs (mean absolute error per axis):\n";
+void print_single_shot(const eval::EvalReport& report, const EvalCommandOptions& o) {
+  std::cout << "single shot, test pairs (mean absolute error per axis):\n";
   std::printf("%-10s %6s %6s %6s   %6s %6s %6s  %7s\n", "connector", "e_x", "e_y", "e_z", "e_roll", "e_pitch", "e_yaw",
               "pairs");
   std::printf("%-10s %6s %6s %6s   %6s %6s %6s\n", "", "mm", "mm", "mm", "deg", "deg", "deg");
@@ -80,7 +78,9 @@ void print_report(const eval::EvalReport& report, const EvalCommandOptions& o, c
   print_totals(report, eval::both_orders);
   std::cout << "both orders, and the reference's tilt known (roll and pitch from the kinematics, known_tilt.hpp):\n";
   print_totals(report, eval::known_tilt);
+}
 
+void print_trials_and_cases(const eval::EvalReport& report, const EvalCommandOptions& o) {
   const bool tilt = o.eval.known_tilt;
   std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o.one_order ? "one order" : "both orders")
             << ": one shot from a random test pose; iterative from up to " << o.eval.offset_mm << " mm / "
@@ -98,6 +98,18 @@ void print_report(const eval::EvalReport& report, const EvalCommandOptions& o, c
   if (report.hard) print_hard_cases(*report.hard, tilt);
 }
 
+void print_report(const eval::EvalReport& report, const EvalCommandOptions& o, const Estimator& estimator) {
+  const network::NetworkDesc& desc = estimator.model();
+  std::cout << "model " << o.estimator.model << " (" << desc.architecture << ", " << desc.height << "x" << desc.width
+            << ") on " << estimator.device().name << "\n\n";
+  if (o.eval.pairs == 0) {
+    std::cout << "single shot: not run (--pairs 0)\n";
+  } else {
+    print_single_shot(report, o);
+  }
+  print_trials_and_cases(report, o);
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -110,7 +122,8 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   command->add_option("--connectors", e.connectors, "connectors to evaluate")->delimiter(',');
   command->add_option("--held-out", e.held_out, "the connector left out of training (marked in the tables)");
-  command->add_option("--pairs", e.pairs, "largest number of test pairs per connector (n^2 from the first n samples)")
+  command->add_option("--pairs", e.pairs,
+                      "largest number of test pairs per connector (n^2 from the first n samples; 0: no single shot)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--trials", e.trials, "insertion trials per connector")->check(CLI::NonNegativeNumber);
   command->add_option("--offset-mm", e.offset_mm, "largest start offset of the iterative trials");

@@ -4,7 +4,9 @@
 // layers. In the same process: the driver's roofline (FMA, storage copy, texel read
 // shaders on the same device) and the silicon's (native FMA and read bandwidth on every
 // hardware thread), so each layer can be stated as a share of both. Each op's output is
-// checked against the CPU reference before it is timed.
+// checked against the CPU reference before it is timed. Rows "paper-fp16-weights/..." and
+// "paper-fp16/..." time the same layers with fp16 weights (conv, dense) and with fp16
+// weights and activations (every layer): --precision's cost or gain per kernel.
 //
 //   build/bench/vkservo_bench_kernels --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //       --benchmark_out=build/kernels.json --benchmark_out_format=json   (one command)
@@ -15,6 +17,7 @@
 
 #include "native_peak.hpp"
 #include "op_check.hpp"
+#include "vkservo/core/error.hpp"
 #include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/network/roofline.hpp"
@@ -31,9 +34,17 @@ runtime::Context& shared_context() {
 void time_op(benchmark::State& state, const network::OpCase& op, const network::KernelPolicy& policy) {
   runtime::Context& context = shared_context();
   const reference::OpData data = reference::random_op_data(op, 1234);
-  // Correctness first: a wrong kernel's speed means nothing.
-  const reference::OpCheck check = reference::check_op(context, op, data, 1, policy);
-  if (check.comparison.max_error > 1e-5) {
+  // Correctness first: a wrong kernel's speed means nothing. fp16 storage adds its
+  // rounding, a few u = 2^-11 (tests/fp16_storage_test.cpp bounds it); a wrong kernel errs by ~1.
+  const double tolerance = policy.precision == network::Precision::fp32 ? 1e-5 : 8.0 / 2048;
+  reference::OpCheck check;
+  try {
+    check = reference::check_op(context, op, data, 1, policy);
+  } catch (const Error& e) {  // a variant that cannot hold this precision here
+    state.SkipWithError(e.what());
+    return;
+  }
+  if (check.comparison.max_error > tolerance) {
     state.SkipWithError(("output differs from the CPU reference: " + check.comparison.str()).c_str());
     return;
   }
@@ -42,8 +53,9 @@ void time_op(benchmark::State& state, const network::OpCase& op, const network::
   chain.build();
   chain.run(data.input);  // warm-up
   const double flops = chain.layers().front()->flops(op.input);
-  const double bytes = static_cast<double>(chain.layers().front()->weight_bytes() + op.input.bytes() +
-                                     chain.output_shape().bytes());
+  const uint32_t element = network::activation_element_bytes(policy.precision);
+  const double bytes = static_cast<double>(chain.layers().front()->weight_bytes() + op.input.bytes(element) +
+                                           chain.output_shape().bytes(element));
   for (auto _ : state) {
     chain.run(data.input);
     state.SetIterationTime(chain.sequence().total_milliseconds() * 1e-3);
@@ -110,13 +122,23 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("native/fma_avx512", bench::native_fma, true)->UseManualTime()->Iterations(3);
   benchmark::RegisterBenchmark("native/read", bench::native_read)->UseManualTime()->Iterations(3);
   const runtime::DeviceInfo& device = bench::shared_context().info();
-  for (const network::OpCase& op : network::paper_op_cases(2, 1))
-    for (const auto& [variant, policy] : network::KernelTuner::variants(op, device))
-      benchmark::RegisterBenchmark(("paper/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
-                                   [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(0.5);
+  using network::Precision;
+  for (Precision precision : {Precision::fp32, Precision::fp16_weights, Precision::fp16})
+    for (const network::OpCase& op : network::paper_op_cases(2, 1)) {
+      const bool weights = std::holds_alternative<network::Conv2dParams>(op.params) ||
+                           std::holds_alternative<network::DenseParams>(op.params);
+      if (precision == Precision::fp16_weights && !weights) continue;
+      const std::string group =
+          precision == Precision::fp32 ? "paper" : "paper-" + std::string(network::name(precision));
+      for (auto [variant, policy] : network::KernelTuner::variants(op, device)) {
+        policy.precision = precision;
+        benchmark::RegisterBenchmark((group + "/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
+                                     [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.5);
+      }
+    }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   std::cout << "device: " << device.name << " (" << device.driver << ")\n";

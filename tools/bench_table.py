@@ -41,7 +41,7 @@ def main(path: str) -> None:
         native = name.startswith("native/")  # rates only: their time is not a device time
         time = "" if native else f"{b['real_time']:.3f}"
         cells = ["" if r is None else f"{r:.2f}" for r in (flops, bytes_)]
-        layer = name.startswith("paper/")
+        layer = name.startswith("paper")  # paper/, paper-fp16-weights/, paper-fp16/
         print(f"| {name} | {time} | {cells[0]} | {cells[1]} | "
               f"{share(flops, fma_native) if layer else ''} | {share(flops, fma_driver) if layer else ''} | "
               f"{share(bytes_, read_native) if layer else ''} | {share(bytes_, read_texel) if layer else ''} |")
