@@ -39,8 +39,9 @@ struct EstimatorOptions {
   // Kernel variants and tuning. Default: network::KernelPolicy::from_environment()
   // (VKSERVO_CONV_KERNEL, VKSERVO_TUNE, ...).
   std::optional<network::KernelPolicy> kernels;
-  // How weights are held on the device (fp32, or fp16-weights: half the bytes, fp32
-  // arithmetic; network/kernel_policy.hpp). Set, it replaces the kernels' precision.
+  // How weights and activations are held on the device: fp32, fp16_weights (half the
+  // weight bytes) or fp16 (the activations too); arithmetic stays fp32
+  // (network/kernel_policy.hpp). Set, it replaces the kernels' precision.
   std::optional<network::Precision> precision;
   // Estimate from both orders of each pair and average them (a second head run).
   bool both_orders = true;
