@@ -268,6 +268,11 @@ if(TARGET vkservo_cli)
   add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --known-tilt --wide-model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
   set_tests_properties(cli.eval PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
     PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*insertion trials.*the wide model .*paper_small.onnx for far starts.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  # --pairs 0: no single shot, said so (a table of n = 1 would be one identical pair).
+  set(eval_pairs0_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli-pairs0)
+  add_test(NAME cli.eval_pairs_0_runs_no_single_shot COMMAND sh -c "rm -rf '${eval_pairs0_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_pairs0_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_pairs0_dir}/data' --connectors B1 --pairs 0 --trials 0 --hard-tests 0")
+  set_tests_properties(cli.eval_pairs_0_runs_no_single_shot PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none;VKSERVO_TUNE=off"
+    PASS_REGULAR_EXPRESSION "single shot: not run [(]--pairs 0[)]\n\ninsertion trials" FAIL_REGULAR_EXPRESSION "e_roll")
   add_test(NAME cli.eval_wide_model_needs_known_tilt COMMAND vkservo_cli eval --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx
     --wide-model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   set_tests_properties(cli.eval_wide_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "take part in the known-tilt trials: add --known-tilt")
