@@ -238,10 +238,14 @@ PoseVector SiameseProgram::run_head(std::span<const float> features_a, std::span
   if (features_a.size() != feature_count() || features_b.size() != feature_count())
     throw InputError("run_head() takes " + std::to_string(feature_count()) + " features per image");
   const runtime::BufferSlice all = runtime::BufferSlice::whole(*features_);
-  runtime::upload(context_, all.sub(slot_of_a() * feature_bytes_, feature_bytes_),
-                  std::span<const std::byte>(to_bytes(features_a, element_)));
-  runtime::upload(context_, all.sub((1 - slot_of_a()) * feature_bytes_, feature_bytes_),
-                  std::span<const std::byte>(to_bytes(features_b, element_)));
+  // Per pair in an evaluation: fp32 features go up as they are, fp16 ones are rounded first.
+  auto upload = [&](uint32_t slot, std::span<const float> features) {
+    const runtime::BufferSlice destination = all.sub(slot * feature_bytes_, feature_bytes_);
+    if (element_ == sizeof(float)) runtime::upload(context_, destination, features);
+    else runtime::upload(context_, destination, std::span<const std::byte>(to_bytes(features, element_)));
+  };
+  upload(slot_of_a(), features_a);
+  upload(1 - slot_of_a(), features_b);
   has_reference_ = false;
   head_only_->run();
   return read_output();
