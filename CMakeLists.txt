@@ -18,7 +18,7 @@ option(VKSERVO_BUILD_EXAMPLES "Build the examples (examples/)" ${PROJECT_IS_TOP_
 option(VKSERVO_BUILD_PYTHON "Build the Python module where pybind11 is found" ON)
 option(VKSERVO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VKSERVO_FUZZ "Build the libFuzzer targets (clang; implies VKSERVO_SANITIZE)" OFF)
-option(VKSERVO_WERROR "Treat compiler warnings as errors (CI: VKSERVO_WERROR=1 in .ci/run)" OFF)
+option(VKSERVO_WERROR "Treat compiler warnings as errors (CI's gcc build: VKSERVO_WERROR=1 in .ci/run)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
