@@ -106,7 +106,7 @@ if(TARGET vkservo_cli)
   set_tests_properties(cli.render_nan_pose PROPERTIES PASS_REGULAR_EXPRESSION "not (a )?(finite|number)")
   add_test(NAME cli.render_bad_texture COMMAND vkservo_cli render --texture ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.golden
     --texture-size 100 80 --out ${sim_out}-texture.png)
-  set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "cannot read the image")
+  set_tests_properties(cli.render_bad_texture PROPERTIES PASS_REGULAR_EXPRESSION "paper_small.golden: not a PNG, JPEG, BMP")
   # Bad numbers and paths are refused by the parser or before any work: a message and an
   # exit status of 1 (a bad input) or 2 (a bad command line), never a signal (128 and up).
   function(vkservo_cli_refuses name regex)

@@ -122,23 +122,75 @@ TEST_F(FilesTest, OutputDirectoriesAreNewOrEmpty) {
   EXPECT_THROW(create_output_directory(dir_ / "file"), InputError);
 }
 
-// Real encoders' headers, at fresh random sizes: the header reader agrees with them.
+std::string_view as_text(const std::vector<unsigned char>& bytes) {
+  return std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+// Real encoders' headers, at fresh random sizes, in each format vkservo takes: the
+// signature names the format and the header reader agrees with the encoder's size.
 TEST_F(FilesTest, ImageHeadersGiveTheEncodedSize) {
   std::mt19937 rng(std::random_device{}());
   std::uniform_int_distribution<int> side(1, 300);
-  for (const char* extension : {".png", ".jpg"}) {
+  const std::pair<const char*, ImageFormat> formats[] = {
+      {".png", ImageFormat::png},  {".jpg", ImageFormat::jpeg},  {".bmp", ImageFormat::bmp},
+      {".ppm", ImageFormat::pnm},  {".pgm", ImageFormat::pnm},   {".tiff", ImageFormat::tiff},
+      {".webp", ImageFormat::webp}};
+  for (const auto& [extension, format] : formats) {
     for (int trial = 0; trial < 5; ++trial) {
-      const cv::Mat image(side(rng), side(rng), CV_8UC3, cv::Scalar(20, 80, 140));
+      const int channels = std::string_view(extension) == ".pgm" ? 1 : 3;
+      const cv::Mat image(side(rng), side(rng), CV_8UC(channels), cv::Scalar(20, 80, 140));
+      std::vector<int> parameters;
+      if (std::string_view(extension) == ".webp" && trial % 2 == 1) parameters = {cv::IMWRITE_WEBP_QUALITY, 101};  // lossless
       std::vector<unsigned char> bytes;
-      ASSERT_TRUE(cv::imencode(extension, image, bytes));
-      const auto extent = image_extent_from_header(std::string_view(reinterpret_cast<char*>(bytes.data()), bytes.size()));
+      ASSERT_TRUE(cv::imencode(extension, image, bytes, parameters));
+      EXPECT_EQ(image_format_from_signature(as_text(bytes)), format) << extension;
+      const auto extent = image_extent_from_header(as_text(bytes));
       ASSERT_TRUE(extent.has_value()) << extension;
       EXPECT_EQ(extent->width, uint64_t(image.cols)) << extension;
       EXPECT_EQ(extent->height, uint64_t(image.rows)) << extension;
     }
   }
-  EXPECT_FALSE(image_extent_from_header("P6\n3 2\n255\n").has_value());  // PPM: the decoder judges it
+  EXPECT_EQ(image_extent_from_header("P6 # a comment\n3\n# another\n2 255\n")->width, 3u);
+  EXPECT_FALSE(image_extent_from_header("P6\n3").has_value());  // truncated: the decoder judges it
   EXPECT_FALSE(image_extent_from_header(std::string("\xFF\xD8\xFF", 3)).has_value());
+}
+
+// Formats OpenCV decodes but vkservo does not hand it (its DICOM decoder aborted the
+// process on a fuzzed file): refused by name before any decoder runs.
+TEST_F(FilesTest, OtherImageFormatsAreRefusedBeforeDecoding) {
+  std::string dicom(128, '\xd9');  // a DICOM preamble, then its magic
+  dicom += "DICM\x01\x01\x01\x02SV\x95\x95";
+  std::vector<std::string> others = {dicom, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n",
+                                     std::string("\x59\xA6\x6A\x95", 4) + std::string(28, '\0'),  // Sun raster
+                                     std::string("\x76\x2f\x31\x01", 4) + std::string(28, '\0'),  // OpenEXR
+                                     "Pf\n2 2\n-1\n", "P7\nWIDTH 2\n", "plain text"};
+  for (const char* extension : {".jp2", ".exr", ".hdr", ".ras"}) {
+    std::vector<unsigned char> bytes;
+    const cv::Mat image = std::string_view(extension) == ".exr" ? cv::Mat(64, 64, CV_32FC3, cv::Scalar(0.5))
+                                                                : cv::Mat(64, 64, CV_8UC3, cv::Scalar(9));
+    ASSERT_TRUE(cv::imencode(extension, image, bytes)) << extension;
+    others.emplace_back(as_text(bytes));
+  }
+  for (const std::string& bytes : others) {
+    EXPECT_FALSE(image_format_from_signature(bytes).has_value()) << bytes.substr(0, 12);
+    try {
+      check_image_bytes(bytes, "frame.dcm");
+      ADD_FAILURE() << bytes.substr(0, 12) << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("frame.dcm: not a PNG, JPEG, BMP"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(check_image_bytes("", "empty.png"), InputError);
+}
+
+TEST_F(FilesTest, BmpAndPnmHeadersClaimingTooManyPixelsAreRefused) {
+  std::vector<unsigned char> bmp;
+  ASSERT_TRUE(cv::imencode(".bmp", cv::Mat(4, 4, CV_8UC3, cv::Scalar(7)), bmp));
+  bmp[22] = 0x00, bmp[23] = 0x00, bmp[24] = 0x00, bmp[25] = 0x80;  // height INT32_MIN, stored top-down
+  EXPECT_THROW(check_image_bytes(as_text(bmp), "huge.bmp"), InputError);
+  EXPECT_THROW(check_image_bytes("P5\n20000 10\n255\n", "huge.pgm"), InputError);
+  EXPECT_THROW(check_image_bytes("P5 99999999999999999999999 1 255\n", "huge.pgm"), InputError);
+  EXPECT_NO_THROW(check_image_bytes("P5\n16384 10\n255\n", "wide.pgm"));
 }
 
 TEST_F(FilesTest, AnImageClaimingTooManyPixelsIsRefusedBeforeDecoding) {

@@ -54,7 +54,6 @@ std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, 
 
 cv::Mat decode_image(std::string_view bytes, const std::string& what) {
   check_image_bytes(bytes, what);
-  if (bytes.empty()) throw InputError(what + ": cannot read the image (the file is empty)");
   cv::Mat image;
   try {
     image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
@@ -62,7 +61,7 @@ cv::Mat decode_image(std::string_view bytes, const std::string& what) {
   } catch (const cv::Exception& error) {
     throw InputError(what + ": cannot read the image: " + error.msg);
   }
-  if (image.empty()) throw InputError(what + ": cannot read the image (not a format OpenCV decodes, or damaged)");
+  if (image.empty()) throw InputError(what + ": cannot read the image (damaged, or a variant its decoder does not take)");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }
