@@ -4,6 +4,8 @@ add_library(vkservo_runtime
   src/device_limits.cpp
   src/context.cpp
   src/pipeline_cache.cpp
+  src/shader_interface.cpp
+  src/push_constants.cpp
   src/pipeline.cpp
   src/buffer.cpp
   src/transfer.cpp

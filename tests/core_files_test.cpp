@@ -190,6 +190,8 @@ TEST_F(FilesTest, BmpAndPnmHeadersClaimingTooManyPixelsAreRefused) {
   EXPECT_THROW(check_image_bytes(as_text(bmp), "huge.bmp"), InputError);
   EXPECT_THROW(check_image_bytes("P5\n20000 10\n255\n", "huge.pgm"), InputError);
   EXPECT_THROW(check_image_bytes("P5 99999999999999999999999 1 255\n", "huge.pgm"), InputError);
+  // fuzz_image: OpenCV takes any one byte after a number as its end (98160 x 8160)
+  EXPECT_THROW(check_image_bytes("P6\n98160\xff" "8160\xff" "8160\xff\xd8\xff" "3020", "huge.ppm"), InputError);
   EXPECT_NO_THROW(check_image_bytes("P5\n16384 10\n255\n", "wide.pgm"));
 }
 

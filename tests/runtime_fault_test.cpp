@@ -25,7 +25,7 @@ using runtime::BufferSlice;
 // A context, buffers and a sequence of `copies` ping-pong copies of `floats` floats each.
 struct CopyWork {
   CopyWork(runtime::ContextOptions options, uint32_t floats, int copies) : context(std::move(options)) {
-    const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}});
+    const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_copy, {64, 1, 1}, {}});
     arena = std::make_unique<runtime::DescriptorArena>(context, 2, 4);
     for (int i = 0; i < 2; ++i)
       buffers.emplace_back(context, uint64_t{floats} * sizeof(float), runtime::MemoryUse::device, "buffer");
@@ -36,7 +36,8 @@ struct CopyWork {
     const uint32_t count = floats / 4;
     for (int i = 0; i < copies; ++i) {
       const auto& bindings = i % 2 ? backward : forward;
-      sequence->dispatch(pipeline, sets[i % 2], count, runtime::linear_grid(count, 64, context.info()), {bindings[0]},
+      sequence->dispatch(pipeline, sets[i % 2], runtime::PushConstants(pipeline).set("count", count),
+                         runtime::linear_grid(count, 64, context.info()), {bindings[0]},
                          {bindings[1]}, "copy");
     }
   }
@@ -100,7 +101,7 @@ TEST_F(FaultTest, AnInjectedFaultLosesTheContextAndLaterWorkIsRefused) {
       EXPECT_NE(std::string(error.what()).find(fault.said), std::string::npos) << error.what();
       EXPECT_TRUE(work.context.lost());
       EXPECT_THROW(work.sequence->run(), DeviceError);
-      EXPECT_THROW(work.context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {32, 1, 1}, {}}),
+      EXPECT_THROW(work.context.pipeline({shaders::ShaderId::roofline_copy, {32, 1, 1}, {}}),
                    DeviceError);
     }
     EXPECT_TRUE(messages_.empty());

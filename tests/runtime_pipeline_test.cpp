@@ -20,7 +20,7 @@ using runtime::MemoryUse;
 using runtime::PipelineDesc;
 using shaders::ShaderId;
 
-const PipelineDesc kCopy{ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}};
+const PipelineDesc kCopy{ShaderId::roofline_copy, {64, 1, 1}, {}};
 
 class PipelineCacheTest : public ::testing::Test {
  protected:
@@ -104,7 +104,7 @@ TEST_F(PipelineTest, LocalSizeOverTheLimitIsAShaderError) {
 }
 
 TEST_F(PipelineTest, SharedMemoryOverTheLimitIsAShaderError) {
-  runtime::PipelineDesc desc{shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}};
+  runtime::PipelineDesc desc{shaders::ShaderId::roofline_copy, {64, 1, 1}, {}};
   desc.shared_memory_bytes = context().info().max_compute_shared_memory_size + 4;
   try {
     context().pipeline(desc);

@@ -27,7 +27,7 @@ class SequenceTest : public VulkanTest {
   void SetUp() override {
     VulkanTest::SetUp();
     if (IsSkipped() || HasFatalFailure()) return;
-    pipeline_ = &context().pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {64, 1, 1}, {}});
+    pipeline_ = &context().pipeline({shaders::ShaderId::roofline_copy, {64, 1, 1}, {}});
     arena_ = std::make_unique<runtime::DescriptorArena>(context(), 16, 32);
     for (int i = 0; i < 4; ++i)
       buffers_.emplace_back(context(), kFloats * sizeof(float), MemoryUse::device, "buffer " + std::to_string(i));
@@ -35,7 +35,8 @@ class SequenceTest : public VulkanTest {
   void copy(runtime::Sequence& sequence, int from, int to) {
     const BufferSlice bindings[] = {BufferSlice::whole(buffers_[from]), BufferSlice::whole(buffers_[to])};
     const uint32_t count = kFloats / 4;
-    sequence.dispatch(*pipeline_, arena_->allocate(*pipeline_, bindings), count, {runtime::ceil_div(count, 64), 1, 1},
+    sequence.dispatch(*pipeline_, arena_->allocate(*pipeline_, bindings),
+                      runtime::PushConstants(*pipeline_).set("count", count), {runtime::ceil_div(count, 64), 1, 1},
                       {bindings[0]}, {bindings[1]}, "copy " + std::to_string(from) + "->" + std::to_string(to));
   }
   std::vector<float> random_values() {
@@ -133,10 +134,15 @@ TEST_F(SequenceTest, TooManyWorkgroupsOrWrongPushConstantsAreRefused) {
   const BufferSlice bindings[] = {BufferSlice::whole(buffers_[0]), BufferSlice::whole(buffers_[1])};
   VkDescriptorSet set = arena_->allocate(*pipeline_, bindings);
   const uint32_t too_many = context().info().max_compute_workgroup_count[0] + 1;
-  EXPECT_THROW(sequence.dispatch(*pipeline_, set, uint32_t{1}, {too_many, 1, 1}, {}, {}, "big"), InputError);
-  EXPECT_THROW(sequence.dispatch(*pipeline_, set, uint64_t{1}, {1, 1, 1}, {}, {}, "push"), ShaderError);
+  const runtime::PushConstants one = runtime::PushConstants(*pipeline_).set("count", 1);
+  EXPECT_THROW(sequence.dispatch(*pipeline_, set, one, {too_many, 1, 1}, {}, {}, "big"), InputError);
+  const uint64_t eight_bytes = 1;  // the shader's block is one uint
+  EXPECT_THROW(sequence.dispatch(*pipeline_, set, std::as_bytes(std::span(&eight_bytes, 1)), {1, 1, 1}, {}, {}, "push"),
+               ShaderError);
+  EXPECT_THROW(sequence.dispatch(*pipeline_, set, runtime::PushConstants(*pipeline_), {1, 1, 1}, {}, {}, "unset"),
+               ShaderError);  // "count" was not set
   sequence.finish();
-  EXPECT_THROW(sequence.dispatch(*pipeline_, set, uint32_t{1}, {1, 1, 1}, {}, {}, "late"), InputError);
+  EXPECT_THROW(sequence.dispatch(*pipeline_, set, one, {1, 1, 1}, {}, {}, "late"), InputError);
 }
 
 TEST_F(SequenceTest, DeviceToDeviceCopyCommand) {

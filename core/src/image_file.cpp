@@ -75,19 +75,26 @@ std::optional<ImageExtent> bmp_extent(std::string_view bytes) {
 }
 
 std::optional<ImageExtent> pnm_extent(std::string_view bytes) {
-  // "P1".."P6", then width and height as decimal text between whitespace and # comments.
+  // "P1".."P6", then width and height in decimal, read as OpenCV's PxM decoder reads
+  // them: whitespace and # comments (to a line end) before a number, and whatever one
+  // byte follows its digits taken as its end ("98160\xff8160" is 98160 by 8160).
   uint64_t values[2] = {0, 0};
   size_t at = 2;
   for (uint64_t& value : values) {
-    while (at < bytes.size() && (std::isspace(static_cast<unsigned char>(bytes[at])) || bytes[at] == '#')) {
-      if (bytes[at] == '#')
-        while (at < bytes.size() && bytes[at] != '\n') ++at;
-      else
+    while (at < bytes.size() && !std::isdigit(static_cast<unsigned char>(bytes[at]))) {
+      if (bytes[at] == '#') {
+        while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r') ++at;
         ++at;
+      } else if (std::isspace(static_cast<unsigned char>(bytes[at]))) {
+        ++at;
+      } else {
+        return std::nullopt;  // the decoder refuses it too
+      }
     }
-    if (at >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[at]))) return std::nullopt;
+    if (at >= bytes.size()) return std::nullopt;
     for (; at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])); ++at)
       value = std::min<uint64_t>(value * 10 + static_cast<uint64_t>(bytes[at] - '0'), uint64_t{1} << 40);
+    ++at;
   }
   return ImageExtent{values[0], values[1]};
 }

@@ -24,18 +24,16 @@ constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
 // conv2d_texel.comp: 8 (texel16: 16) channels x up to 8 pixels of a row per invocation.
 constexpr uint32_t kTexelMaxPixels = 8;
 
-struct ConvPush {  // matches shaders/include/conv2d_interface.glsl
-  uint32_t batch, in_channels, in_height, in_width;
-  uint32_t out_channels, out_height, out_width;
-  uint32_t kernel_h, kernel_w, stride_h, stride_w, pad_top, pad_left, dilation_h, dilation_w;
-  uint32_t groups;
-};
-struct TexelConvPush {  // matches the push constants of shaders/conv2d_texel.comp
-  uint32_t batch, in_channels, in_height, in_width;
-  uint32_t out_channels, out_height, out_width;
-  uint32_t stride_h, pad_top, pad_left, dilation_h;
-  uint32_t groups;
-};
+// The push constants every convolution kernel takes (conv2d_interface.glsl, conv2d_texel.comp).
+runtime::PushConstants conv_push(const runtime::ComputePipeline& pipeline, const Shape4& i, const Shape4& o,
+                                 const Conv2dParams& p) {
+  runtime::PushConstants push(pipeline);
+  push.set("batch", i.n).set("in_channels", i.c).set("in_height", i.h).set("in_width", i.w);
+  push.set("out_channels", o.c).set("out_height", o.h).set("out_width", o.w);
+  push.set("stride_h", p.stride_h).set("pad_top", p.pad_top).set("pad_left", p.pad_left);
+  push.set("dilation_h", p.dilation_h).set("groups", p.groups);
+  return push;
+}
 
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
 bool reads_texel_weights(ConvKernel kernel) {
@@ -245,13 +243,12 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
     const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
     const runtime::ComputePipeline& pipeline = context_.pipeline(
-        {half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel, 4, sizeof(TexelConvPush),
-         {kTilesPerWorkgroup, 1, 1},
+        {half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel, {kTilesPerWorkgroup, 1, 1},
          {p.relu ? 1u : 0u, pixels, channel_vecs_, p.kernel_h, p.kernel_w, p.stride_w, p.dilation_w, in_per_group_},
          {half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT,
           fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
-    const TexelConvPush push{i.n, i.c, i.h, i.w, o.c, o.h, o.w, p.stride_h, p.pad_top, p.pad_left, p.dilation_h, p.groups};
+    const runtime::PushConstants push = conv_push(pipeline, i, o, p);
     const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
                                          p.groups * runtime::ceil_div(out_per_group, channel_vecs_ * 4), o.n};
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
@@ -269,15 +266,15 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const runtime::ComputePipeline& pipeline =
       subgroup ? context_.pipeline({storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
                                                     shaders::ShaderId::conv2d_subgroup_h16),
-                                    4, sizeof(ConvPush), {local, 1, 1},
+                                    {local, 1, 1},
                                     {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
                : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
                                                     shaders::ShaderId::conv2d_h16),
-                                    4, sizeof(ConvPush), {kTilesPerWorkgroup, 1, 1},
+                                    {kTilesPerWorkgroup, 1, 1},
                                     {channels, p.relu ? 1u : 0u, pixels}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
-  const ConvPush push{i.n,        i.c,        i.h,       i.w,        o.c,          o.h,          o.w,     p.kernel_h,
-                      p.kernel_w, p.stride_h, p.stride_w, p.pad_top, p.pad_left, p.dilation_h, p.dilation_w, p.groups};
+  runtime::PushConstants push = conv_push(pipeline, i, o, p);
+  push.set("kernel_h", p.kernel_h).set("kernel_w", p.kernel_w).set("stride_w", p.stride_w).set("dilation_w", p.dilation_w);
   const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, local),
                                        p.groups * runtime::ceil_div(out_per_group, channels), o.n};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);

@@ -44,21 +44,6 @@ Geometry geometry(runtime::Context& context, const Conv2dParams& p, uint32_t in_
   return g;
 }
 
-struct InputPush {  // matches shaders/winograd_input.comp
-  uint32_t in_channels, in_height, in_width;
-  uint32_t tiles_y, tiles_x, tiles;
-  uint32_t pad_top, pad_left;
-  uint32_t groups;
-};
-struct ProductPush {  // matches shaders/winograd_gemm.comp
-  uint32_t tiles, tile_blocks, blocks, blocks_per_group;
-};
-struct OutputPush {  // matches shaders/winograd_output.comp
-  uint32_t out_channels, out_height, out_width;
-  uint32_t tiles_y, tiles_x, tiles;
-  uint32_t blocks, blocks_per_group, groups;
-};
-
 }  // namespace
 
 bool applies(const Conv2dParams& p) {
@@ -124,10 +109,13 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
   constexpr VkFormat r32 = VK_FORMAT_R32_SFLOAT, rgba32 = VK_FORMAT_R32G32B32A32_SFLOAT, storage = VK_FORMAT_UNDEFINED;
   {
     const runtime::ComputePipeline& pipeline = context.pipeline(
-        {shaders::ShaderId::winograd_input, 2, sizeof(InputPush), {kWorkgroup, 1, 1}, {in_per_group},
+        {shaders::ShaderId::winograd_input, {kWorkgroup, 1, 1}, {in_per_group},
          {half ? VK_FORMAT_R16_SFLOAT : r32, storage}});
     const runtime::BufferSlice bindings[] = {b.input, transformed};
-    const InputPush push{i.c, i.h, i.w, g.tiles_y, g.tiles_x, g.tiles, p.pad_top, p.pad_left, p.groups};
+    runtime::PushConstants push(pipeline);
+    push.set("in_channels", i.c).set("in_height", i.h).set("in_width", i.w);
+    push.set("tiles_y", g.tiles_y).set("tiles_x", g.tiles_x).set("tiles", g.tiles);
+    push.set("pad_top", p.pad_top).set("pad_left", p.pad_left).set("groups", p.groups);
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                       {runtime::ceil_div(g.tiles, kWorkgroup), p.groups * g.quads, 1}, {b.input}, {transformed},
                       layer + " input transform");
@@ -137,22 +125,27 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
     const uint32_t per_invocation = runtime::ceil_div(g.tiles, runtime::ceil_div(g.tiles, kMaxTilesPerInvocation));
     const uint32_t tile_blocks = runtime::ceil_div(g.tiles, per_invocation);
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({shaders::ShaderId::winograd_gemm, 3, sizeof(ProductPush), {kWorkgroup, 1, 1},
+        context.pipeline({shaders::ShaderId::winograd_gemm, {kWorkgroup, 1, 1},
                           {per_invocation, kChannelVecs, g.quads},
                           {rgba32, fp16_weights ? VK_FORMAT_R16G16B16A16_SFLOAT : rgba32, storage}});
     const runtime::BufferSlice bindings[] = {transformed, b.weight, product};
-    const ProductPush push{g.tiles, tile_blocks, g.blocks, g.blocks_per_group};
+    runtime::PushConstants push(pipeline);
+    push.set("tiles", g.tiles).set("tile_blocks", tile_blocks).set("blocks", g.blocks);
+    push.set("blocks_per_group", g.blocks_per_group);
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                       {runtime::ceil_div(uint64_t{kPositions} * tile_blocks, kWorkgroup), g.blocks, 1},
                       {transformed, b.weight}, {product}, layer + " product");
   }
   {
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output, 3,
-                          sizeof(OutputPush), {kWorkgroup, 1, 1},
+        context.pipeline({half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output,
+                          {kWorkgroup, 1, 1},
                           {p.relu ? 1u : 0u, kChannelVecs}, {rgba32, storage, storage}});
     const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
-    const OutputPush push{o.c, o.h, o.w, g.tiles_y, g.tiles_x, g.tiles, g.blocks, g.blocks_per_group, p.groups};
+    runtime::PushConstants push(pipeline);
+    push.set("out_channels", o.c).set("out_height", o.h).set("out_width", o.w);
+    push.set("tiles_y", g.tiles_y).set("tiles_x", g.tiles_x).set("tiles", g.tiles);
+    push.set("blocks", g.blocks).set("blocks_per_group", g.blocks_per_group).set("groups", p.groups);
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                       {runtime::ceil_div(g.tiles, kWorkgroup), g.blocks * kChannelVecs, 1}, {product, b.bias},
                       {b.output}, layer + " output transform");

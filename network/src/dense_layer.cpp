@@ -16,13 +16,6 @@ constexpr uint32_t kRowsPerGroup = 4;  // rows reduced together: fewer barriers,
 
 constexpr uint32_t kTexelRowsPerGroup = 64;  // dense_texel.comp: one row per invocation
 
-struct DensePush {  // matches dense.comp
-  uint32_t in_features, out_features, row_begin, row_count;
-};
-struct TexelDensePush {  // matches dense_texel.comp
-  uint32_t out_features, row_begin, row_count;
-};
-
 // The portable kernel's workgroup: kLocalSize invocations where the device allows, else
 // the largest power of two its invocation, size and shared-memory limits take (the
 // shared partial sums are ROWS x BATCH floats per invocation; Vulkan guarantees only 128
@@ -141,12 +134,12 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
-      texel ? context_.pipeline({half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel, 4,
-                                 sizeof(TexelDensePush), {kTexelRowsPerGroup, 1, 1},
+      texel ? context_.pipeline({half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel,
+                                 {kTexelRowsPerGroup, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
                                  {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
                                   fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, 4, sizeof(DensePush), {local, 1, 1},
+            : context_.pipeline({half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, {local, 1, 1},
                                  {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}, {},
                                  static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);
@@ -159,14 +152,15 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
     // Chunks write disjoint rows of the output, but rows of batch items interleave, so
     // the output is declared whole and the chunks are ordered by barriers.
     const std::string label = chunks_.size() == 1 ? name_ : name_ + "[" + std::to_string(i) + "]";
+    runtime::PushConstants push(pipeline);
+    push.set("out_features", params_.out_features).set("row_begin", chunk.row_begin).set("row_count", chunk.row_count);
     if (texel) {
-      const TexelDensePush push{params_.out_features, chunk.row_begin, chunk.row_count};
       const uint32_t groups = runtime::ceil_div(chunk.row_count, kTexelRowsPerGroup);
       if (groups > max_groups)
         fail(std::to_string(groups) + " workgroups exceed maxComputeWorkGroupCount " + std::to_string(max_groups));
       sequence.dispatch(pipeline, set, push, {groups, 1, 1}, {in, weight, bias}, {out}, label);
     } else {
-      const DensePush push{in_features_, params_.out_features, chunk.row_begin, chunk.row_count};
+      push.set("in_features", in_features_);
       const uint32_t groups = std::min(runtime::ceil_div(chunk.row_count, kRowsPerGroup), max_groups);
       sequence.dispatch(pipeline, set, push, {groups, 1, 1}, {in, weight, bias}, {out}, label);
     }

@@ -14,11 +14,6 @@ constexpr uint32_t kLocalSize = 64;
 constexpr uint32_t kChannelsPerInvocation = 4;
 constexpr uint32_t kMaxSize = 63;  // the shaders unroll the window
 
-struct LrnPush {  // matches shaders/include/lrn_main.glsl
-  uint32_t invocations, channels, plane;
-  float alpha_over_size, beta, bias;
-};
-
 }  // namespace
 
 std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
@@ -52,14 +47,16 @@ void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& are
   const ShaderId shader =
       texel ? (half ? ShaderId::lrn_texel_h16 : ShaderId::lrn_texel) : (half ? ShaderId::lrn_h16 : ShaderId::lrn);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {shader, 2, sizeof(LrnPush), {kLocalSize, 1, 1}, {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
+      {shader, {kLocalSize, 1, 1}, {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;
   const uint64_t invocations =
       uint64_t{shape.n} * runtime::ceil_div(shape.c, kChannelsPerInvocation) * shape.h * shape.w;
-  const LrnPush push{static_cast<uint32_t>(invocations), shape.c, shape.h * shape.w,
-                     params_.alpha / static_cast<float>(params_.size), params_.beta, params_.bias};
+  runtime::PushConstants push(pipeline);
+  push.set("invocations", invocations).set("channels", shape.c).set("plane", shape.h * shape.w);
+  push.set("alpha_over_size", params_.alpha / static_cast<float>(params_.size)).set("beta", params_.beta);
+  push.set("bias", params_.bias);
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                     runtime::linear_grid(invocations, kLocalSize, context_.info()), {in}, {out}, name_);
 }

@@ -11,11 +11,6 @@ namespace {
 
 constexpr uint32_t kLocalSize = 64;
 
-struct PoolPush {  // matches shaders/include/maxpool2d_main.glsl
-  uint32_t planes, in_height, in_width, out_height, out_width;
-  uint32_t stride_h, stride_w, pad_top, pad_left;
-};
-
 }  // namespace
 
 MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel,
@@ -52,12 +47,14 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
   const ShaderId shader = texel ? (half ? ShaderId::maxpool2d_texel_h16 : ShaderId::maxpool2d_texel)
                                 : (half ? ShaderId::maxpool2d_h16 : ShaderId::maxpool2d);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {shader, 2, sizeof(PoolPush), {kLocalSize, 1, 1}, {p.kernel_h, p.kernel_w},
+      {shader, {kLocalSize, 1, 1}, {p.kernel_h, p.kernel_w},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;
   const Shape4& o = output.shape;
-  const PoolPush push{i.n * i.c, i.h, i.w, o.h, o.w, p.stride_h, p.stride_w, p.pad_top, p.pad_left};
+  runtime::PushConstants push(pipeline);
+  push.set("planes", i.n * i.c).set("in_height", i.h).set("in_width", i.w).set("out_height", o.h).set("out_width", o.w);
+  push.set("stride_h", p.stride_h).set("stride_w", p.stride_w).set("pad_top", p.pad_top).set("pad_left", p.pad_left);
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push,
                     runtime::linear_grid(o.elements(), kLocalSize, context_.info()), {in}, {out}, name_);
 }

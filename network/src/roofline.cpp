@@ -27,7 +27,7 @@ uint32_t local_size(const runtime::DeviceInfo& info) {
 
 RooflineSample measure_peak_flops(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, 1, 0, {local, 1, 1}, {kIterations}});
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, {local, 1, 1}, {kIterations}});
   runtime::Buffer out(context, uint64_t{kInvocations} * 16, runtime::MemoryUse::device, "fma out");
   runtime::DescriptorArena arena(context, 1, 1);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(out)};
@@ -42,14 +42,14 @@ RooflineSample measure_peak_flops(runtime::Context& context) {
 RooflineSample measure_copy_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
   const auto& pipeline =
-      context.pipeline({shaders::ShaderId::roofline_copy, 2, sizeof(uint32_t), {local, 1, 1}, {}});
+      context.pipeline({shaders::ShaderId::roofline_copy, {local, 1, 1}, {}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "copy in");
   runtime::Buffer out(context, kCopyBytes, runtime::MemoryUse::device, "copy out");
   runtime::DescriptorArena arena(context, 1, 2);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
   runtime::Sequence sequence(context, true);
   const uint32_t count = static_cast<uint32_t>(kCopyBytes / 16);
-  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), count,
+  sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), runtime::PushConstants(pipeline).set("count", count),
                     runtime::linear_grid(count, local, context.info()), {bindings[0]}, {bindings[1]}, "copy");
   sequence.run();  // first touch of fresh memory is not bandwidth
   sequence.run();
@@ -60,7 +60,7 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
   constexpr uint32_t kTexelsPerInvocation = 64;
   const uint32_t invocations = static_cast<uint32_t>(kCopyBytes / 16 / kTexelsPerInvocation);
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, 2, 0, {local, 1, 1},
+  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, {local, 1, 1},
                                            {kTexelsPerInvocation}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "texel in");
   runtime::Buffer out(context, uint64_t{invocations} * 16, runtime::MemoryUse::device, "texel sums");

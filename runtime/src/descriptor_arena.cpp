@@ -53,8 +53,8 @@ DescriptorArena::~DescriptorArena() {
 
 VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::span<const BufferSlice> bindings) {
   const std::string shader(pipeline.name());
-  if (bindings.size() != pipeline.desc().bindings)
-    throw ShaderError("shader " + shader + " takes " + std::to_string(pipeline.desc().bindings) + " buffers, " +
+  if (bindings.size() != pipeline.binding_count())
+    throw ShaderError("shader " + shader + " takes " + std::to_string(pipeline.binding_count()) + " buffers, " +
                       std::to_string(bindings.size()) + " given");
   if (sets_left_ == 0 || buffers_left_ < bindings.size())
     throw InputError("descriptor arena exhausted: it was sized for fewer sets or buffers than the program binds");

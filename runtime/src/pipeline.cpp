@@ -1,5 +1,7 @@
 #include "vkservo/runtime/pipeline.hpp"
 
+#include <algorithm>
+
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/vk_check.hpp"
 #include "vkservo/runtime/pipeline_cache.hpp"
@@ -7,7 +9,49 @@
 namespace vkservo::runtime {
 namespace {
 
-void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
+const char* kind_name(VkDescriptorType type) {
+  switch (type) {
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "a storage buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "a uniform texel buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "a storage texel buffer";
+    default: return "another kind of descriptor";
+  }
+}
+
+// The description against what the shader declares: one set of bindings 0..n-1, each of
+// the kind the description binds; a value for every specialisation constant.
+void check_interface(const ShaderInterface& interface, const PipelineDesc& desc) {
+  const std::string shader(shaders::name(desc.shader));
+  for (uint32_t i = 0; i < interface.bindings.size(); ++i) {
+    const ShaderBinding& binding = interface.bindings[i];
+    if (binding.set != 0 || binding.binding != i)
+      throw ShaderError("shader " + shader + ": " + binding.name + " is at set " + std::to_string(binding.set) +
+                        " binding " + std::to_string(binding.binding) + "; vkservo binds set 0, bindings 0.." +
+                        std::to_string(interface.bindings.size() - 1));
+    if (binding.type == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER || binding.type != desc.descriptor_type(i))
+      throw ShaderError("shader " + shader + ": binding " + std::to_string(i) + " (" + binding.name + ") is " +
+                        kind_name(binding.type) + " in the shader, " + kind_name(desc.descriptor_type(i)) +
+                        " in the pipeline description");
+  }
+  if (desc.texel_formats.size() > interface.bindings.size())
+    throw ShaderError("shader " + shader + ": " + std::to_string(desc.texel_formats.size()) +
+                      " texel formats for its " + std::to_string(interface.bindings.size()) + " bindings");
+  for (uint32_t id = 0; id < 3; ++id)
+    if (interface.constants.empty() || interface.constants[std::min<size_t>(id, interface.constants.size() - 1)].id != id)
+      throw ShaderError("shader " + shader + ": no local_size_" + "xyz"[id] + "_id = " + std::to_string(id) +
+                        " (vkservo sets the local size by specialisation constants 0-2)");
+  const uint32_t declared = interface.constant_id_end() - 3;
+  if (desc.constants.size() != declared) {
+    std::string names;
+    for (const SpecConstant& constant : interface.constants)
+      if (constant.id >= 3) names += (names.empty() ? "" : ", ") + constant.name + " (" + std::to_string(constant.id) + ")";
+    throw ShaderError("shader " + shader + ": declares " + std::to_string(declared) +
+                      " specialisation constants after the local size" + (names.empty() ? "" : ": " + names) + "; the "
+                      "pipeline description gives " + std::to_string(desc.constants.size()) + " values");
+  }
+}
+
+void check_limits(const DeviceInfo& info, const PipelineDesc& desc, const ShaderInterface& interface) {
   const std::string shader(shaders::name(desc.shader));
   uint64_t invocations = 1;
   for (int i = 0; i < 3; ++i) {
@@ -24,12 +68,10 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
     throw ShaderError("shader " + shader + ": " + std::to_string(desc.shared_memory_bytes) +
                       " bytes of shared memory per workgroup exceed " + std::to_string(info.max_compute_shared_memory_size) +
                       " (maxComputeSharedMemorySize)");
-  if (desc.push_constant_bytes > info.max_push_constants_size)
-    throw ShaderError("shader " + shader + ": " + std::to_string(desc.push_constant_bytes) +
-                      " bytes of push constants exceed " + std::to_string(info.max_push_constants_size));
-  if (desc.texel_formats.size() > desc.bindings)
-    throw ShaderError("shader " + shader + ": " + std::to_string(desc.texel_formats.size()) + " texel formats for " +
-                      std::to_string(desc.bindings) + " bindings");
+  if (interface.push_constant_bytes > info.max_push_constants_size)
+    throw ShaderError("shader " + shader + ": " + std::to_string(interface.push_constant_bytes) +
+                      " bytes of push constants exceed " + std::to_string(info.max_push_constants_size) +
+                      " (maxPushConstantsSize)");
   if (!desc.texel_formats.empty() && !info.texel_buffers)
     throw ShaderError("shader " + shader + " reads uniform texel buffers, which " + info.name +
                       " does not offer for R32F and RGBA32F");
@@ -48,7 +90,7 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc) {
 std::string PipelineDesc::key() const {
   std::string key(shaders::name(shader));
   for (uint32_t v : local_size) key += "," + std::to_string(v);
-  key += "|" + std::to_string(bindings) + "|" + std::to_string(push_constant_bytes) + "|";
+  key += "|";
   for (uint32_t v : constants) key += std::to_string(v) + ",";
   key += "|";
   for (VkFormat f : texel_formats) key += std::to_string(static_cast<int>(f)) + ",";
@@ -56,24 +98,30 @@ std::string PipelineDesc::key() const {
 }
 
 ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc)
-    : device_(context.device()), desc_(desc), set_layout_(device_), layout_(device_), pipeline_(device_) {
-  check_limits(context.info(), desc);
+    : device_(context.device()),
+      desc_(desc),
+      interface_(reflect_shader(shaders::spirv(desc.shader), shaders::name(desc.shader))),
+      set_layout_(device_),
+      layout_(device_),
+      pipeline_(device_) {
+  check_interface(interface_, desc);
+  check_limits(context.info(), desc, interface_);
   const std::string shader(shaders::name(desc.shader));
 
-  std::vector<VkDescriptorSetLayoutBinding> bindings(desc.bindings);
-  for (uint32_t i = 0; i < desc.bindings; ++i)
+  std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count());
+  for (uint32_t i = 0; i < binding_count(); ++i)
     bindings[i] = {i, desc.descriptor_type(i), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = desc.bindings;
+  set_info.bindingCount = binding_count();
   set_info.pBindings = bindings.data();
   context.check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, set_layout_.replace()),
                 ("vkCreateDescriptorSetLayout (" + shader + ")").c_str());
 
-  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
+  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, interface_.push_constant_bytes};
   VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layout_info.setLayoutCount = 1;
   layout_info.pSetLayouts = set_layout_.address();
-  layout_info.pushConstantRangeCount = desc.push_constant_bytes > 0 ? 1 : 0;
+  layout_info.pushConstantRangeCount = interface_.push_constant_bytes > 0 ? 1 : 0;
   layout_info.pPushConstantRanges = &push;
   context.check(vkCreatePipelineLayout(device_, &layout_info, nullptr, layout_.replace()),
                 ("vkCreatePipelineLayout (" + shader + ")").c_str());

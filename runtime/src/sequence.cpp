@@ -74,9 +74,9 @@ void Sequence::dispatch(const ComputePipeline& pipeline, VkDescriptorSet set, st
                         std::array<uint32_t, 3> groups, std::vector<BufferSlice> reads, std::vector<BufferSlice> writes,
                         std::string label) {
   if (finished()) throw InputError("sequence already recorded: cannot add " + label);
-  if (push.size() != pipeline.desc().push_constant_bytes)
+  if (push.size() != pipeline.interface().push_constant_bytes)
     throw ShaderError(label + ": shader " + std::string(pipeline.name()) + " takes " +
-                      std::to_string(pipeline.desc().push_constant_bytes) + " bytes of push constants, " +
+                      std::to_string(pipeline.interface().push_constant_bytes) + " bytes of push constants, " +
                       std::to_string(push.size()) + " given");
   const DeviceInfo& info = context_.info();
   for (int i = 0; i < 3; ++i)

@@ -1,8 +1,9 @@
 #pragma once
-// A compute pipeline built from embedded SPIR-V: `bindings` buffers in set 0 (storage
-// buffers, or uniform texel buffers where `texel_formats` names a format), one
-// push-constant block, and specialisation constants (ids 0-2: the local size,
-// ids 3.. : the shader's own, in order).
+// A compute pipeline built from embedded SPIR-V. What the shader declares (its bindings in
+// set 0, its push-constant block, its specialisation constants) is read from the SPIR-V
+// (shader_interface.hpp), and the description is checked against it: a texel format for
+// each texel-buffer binding and none for a storage buffer, a value for each
+// specialisation constant (ids 0-2: the local size; ids 3.. : the shader's own, in order).
 #include <vulkan/vulkan_core.h>
 
 #include <array>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "vkservo/runtime/device_handle.hpp"
+#include "vkservo/runtime/shader_interface.hpp"
 #include "vkservo/shaders/shader_id.hpp"
 
 namespace vkservo::runtime {
@@ -19,8 +21,6 @@ class Context;
 
 struct PipelineDesc {
   shaders::ShaderId shader;
-  uint32_t bindings = 0;
-  uint32_t push_constant_bytes = 0;
   std::array<uint32_t, 3> local_size{64, 1, 1};
   std::vector<uint32_t> constants;  // specialisation constants 3, 4, ... (bools as 0/1)
   // Per binding: VK_FORMAT_UNDEFINED for a storage buffer, else the format of a uniform
@@ -42,14 +42,16 @@ struct PipelineDesc {
 
 class ComputePipeline {
  public:
-  // Checks the local size and push-constant size against the device's limits first
-  // (ShaderError naming the shader and the limit).
+  // Checks the description against the shader's interface and the device's limits first
+  // (ShaderError naming the shader and the binding, constant or limit).
   ComputePipeline(Context& context, const PipelineDesc& desc);
   ~ComputePipeline();
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
 
   const PipelineDesc& desc() const { return desc_; }
+  const ShaderInterface& interface() const { return interface_; }
+  uint32_t binding_count() const { return static_cast<uint32_t>(interface_.bindings.size()); }
   VkPipeline handle() const { return pipeline_.get(); }
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
@@ -58,6 +60,7 @@ class ComputePipeline {
  private:
   VkDevice device_;
   PipelineDesc desc_;
+  ShaderInterface interface_;
   // In creation order: destroyed in the reverse, also when the constructor throws.
   DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> set_layout_;
   DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout> layout_;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
+#include "vkservo/runtime/push_constants.hpp"
 
 namespace vkservo::runtime {
 
@@ -46,12 +47,10 @@ class Sequence {
   void dispatch(const ComputePipeline& pipeline, VkDescriptorSet set, std::span<const std::byte> push,
                 std::array<uint32_t, 3> groups, std::vector<BufferSlice> reads, std::vector<BufferSlice> writes,
                 std::string label);
-  template <class PushConstants>
   void dispatch(const ComputePipeline& pipeline, VkDescriptorSet set, const PushConstants& push,
                 std::array<uint32_t, 3> groups, std::vector<BufferSlice> reads, std::vector<BufferSlice> writes,
                 std::string label) {
-    dispatch(pipeline, set, std::as_bytes(std::span(&push, 1)), groups, std::move(reads), std::move(writes),
-             std::move(label));
+    dispatch(pipeline, set, push.bytes(), groups, std::move(reads), std::move(writes), std::move(label));
   }
   void copy(BufferSlice from, BufferSlice to, std::string label);
 
