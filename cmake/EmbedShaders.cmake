@@ -3,6 +3,8 @@
 # Compiles each GLSL compute shader to SPIR-V at build time (a compile error fails the
 # build) and writes a registry that maps ShaderId to the embedded words. A variant is
 # one source compiled again with preprocessor defines (conv2d_h16:conv2d.comp:WEIGHTS_FP16,ACTIVATIONS_FP16).
+# generated/shader_manifest.txt lists each build (name, source, defines) for the test that
+# checks the runtime's reading of the SPIR-V against glslang's own reflection.
 function(vkservo_embed_shaders)
   cmake_parse_arguments(ARG "" "TARGET" "SOURCES;VARIANTS;DEPENDS" ${ARGN})
   set(builds)
@@ -17,6 +19,7 @@ function(vkservo_embed_shaders)
   set(enum_entries "")
   set(table_entries "")
   set(includes "")
+  set(manifest "")
   foreach(build ${builds})
     string(REPLACE ":" ";" parts "${build}")
     list(GET parts 0 name)
@@ -40,10 +43,13 @@ function(vkservo_embed_shaders)
       COMMENT "Compiling shader ${name} (${src}) to SPIR-V"
       VERBATIM)
     list(APPEND headers ${header})
+    string(REPLACE ";" " " define_text "${defines}")
+    string(APPEND manifest "${name} ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${define_text}\n")
     string(APPEND includes "#include \"vkservo/shaders/${name}.spv.h\"\n")
     string(APPEND enum_entries "  ${name},\n")
     string(APPEND table_entries "    {\"${name}\", {vkservo_spirv_${name}, std::size(vkservo_spirv_${name})}},\n")
   endforeach()
+  file(WRITE ${gen_dir}/shader_manifest.txt "${manifest}")
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/shader_id.hpp.in ${gen_dir}/vkservo/shaders/shader_id.hpp @ONLY)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/shader_registry.cpp.in ${gen_dir}/shader_registry.cpp @ONLY)
   add_library(${ARG_TARGET} STATIC ${gen_dir}/shader_registry.cpp ${headers})
