@@ -30,7 +30,7 @@ find_package(Protobuf REQUIRED)  # ONNXConfig.cmake needs protobuf::libprotobuf 
 find_package(ONNX REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED NO_MODULE)
-target_link_libraries(vkservo_network PUBLIC vkservo_core vkservo_runtime opencv_core Eigen3::Eigen
+target_link_libraries(vkservo_network PUBLIC vkservo_core vkservo_runtime vkservo_shaders opencv_core Eigen3::Eigen
                                       PRIVATE onnx onnx_proto opencv_imgproc opencv_imgcodecs)
 
 # The CPU reference of every op (plain loops, double accumulation): the oracle for the

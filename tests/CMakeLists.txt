@@ -214,7 +214,7 @@ endforeach()
 # below everything, servo and its simulator beside the device code and never on it.
 set(include_rules
   "core=vkservo/core/,Eigen/,sys/"
-  "runtime=vkservo/core/,vkservo/runtime/,vkservo/shaders/,vulkan/"
+  "runtime=vkservo/core/,vkservo/runtime/,vulkan/"
   "network=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/shaders/,onnx/,google/protobuf/,opencv2/,Eigen/"
   "servo=vkservo/core/,vkservo/servo/,opencv2/,Eigen/"
   "estimator=vkservo/core/,vkservo/runtime/,vkservo/network/,vkservo/servo/,vkservo/estimator/,opencv2/,Eigen/")

@@ -151,7 +151,7 @@ TEST_F(ConvKernelChoice, TexelKernelWhereTheDeviceHasTexelBuffersThenSubgroupThe
 
 TEST_F(ConvKernelChoice, AForcedVariantTheDeviceCannotRunIsRefusedNamingTheLayer) {
   runtime::ContextOptions options = validated_options(&messages_);
-  options.subgroup_kernels = false;  // the device now reports no subgroup broadcast
+  options.limits.subgroup_size = 0;  // the device now reports no subgroup broadcast
   runtime::Context no_subgroups(options);
   EXPECT_EQ(recorded_conv_shader(no_subgroups, network::ConvKernel::portable), "conv2d");
   try {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/buffer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
@@ -25,7 +26,7 @@ using runtime::BufferSlice;
 // A context, buffers and a sequence of `copies` ping-pong copies of `floats` floats each.
 struct CopyWork {
   CopyWork(runtime::ContextOptions options, uint32_t floats, int copies) : context(std::move(options)) {
-    const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_copy, {64, 1, 1}, {}});
+    const auto& pipeline = context.pipeline({network::kernel_shader(shaders::ShaderId::roofline_copy), {64, 1, 1}, {}});
     arena = std::make_unique<runtime::DescriptorArena>(context, 2, 4);
     for (int i = 0; i < 2; ++i)
       buffers.emplace_back(context, uint64_t{floats} * sizeof(float), runtime::MemoryUse::device, "buffer");
@@ -101,7 +102,7 @@ TEST_F(FaultTest, AnInjectedFaultLosesTheContextAndLaterWorkIsRefused) {
       EXPECT_NE(std::string(error.what()).find(fault.said), std::string::npos) << error.what();
       EXPECT_TRUE(work.context.lost());
       EXPECT_THROW(work.sequence->run(), DeviceError);
-      EXPECT_THROW(work.context.pipeline({shaders::ShaderId::roofline_copy, {32, 1, 1}, {}}),
+      EXPECT_THROW(work.context.pipeline({network::kernel_shader(shaders::ShaderId::roofline_copy), {32, 1, 1}, {}}),
                    DeviceError);
     }
     EXPECT_TRUE(messages_.empty());

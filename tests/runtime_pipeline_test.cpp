@@ -7,6 +7,7 @@
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/pipeline_cache.hpp"
 #include "vkservo/runtime/transfer.hpp"
@@ -20,7 +21,8 @@ using runtime::MemoryUse;
 using runtime::PipelineDesc;
 using shaders::ShaderId;
 
-const PipelineDesc kCopy{ShaderId::roofline_copy, {64, 1, 1}, {}};
+// A function, not a global: the shader registry is not there yet while globals are made.
+PipelineDesc copy_desc() { return {network::kernel_shader(ShaderId::roofline_copy), {64, 1, 1}, {}}; }
 
 class PipelineCacheTest : public ::testing::Test {
  protected:
@@ -53,7 +55,7 @@ TEST_F(PipelineCacheTest, SavedOnCloseAndLoadedOnTheNextStart) {
     auto context = make_context();
     if (!context) VKSERVO_SKIP_WITHOUT_DEVICE("the context could not be made");
     EXPECT_EQ(context->pipeline_cache().loaded_bytes(), 0u);
-    context->pipeline(kCopy);
+    context->pipeline(copy_desc());
     file = context->pipeline_cache().file();
   }
   ASSERT_TRUE(std::filesystem::exists(file)) << file;
@@ -61,7 +63,7 @@ TEST_F(PipelineCacheTest, SavedOnCloseAndLoadedOnTheNextStart) {
   EXPECT_GE(std::filesystem::file_size(file), 32u);
   auto again = make_context();
   EXPECT_EQ(again->pipeline_cache().loaded_bytes(), std::filesystem::file_size(file));
-  EXPECT_NO_THROW(again->pipeline(kCopy));
+  EXPECT_NO_THROW(again->pipeline(copy_desc()));
 }
 
 TEST_F(PipelineCacheTest, ACorruptFileIsIgnored) {
@@ -77,15 +79,15 @@ TEST_F(PipelineCacheTest, ACorruptFileIsIgnored) {
   }
   auto context = make_context();
   EXPECT_EQ(context->pipeline_cache().loaded_bytes(), 0u);
-  EXPECT_NO_THROW(context->pipeline(kCopy));
+  EXPECT_NO_THROW(context->pipeline(copy_desc()));
 }
 
 class PipelineTest : public VulkanTest {};
 
 TEST_F(PipelineTest, SameDescriptionGivesTheSamePipeline) {
-  const auto& a = context().pipeline(kCopy);
-  const auto& b = context().pipeline(kCopy);
-  PipelineDesc other = kCopy;
+  const auto& a = context().pipeline(copy_desc());
+  const auto& b = context().pipeline(copy_desc());
+  PipelineDesc other = copy_desc();
   other.local_size[0] = 32;
   const auto& c = context().pipeline(other);
   EXPECT_EQ(&a, &b);
@@ -93,7 +95,7 @@ TEST_F(PipelineTest, SameDescriptionGivesTheSamePipeline) {
 }
 
 TEST_F(PipelineTest, LocalSizeOverTheLimitIsAShaderError) {
-  PipelineDesc desc = kCopy;
+  PipelineDesc desc = copy_desc();
   desc.local_size = {context().info().max_compute_workgroup_invocations * 2, 1, 1};
   try {
     context().pipeline(desc);
@@ -104,7 +106,7 @@ TEST_F(PipelineTest, LocalSizeOverTheLimitIsAShaderError) {
 }
 
 TEST_F(PipelineTest, SharedMemoryOverTheLimitIsAShaderError) {
-  runtime::PipelineDesc desc{shaders::ShaderId::roofline_copy, {64, 1, 1}, {}};
+  runtime::PipelineDesc desc{network::kernel_shader(shaders::ShaderId::roofline_copy), {64, 1, 1}, {}};
   desc.shared_memory_bytes = context().info().max_compute_shared_memory_size + 4;
   try {
     context().pipeline(desc);
@@ -122,7 +124,7 @@ TEST_F(PipelineTest, BindingOverMaxStorageBufferRangeIsRefused) {
   runtime::ContextOptions options = validated_options(&messages_);
   options.limits.max_storage_buffer_range = 4096;
   runtime::Context small(options);
-  const auto& pipeline = small.pipeline(kCopy);
+  const auto& pipeline = small.pipeline(copy_desc());
   runtime::Buffer a(small, 8192, MemoryUse::device, "a"), b(small, 8192, MemoryUse::device, "b");
   runtime::DescriptorArena arena(small, 2, 4);
   const BufferSlice too_big[] = {BufferSlice::whole(a), b.size() > 0 ? BufferSlice{&b, 0, 4096} : BufferSlice{}};
@@ -138,7 +140,7 @@ TEST_F(PipelineTest, BindingOverMaxStorageBufferRangeIsRefused) {
 }
 
 TEST_F(PipelineTest, MisalignedOrWrongCountBindingsAreRefused) {
-  const auto& pipeline = context().pipeline(kCopy);
+  const auto& pipeline = context().pipeline(copy_desc());
   runtime::Buffer a(context(), 4096, MemoryUse::device, "a");
   runtime::DescriptorArena arena(context(), 4, 8);
   const BufferSlice one[] = {BufferSlice::whole(a)};

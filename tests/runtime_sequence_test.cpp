@@ -9,6 +9,7 @@
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/sequence.hpp"
 #include "vkservo/runtime/transfer.hpp"
@@ -27,7 +28,7 @@ class SequenceTest : public VulkanTest {
   void SetUp() override {
     VulkanTest::SetUp();
     if (IsSkipped() || HasFatalFailure()) return;
-    pipeline_ = &context().pipeline({shaders::ShaderId::roofline_copy, {64, 1, 1}, {}});
+    pipeline_ = &context().pipeline({network::kernel_shader(shaders::ShaderId::roofline_copy), {64, 1, 1}, {}});
     arena_ = std::make_unique<runtime::DescriptorArena>(context(), 16, 32);
     for (int i = 0; i < 4; ++i)
       buffers_.emplace_back(context(), kFloats * sizeof(float), MemoryUse::device, "buffer " + std::to_string(i));

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/pipeline.hpp"
 #include "vkservo/runtime/push_constants.hpp"
@@ -167,39 +168,52 @@ class ShaderInterfaceMismatch : public VulkanTest {
 
 // conv2d_texel.comp reads x (binding 0, R32F) and w (binding 1, RGBA32F) as texel buffers,
 // writes storage buffers, and declares 8 constants after the local size.
-const PipelineDesc kTexelConv{ShaderId::conv2d_texel, {64, 1, 1}, {0, 8, 2, 3, 3, 1, 1, 4},
-                              {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}};
+PipelineDesc texel_conv() {
+  return {network::kernel_shader(ShaderId::conv2d_texel),
+          {64, 1, 1},
+          {{"RELU", 0}, {"PIXELS", 8}, {"CHANNEL_VECS", 2}, {"KERNEL_H", 3}, {"KERNEL_W", 3}, {"STRIDE_W", 1},
+           {"DILATION_W", 1}, {"IN_PER_GROUP", 4}},
+          {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}};
+}
 
 TEST_F(ShaderInterfaceMismatch, EachDeliberateMismatchIsNamed) {
-  EXPECT_EQ(refusal(kTexelConv), "");
+  EXPECT_EQ(refusal(texel_conv()), "");
 
-  PipelineDesc storage_for_texel = kTexelConv;
+  PipelineDesc storage_for_texel = texel_conv();
   storage_for_texel.texel_formats = {};
   EXPECT_NE(refusal(storage_for_texel).find("shader conv2d_texel: binding 0 (x) is a uniform texel buffer in the shader, "
                                             "a storage buffer in the pipeline description"),
             std::string::npos)
       << refusal(storage_for_texel);
 
-  PipelineDesc texel_for_storage = kTexelConv;
+  PipelineDesc texel_for_storage = texel_conv();
   texel_for_storage.texel_formats.push_back(VK_FORMAT_R32_SFLOAT);  // binding 2, Bias
   EXPECT_NE(refusal(texel_for_storage).find("binding 2 (Bias) is a storage buffer in the shader"), std::string::npos)
       << refusal(texel_for_storage);
 
-  PipelineDesc one_constant_short = kTexelConv;
+  PipelineDesc one_constant_short = texel_conv();
   one_constant_short.constants.pop_back();
-  EXPECT_NE(refusal(one_constant_short).find("declares 8 specialisation constants after the local size: RELU (3), "),
+  EXPECT_NE(refusal(one_constant_short).find("shader conv2d_texel: specialisation constant IN_PER_GROUP (constant_id "
+                                             "10) is not given"),
             std::string::npos)
       << refusal(one_constant_short);
-  EXPECT_NE(refusal(one_constant_short).find("IN_PER_GROUP (10); the pipeline description gives 7 values"),
-            std::string::npos);
+  PipelineDesc misspelt = texel_conv();
+  misspelt.constants[1].name = "PIXEL";
+  EXPECT_NE(refusal(misspelt).find("specialisation constant PIXELS (constant_id 4) is not given"), std::string::npos)
+      << refusal(misspelt);
+  misspelt.constants.push_back({"PIXELS", 8});
+  EXPECT_NE(refusal(misspelt).find("shader conv2d_texel declares no specialisation constant PIXEL (it declares: RELU, "
+                                   "PIXELS, CHANNEL_VECS"),
+            std::string::npos)
+      << refusal(misspelt);
 
-  PipelineDesc five_formats = kTexelConv;
+  PipelineDesc five_formats = texel_conv();
   five_formats.texel_formats.resize(5, VK_FORMAT_UNDEFINED);
   EXPECT_NE(refusal(five_formats).find("5 texel formats for its 4 bindings"), std::string::npos) << refusal(five_formats);
 }
 
 TEST_F(ShaderInterfaceMismatch, PushConstantsAreSetByNameTypeAndRange) {
-  const runtime::ComputePipeline& lrn = context().pipeline({ShaderId::lrn, {64, 1, 1}, {5, 4, 1}});
+  const runtime::ComputePipeline& lrn = context().pipeline({network::kernel_shader(ShaderId::lrn), {64, 1, 1}, {{"SIZE", 5}, {"RUN", 4}, {"BETA_THREE_QUARTERS", 1}}});
   runtime::PushConstants push(lrn);
   push.set("invocations", 10).set("channels", 3u).set("plane", uint64_t{49});
   push.set("alpha_over_size", 1e-4f).set("beta", 0.75f);

@@ -4,6 +4,7 @@
 
 #include "conv2d_winograd.hpp"
 #include "vkservo/network/op_case.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/core/error.hpp"
@@ -230,7 +231,7 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   // The storage-buffer variants: fp32, fp16 weights (_w16), fp16 weights and activations (_h16).
   auto storage_variant = [&](shaders::ShaderId f32, shaders::ShaderId w16, shaders::ShaderId h16) {
-    return half ? h16 : fp16 ? w16 : f32;
+    return kernel_shader(half ? h16 : fp16 ? w16 : f32);
   };
   if (kernel_ == ConvKernel::winograd) {
     winograd::record(context_, sequence, arena, p, in_per_group_, i, o,
@@ -243,8 +244,9 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
     const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
     const runtime::ComputePipeline& pipeline = context_.pipeline(
-        {half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel, {kTilesPerWorkgroup, 1, 1},
-         {p.relu ? 1u : 0u, pixels, channel_vecs_, p.kernel_h, p.kernel_w, p.stride_w, p.dilation_w, in_per_group_},
+        {kernel_shader(half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel), {kTilesPerWorkgroup, 1, 1},
+         {{"RELU", p.relu}, {"PIXELS", pixels}, {"CHANNEL_VECS", channel_vecs_}, {"KERNEL_H", p.kernel_h},
+          {"KERNEL_W", p.kernel_w}, {"STRIDE_W", p.stride_w}, {"DILATION_W", p.dilation_w}, {"IN_PER_GROUP", in_per_group_}},
          {half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT,
           fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
@@ -267,11 +269,12 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
       subgroup ? context_.pipeline({storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
                                                     shaders::ShaderId::conv2d_subgroup_h16),
                                     {local, 1, 1},
-                                    {p.relu ? 1u : 0u, pixels, p.kernel_w, p.stride_w, p.dilation_w}})
+                                    {{"RELU", p.relu}, {"PIXELS", pixels}, {"KERNEL_W", p.kernel_w}, {"STRIDE_W", p.stride_w},
+                                     {"DILATION_W", p.dilation_w}}})
                : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
                                                     shaders::ShaderId::conv2d_h16),
                                     {kTilesPerWorkgroup, 1, 1},
-                                    {channels, p.relu ? 1u : 0u, pixels}});
+                                    {{"OC_PER_INVOCATION", channels}, {"RELU", p.relu}, {"PIXELS_PER_INVOCATION", pixels}}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   runtime::PushConstants push = conv_push(pipeline, i, o, p);
   push.set("kernel_h", p.kernel_h).set("kernel_w", p.kernel_w).set("stride_w", p.stride_w).set("dilation_w", p.dilation_w);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -109,7 +110,7 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
   constexpr VkFormat r32 = VK_FORMAT_R32_SFLOAT, rgba32 = VK_FORMAT_R32G32B32A32_SFLOAT, storage = VK_FORMAT_UNDEFINED;
   {
     const runtime::ComputePipeline& pipeline = context.pipeline(
-        {shaders::ShaderId::winograd_input, {kWorkgroup, 1, 1}, {in_per_group},
+        {kernel_shader(shaders::ShaderId::winograd_input), {kWorkgroup, 1, 1}, {{"IN_PER_GROUP", in_per_group}},
          {half ? VK_FORMAT_R16_SFLOAT : r32, storage}});
     const runtime::BufferSlice bindings[] = {b.input, transformed};
     runtime::PushConstants push(pipeline);
@@ -125,8 +126,8 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
     const uint32_t per_invocation = runtime::ceil_div(g.tiles, runtime::ceil_div(g.tiles, kMaxTilesPerInvocation));
     const uint32_t tile_blocks = runtime::ceil_div(g.tiles, per_invocation);
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({shaders::ShaderId::winograd_gemm, {kWorkgroup, 1, 1},
-                          {per_invocation, kChannelVecs, g.quads},
+        context.pipeline({kernel_shader(shaders::ShaderId::winograd_gemm), {kWorkgroup, 1, 1},
+                          {{"PIXELS", per_invocation}, {"CHANNEL_VECS", kChannelVecs}, {"QUADS", g.quads}},
                           {rgba32, fp16_weights ? VK_FORMAT_R16G16B16A16_SFLOAT : rgba32, storage}});
     const runtime::BufferSlice bindings[] = {transformed, b.weight, product};
     runtime::PushConstants push(pipeline);
@@ -138,9 +139,9 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
   }
   {
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output,
+        context.pipeline({kernel_shader(half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output),
                           {kWorkgroup, 1, 1},
-                          {p.relu ? 1u : 0u, kChannelVecs}, {rgba32, storage, storage}});
+                          {{"RELU", p.relu}, {"CHANNEL_VECS", kChannelVecs}}, {rgba32, storage, storage}});
     const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
     runtime::PushConstants push(pipeline);
     push.set("out_channels", o.c).set("out_height", o.h).set("out_width", o.w);

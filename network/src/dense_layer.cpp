@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -134,13 +135,14 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
-      texel ? context_.pipeline({half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel,
+      texel ? context_.pipeline({kernel_shader(half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel),
                                  {kTexelRowsPerGroup, 1, 1},
-                                 {input.shape.n, params_.relu ? 1u : 0u, in_features_ / 4},
+                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"IN_VECS", in_features_ / 4}},
                                  {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
                                   fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense, {local, 1, 1},
-                                 {input.shape.n, params_.relu ? 1u : 0u, kRowsPerGroup}, {},
+            : context_.pipeline({kernel_shader(half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense),
+                                 {local, 1, 1},
+                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"ROWS", kRowsPerGroup}}, {},
                                  static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);
   const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -47,7 +48,7 @@ void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& are
   const ShaderId shader =
       texel ? (half ? ShaderId::lrn_texel_h16 : ShaderId::lrn_texel) : (half ? ShaderId::lrn_h16 : ShaderId::lrn);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {shader, {kLocalSize, 1, 1}, {params_.size, kChannelsPerInvocation, three_quarters ? 1u : 0u},
+      {kernel_shader(shader), {kLocalSize, 1, 1}, {{"SIZE", params_.size}, {"RUN", kChannelsPerInvocation}, {"BETA_THREE_QUARTERS", three_quarters}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;

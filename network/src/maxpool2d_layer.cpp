@@ -1,6 +1,7 @@
 #include "vkservo/network/maxpool2d_layer.hpp"
 
 #include "vkservo/network/window_size.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -47,7 +48,7 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
   const ShaderId shader = texel ? (half ? ShaderId::maxpool2d_texel_h16 : ShaderId::maxpool2d_texel)
                                 : (half ? ShaderId::maxpool2d_h16 : ShaderId::maxpool2d);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {shader, {kLocalSize, 1, 1}, {p.kernel_h, p.kernel_w},
+      {kernel_shader(shader), {kLocalSize, 1, 1}, {{"KERNEL_H", p.kernel_h}, {"KERNEL_W", p.kernel_w}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
+#include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -27,7 +28,7 @@ uint32_t local_size(const runtime::DeviceInfo& info) {
 
 RooflineSample measure_peak_flops(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_fma, {local, 1, 1}, {kIterations}});
+  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_fma), {local, 1, 1}, {{"ITERATIONS", kIterations}}});
   runtime::Buffer out(context, uint64_t{kInvocations} * 16, runtime::MemoryUse::device, "fma out");
   runtime::DescriptorArena arena(context, 1, 1);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(out)};
@@ -42,7 +43,7 @@ RooflineSample measure_peak_flops(runtime::Context& context) {
 RooflineSample measure_copy_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
   const auto& pipeline =
-      context.pipeline({shaders::ShaderId::roofline_copy, {local, 1, 1}, {}});
+      context.pipeline({kernel_shader(shaders::ShaderId::roofline_copy), {local, 1, 1}, {}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "copy in");
   runtime::Buffer out(context, kCopyBytes, runtime::MemoryUse::device, "copy out");
   runtime::DescriptorArena arena(context, 1, 2);
@@ -60,8 +61,8 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
   constexpr uint32_t kTexelsPerInvocation = 64;
   const uint32_t invocations = static_cast<uint32_t>(kCopyBytes / 16 / kTexelsPerInvocation);
-  const auto& pipeline = context.pipeline({shaders::ShaderId::roofline_texel, {local, 1, 1},
-                                           {kTexelsPerInvocation}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
+  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_texel), {local, 1, 1},
+                                           {{"TEXELS", kTexelsPerInvocation}}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "texel in");
   runtime::Buffer out(context, uint64_t{invocations} * 16, runtime::MemoryUse::device, "texel sums");
   runtime::DescriptorArena arena(context, 1, 2);

@@ -74,10 +74,13 @@ ContextOptions ContextOptions::from_environment() {
   ContextOptions options;
   options.validation = env("VKSERVO_VALIDATION").value_or("0") != "0";
   options.device = env("VKSERVO_DEVICE");
-  options.subgroup_kernels = env("VKSERVO_SUBGROUP_KERNELS").value_or("1") != "0";
   options.pipeline_cache_dir = default_cache_dir();
   if (auto timeout = env("VKSERVO_FENCE_TIMEOUT_MS")) options.fence_timeout = parse_timeout(*timeout);
   if (auto limits = env("VKSERVO_LIMITS")) options.limits = DeviceLimits::parse(*limits);
+  // The older spelling of VKSERVO_LIMITS=subgroup=none: kernels are the network's choice,
+  // the device's subgroups a limit it can be run below.
+  if (env("VKSERVO_SUBGROUP_KERNELS").value_or("1") == "0" && !options.limits.subgroup_size)
+    options.limits.subgroup_size = 0;
   return options;
 }
 
@@ -91,7 +94,6 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
       throw DeviceError("device '" + info_.name + "' supports only Vulkan " + api_version_string(info_.api_version) +
                         "; vkservo needs 1.1");
     options_.limits.apply(info_);
-    if (!options_.subgroup_kernels) info_.subgroup_broadcast = false;
     create_device();
     pipeline_cache_ = std::make_unique<PipelineCache>(device_, info_, options_.pipeline_cache_dir);
   } catch (...) {

@@ -21,7 +21,7 @@ const char* kind_name(VkDescriptorType type) {
 // The description against what the shader declares: one set of bindings 0..n-1, each of
 // the kind the description binds; a value for every specialisation constant.
 void check_interface(const ShaderInterface& interface, const PipelineDesc& desc) {
-  const std::string shader(shaders::name(desc.shader));
+  const std::string shader(desc.shader.name);
   for (uint32_t i = 0; i < interface.bindings.size(); ++i) {
     const ShaderBinding& binding = interface.bindings[i];
     if (binding.set != 0 || binding.binding != i)
@@ -40,19 +40,37 @@ void check_interface(const ShaderInterface& interface, const PipelineDesc& desc)
     if (interface.constants.empty() || interface.constants[std::min<size_t>(id, interface.constants.size() - 1)].id != id)
       throw ShaderError("shader " + shader + ": no local_size_" + "xyz"[id] + "_id = " + std::to_string(id) +
                         " (vkservo sets the local size by specialisation constants 0-2)");
-  const uint32_t declared = interface.constant_id_end() - 3;
-  if (desc.constants.size() != declared) {
-    std::string names;
-    for (const SpecConstant& constant : interface.constants)
-      if (constant.id >= 3) names += (names.empty() ? "" : ", ") + constant.name + " (" + std::to_string(constant.id) + ")";
-    throw ShaderError("shader " + shader + ": declares " + std::to_string(declared) +
-                      " specialisation constants after the local size" + (names.empty() ? "" : ": " + names) + "; the "
-                      "pipeline description gives " + std::to_string(desc.constants.size()) + " values");
+}
+
+// (id, value) of every specialisation constant: the local size at 0-2, then each the
+// shader declares, by name from the description; ShaderError for one missing or unknown.
+std::vector<std::pair<uint32_t, uint32_t>> specialisation(const ShaderInterface& interface, const PipelineDesc& desc) {
+  const std::string shader(desc.shader.name);
+  std::vector<std::pair<uint32_t, uint32_t>> values;
+  std::string declared;
+  for (const SpecConstant& constant : interface.constants) {
+    if (constant.id < 3) {
+      values.emplace_back(constant.id, desc.local_size[constant.id]);
+      continue;
+    }
+    declared += (declared.empty() ? "" : ", ") + constant.name;
+    const auto given = std::find_if(desc.constants.begin(), desc.constants.end(),
+                                    [&](const SpecValue& value) { return value.name == constant.name; });
+    if (given == desc.constants.end())
+      throw ShaderError("shader " + shader + ": specialisation constant " + constant.name + " (constant_id " +
+                        std::to_string(constant.id) + ") is not given in the pipeline description");
+    values.emplace_back(constant.id, given->value);
   }
+  for (const SpecValue& value : desc.constants)
+    if (std::none_of(interface.constants.begin(), interface.constants.end(),
+                     [&](const SpecConstant& constant) { return constant.name == value.name && constant.id >= 3; }))
+      throw ShaderError("shader " + shader + " declares no specialisation constant " + std::string(value.name) +
+                        " (it declares: " + (declared.empty() ? "none" : declared) + ")");
+  return values;
 }
 
 void check_limits(const DeviceInfo& info, const PipelineDesc& desc, const ShaderInterface& interface) {
-  const std::string shader(shaders::name(desc.shader));
+  const std::string shader(desc.shader.name);
   uint64_t invocations = 1;
   for (int i = 0; i < 3; ++i) {
     if (desc.local_size[i] == 0 || desc.local_size[i] > info.max_compute_workgroup_size[i])
@@ -88,10 +106,11 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc, const Shader
 }  // namespace
 
 std::string PipelineDesc::key() const {
-  std::string key(shaders::name(shader));
+  // The words' address too: two modules under one name are two pipelines.
+  std::string key = std::string(shader.name) + "@" + std::to_string(reinterpret_cast<uintptr_t>(shader.words.data()));
   for (uint32_t v : local_size) key += "," + std::to_string(v);
   key += "|";
-  for (uint32_t v : constants) key += std::to_string(v) + ",";
+  for (const SpecValue& c : constants) key += std::string(c.name) + "=" + std::to_string(c.value) + ",";
   key += "|";
   for (VkFormat f : texel_formats) key += std::to_string(static_cast<int>(f)) + ",";
   return key;
@@ -100,13 +119,14 @@ std::string PipelineDesc::key() const {
 ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc)
     : device_(context.device()),
       desc_(desc),
-      interface_(reflect_shader(shaders::spirv(desc.shader), shaders::name(desc.shader))),
+      interface_(reflect_shader(desc.shader.words, desc.shader.name)),
       set_layout_(device_),
       layout_(device_),
       pipeline_(device_) {
   check_interface(interface_, desc);
+  specialisation(interface_, desc);  // every constant given by name, none unknown
   check_limits(context.info(), desc, interface_);
-  const std::string shader(shaders::name(desc.shader));
+  const std::string shader(desc.shader.name);
 
   std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count());
   for (uint32_t i = 0; i < binding_count(); ++i)
@@ -126,7 +146,7 @@ ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc)
   context.check(vkCreatePipelineLayout(device_, &layout_info, nullptr, layout_.replace()),
                 ("vkCreatePipelineLayout (" + shader + ")").c_str());
 
-  const std::span<const uint32_t> words = shaders::spirv(desc.shader);
+  const std::span<const uint32_t> words = desc.shader.words;
   VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   module_info.codeSize = words.size_bytes();
   module_info.pCode = words.data();
@@ -134,11 +154,12 @@ ComputePipeline::ComputePipeline(Context& context, const PipelineDesc& desc)
   context.check(vkCreateShaderModule(device_, &module_info, nullptr, module.replace()),
                 ("vkCreateShaderModule (" + shader + ")").c_str());
 
-  std::vector<uint32_t> values(desc.local_size.begin(), desc.local_size.end());
-  values.insert(values.end(), desc.constants.begin(), desc.constants.end());
-  std::vector<VkSpecializationMapEntry> entries(values.size());
-  for (uint32_t i = 0; i < values.size(); ++i)
-    entries[i] = {i, static_cast<uint32_t>(i * sizeof(uint32_t)), sizeof(uint32_t)};
+  std::vector<uint32_t> values;
+  std::vector<VkSpecializationMapEntry> entries;
+  for (const auto& [id, value] : specialisation(interface_, desc)) {
+    entries.push_back({id, static_cast<uint32_t>(values.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+    values.push_back(value);
+  }
   VkSpecializationInfo specialization{static_cast<uint32_t>(entries.size()), entries.data(),
                                       values.size() * sizeof(uint32_t), values.data()};
 

@@ -226,7 +226,6 @@ const PushMember* ShaderInterface::push_member(std::string_view name) const {
   return nullptr;
 }
 
-uint32_t ShaderInterface::constant_id_end() const { return constants.empty() ? 0 : constants.back().id + 1; }
 
 ShaderInterface reflect_shader(std::span<const uint32_t> words, std::string_view shader) {
   return Reader(words, shader).read();

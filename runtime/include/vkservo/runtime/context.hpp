@@ -37,11 +37,9 @@ struct ContextOptions {
   std::filesystem::path pipeline_cache_dir;
   // Run the device as if it reported lower limits (device_limits.hpp): how vkservo
   // adapts to a smaller device (weights split over bindings, texel buffers split, smaller
-  // workgroups, no subgroups) is tested here. Defaults to VKSERVO_LIMITS.
+  // workgroups, no subgroups) is tested here. Defaults to VKSERVO_LIMITS (and
+  // VKSERVO_SUBGROUP_KERNELS=0, which means subgroup=none).
   DeviceLimits limits;
-  // Use the kernels that need subgroup broadcast (conv2d_subgroup.comp) where the device
-  // has it. Off: the portable kernels everywhere. Defaults to VKSERVO_SUBGROUP_KERNELS=1.
-  bool subgroup_kernels = true;
   // Map device-local memory that is also host-visible (unified memory, lavapipe) so
   // uploads and downloads skip the staging copy. Off: always stage (as discrete GPUs do).
   bool map_device_memory = true;

@@ -3,7 +3,7 @@
 // set 0, its push-constant block, its specialisation constants) is read from the SPIR-V
 // (shader_interface.hpp), and the description is checked against it: a texel format for
 // each texel-buffer binding and none for a storage buffer, a value for each
-// specialisation constant (ids 0-2: the local size; ids 3.. : the shader's own, in order).
+// specialisation constant by its GLSL name (ids 0-2 are the local size).
 #include <vulkan/vulkan_core.h>
 
 #include <array>
@@ -13,16 +13,22 @@
 
 #include "vkservo/runtime/device_handle.hpp"
 #include "vkservo/runtime/shader_interface.hpp"
-#include "vkservo/shaders/shader_id.hpp"
 
 namespace vkservo::runtime {
 
 class Context;
 
+// A specialisation constant's value, by its name in the GLSL (bools as 0/1). The name
+// must outlive the description: a string literal.
+struct SpecValue {
+  std::string_view name;
+  uint32_t value = 0;
+};
+
 struct PipelineDesc {
-  shaders::ShaderId shader;
+  ShaderCode shader;
   std::array<uint32_t, 3> local_size{64, 1, 1};
-  std::vector<uint32_t> constants;  // specialisation constants 3, 4, ... (bools as 0/1)
+  std::vector<SpecValue> constants;  // every one the shader declares after the local size
   // Per binding: VK_FORMAT_UNDEFINED for a storage buffer, else the format of a uniform
   // texel buffer (textureBuffer). Empty: every binding is a storage buffer.
   std::vector<VkFormat> texel_formats;
@@ -55,7 +61,7 @@ class ComputePipeline {
   VkPipeline handle() const { return pipeline_.get(); }
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
-  std::string_view name() const { return shaders::name(desc_.shader); }
+  std::string_view name() const { return desc_.shader.name; }
 
  private:
   VkDevice device_;

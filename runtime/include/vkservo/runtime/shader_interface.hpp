@@ -14,6 +14,13 @@
 
 namespace vkservo::runtime {
 
+// A compute shader as the runtime takes it: its SPIR-V, and the name errors and the
+// pipeline table use. The words must outlive every pipeline made from them.
+struct ShaderCode {
+  std::string_view name;
+  std::span<const uint32_t> words;
+};
+
 struct ShaderBinding {
   uint32_t set = 0, binding = 0;
   VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -40,8 +47,6 @@ struct ShaderInterface {
 
   const ShaderBinding* binding(uint32_t set, uint32_t binding) const;
   const PushMember* push_member(std::string_view name) const;
-  // One past the largest specialisation constant id; 0 without any.
-  uint32_t constant_id_end() const;
 };
 
 // Reads the interface of `words` (a compute shader's SPIR-V). ShaderError naming `shader`
