@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "kernel_options.hpp"
 #include "model_options.hpp"
+#include "vkservo/core/angles.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -85,7 +86,7 @@ void add_estimate_command(CLI::App& app) {
     }
     const network::PoseEstimate pose = network::decode_pose(raw, convention);
     const PoseVector7 v = to_vector(pose.delta);
-    const Eigen::Vector3d rpy = roll_pitch_yaw(pose.delta.linear()) * 180.0 / M_PI;
+    const Eigen::Vector3d rpy = degrees(roll_pitch_yaw(pose.delta.linear()));
     const Eigen::Vector3d mm = pose.delta.translation() * 1000.0;
     std::cout << std::fixed << std::setprecision(4) << "{\n"
               << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"

@@ -30,12 +30,9 @@ struct ModelOptions {
 
   network::NetworkDesc load() const {
     network::NetworkDesc desc = network::import_onnx(model);
-    if (scale == "caffe_mean") desc.preprocess = {network::PreprocessSpec::Scale::caffe_mean, false, network::kCaffeMeanBgr};
-    if (scale == "unit") desc.preprocess = {network::PreprocessSpec::Scale::unit, desc.preprocess.rgb, {0, 0, 0}};
-    if (!channel_order.empty() && (channel_order == "rgb") != desc.preprocess.rgb) {
-      desc.preprocess.rgb = channel_order == "rgb";
-      std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
-    }
+    if (scale == "caffe_mean") desc.preprocess = network::PreprocessSpec::caffe_mean_bgr();
+    if (scale == "unit") desc.preprocess = network::PreprocessSpec::unit_scale(desc.preprocess.rgb);
+    if (!channel_order.empty()) desc.preprocess = desc.preprocess.with_channel_order(channel_order == "rgb");
     if (!convention.empty())
       desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
     return desc;

@@ -16,6 +16,7 @@
 #include "number_checks.hpp"
 #include "servo_report.hpp"
 #include "sim_options.hpp"
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/estimator/estimator.hpp"
@@ -165,7 +166,7 @@ void add_servo_command(CLI::App& app) {
           << std::fixed << std::setprecision(4);
       for (size_t k = 0; k < result.iterations.size(); ++k) {  // models[k]: on_iteration ran once per iteration
         const servo::ServoIteration& it = result.iterations[k];
-        const Eigen::Vector3d t = it.pose.translation() * 1e3, r = roll_pitch_yaw(it.pose.linear()) * 180 / M_PI;
+        const Eigen::Vector3d t = it.pose.translation() * 1e3, r = degrees(roll_pitch_yaw(it.pose.linear()));
         csv << it.index << "," << t.x() << "," << t.y() << "," << t.z() << "," << r.x() << "," << r.y() << "," << r.z()
             << "," << it.step_mm << "," << it.step_deg << "," << it.error->max_translation_mm() << ","
             << it.error->max_rotation_deg() << "," << models[k] << "\n";

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "number_checks.hpp"
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 
 namespace vkservo::apps {
@@ -87,12 +88,12 @@ Pose parse_pose(const std::string& text) {
   }
   if (std::getline(in, cell, ','))
     throw InputError("pose '" + text + "': more than 6 values (x,y,z,roll,pitch,yaw in mm and degrees)");
-  const double d = M_PI / 180.0;
+  const double d = kRadiansPerDegree;
   return pose_from_rpy({v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}, v[3] * d, v[4] * d, v[5] * d);
 }
 
 std::string format_pose(const Pose& pose) {
-  const Eigen::Vector3d t = pose.translation() * 1e3, r = roll_pitch_yaw(pose.linear()) * 180.0 / M_PI;
+  const Eigen::Vector3d t = pose.translation() * 1e3, r = degrees(roll_pitch_yaw(pose.linear()));
   char text[160];
   std::snprintf(text, sizeof text, "%7.2f %7.2f %7.2f mm %7.2f %7.2f %7.2f deg", t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
   return text;

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "kernel_options.hpp"
 #include "model_check.hpp"
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/estimator/estimator.hpp"
@@ -58,7 +59,7 @@ std::vector<Pose> read_frame_poses(const std::string& path) {
 }
 
 std::string json_pose(const Pose& pose) {
-  const Eigen::Vector3d mm = pose.translation() * 1e3, deg = roll_pitch_yaw(pose.linear()) * 180 / M_PI;
+  const Eigen::Vector3d mm = pose.translation() * 1e3, deg = degrees(roll_pitch_yaw(pose.linear()));
   const PoseVector7 v = to_vector(pose);
   std::ostringstream out;
   out << std::fixed << std::setprecision(4) << "{\"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z()
@@ -69,7 +70,7 @@ std::string json_pose(const Pose& pose) {
 
 cv::Mat annotate(const cv::Mat& frame, int index, const PoseEstimate& e) {
   cv::Mat out = frame.clone();
-  const Eigen::Vector3d mm = e.delta.translation() * 1e3, deg = roll_pitch_yaw(e.delta.linear()) * 180 / M_PI;
+  const Eigen::Vector3d mm = e.delta.translation() * 1e3, deg = degrees(roll_pitch_yaw(e.delta.linear()));
   char line[2][160];
   std::snprintf(line[0], sizeof line[0], "frame %d  %s  %.1f ms", index, e.stage.c_str(), e.total_ms);
   std::snprintf(line[1], sizeof line[1], "delta %.2f %.2f %.2f mm  %.2f %.2f %.2f deg", mm.x(), mm.y(), mm.z(), deg.x(),

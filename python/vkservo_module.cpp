@@ -11,6 +11,7 @@
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/image_file.hpp"
 #include "vkservo/estimator/estimator.hpp"
 #include "vkservo/runtime/device_info.hpp"
@@ -53,7 +54,7 @@ struct PyPose {
     return py::array_t<double>(4, v.data() + 3);
   }
   py::array_t<double> roll_pitch_yaw_deg() const {
-    return vector3(vkservo::roll_pitch_yaw(estimate.delta.linear()) * 180.0 / M_PI);
+    return vector3(vkservo::degrees(vkservo::roll_pitch_yaw(estimate.delta.linear())));
   }
   static py::array_t<double> matrix_of(const vkservo::Pose& pose) {
     py::array_t<double> m({4, 4});
@@ -195,7 +196,7 @@ PYBIND11_MODULE(vkservo, m) {
            "The pose to move to (4 x 4 T_d2e) from the current one, under the model's convention")
       .def("__repr__", [](const PyPose& p) {
         const Eigen::Vector3d mm = p.estimate.delta.translation() * 1000.0;
-        const Eigen::Vector3d deg = vkservo::roll_pitch_yaw(p.estimate.delta.linear()) * 180.0 / M_PI;
+        const Eigen::Vector3d deg = vkservo::degrees(vkservo::roll_pitch_yaw(p.estimate.delta.linear()));
         char text[200];
         std::snprintf(text, sizeof text, "vkservo.Pose(%.3f, %.3f, %.3f mm; %.3f, %.3f, %.3f deg; %s, %.1f ms)", mm.x(),
                       mm.y(), mm.z(), deg.x(), deg.y(), deg.z(), p.estimate.stage.c_str(), p.estimate.total_ms);

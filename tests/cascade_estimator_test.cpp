@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/servo/cascade_estimator.hpp"
 #include "vkservo/servo/servo_loop.hpp"
@@ -11,7 +12,7 @@
 namespace vkservo::servo {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 // Answers a pose set from outside; counts its calls.
 class StubEstimator : public PoseEstimator {

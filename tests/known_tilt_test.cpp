@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/known_tilt.hpp"
 #include "vkservo/servo/servo_loop.hpp"
@@ -13,7 +14,7 @@
 namespace vkservo::servo {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 const sim::CameraModel kCamera;
 
 Pose tool_from_camera_pose(const Pose& world_from_camera) {

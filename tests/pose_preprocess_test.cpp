@@ -57,7 +57,7 @@ cv::Mat random_image(int rows, int cols, int type, uint64_t seed) {
 
 TEST(Preprocess, CaffeMeanInBgrAtTheInputSize) {
   const cv::Mat image = random_image(7, 9, CV_8UC3, 1);
-  const PreprocessSpec spec{PreprocessSpec::Scale::caffe_mean, false, kCaffeMeanBgr};
+  const PreprocessSpec spec = PreprocessSpec::caffe_mean_bgr();
   const std::vector<float> x = preprocess(image, spec, 3, 7, 9);
   for (int y = 0; y < 7; ++y)
     for (int c = 0; c < 9; ++c)
@@ -66,7 +66,7 @@ TEST(Preprocess, CaffeMeanInBgrAtTheInputSize) {
 }
 
 TEST(Preprocess, UnitScaleInRgbFromGrayAndBgra) {
-  const PreprocessSpec spec{PreprocessSpec::Scale::unit, true, {0, 0, 0}};
+  const PreprocessSpec spec = PreprocessSpec::unit_scale();
   const cv::Mat gray = random_image(5, 6, CV_8UC1, 2);
   const std::vector<float> x = preprocess(gray, spec, 3, 5, 6);
   for (int i = 0; i < 30; ++i)
@@ -82,7 +82,7 @@ TEST(Preprocess, UnitScaleInRgbFromGrayAndBgra) {
 
 TEST(Preprocess, ResizesToTheNetworkInput) {
   const cv::Mat image = random_image(480, 640, CV_8UC3, 4);
-  const PreprocessSpec spec{PreprocessSpec::Scale::unit, false, {0, 0, 0}};
+  const PreprocessSpec spec = PreprocessSpec::unit_scale(false);
   const std::vector<float> x = preprocess(image, spec, 3, 227, 227);
   ASSERT_EQ(x.size(), 3u * 227 * 227);
   cv::Mat expected;

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
@@ -13,7 +14,7 @@
 namespace vkservo::servo {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 // Table I of the paper, transcribed here from its LaTeX source: rows 0.00 ... 2.25 deg,
 // columns 0.0 ... 0.7 mm.

@@ -2,13 +2,14 @@
 
 #include <random>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/pose.hpp"
 
 namespace vkservo::servo {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 Pose random_pose(std::mt19937& rng) {
   std::uniform_real_distribution<double> angle(-0.5, 0.5), shift(-0.05, 0.05);

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
@@ -19,7 +20,7 @@
 namespace vkservo::servo::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 // White plane with dark Gaussian dots (sigma 0.8 mm) at known positions, drawn
 // analytically per texel so each dot is symmetric about its centre.
@@ -244,7 +245,7 @@ double rasterised_visible_fraction(const Renderer& renderer, const Pose& t_d2e) 
 TEST(Renderer, StartsWithPartOfTheConnectorInViewMatchAnIndependentCount) {
   const Renderer renderer(connector_scene({'A', 1}));
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
   for (const double fraction : {1.0, 0.5, 0.3}) {
     for (int k = 0; k < 3; ++k) {
       const Pose reference = sample_pose(rng);

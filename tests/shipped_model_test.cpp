@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -140,7 +141,7 @@ TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
     const double yaw = unit(rng);
     Eigen::Vector3d move;
     for (int axis = 2; axis >= 0; --axis) move[axis] = unit(rng);
-    const Pose b = pose_from_rpy(move * 2.5e-3, 0, 0, 0) * a * pose_from_rpy({0, 0, 0}, 0, 0, yaw * 1.5 * M_PI / 180);
+    const Pose b = pose_from_rpy(move * 2.5e-3, 0, 0, 0) * a * pose_from_rpy({0, 0, 0}, 0, 0, yaw * radians(1.5));
     return std::pair(a, b);
   });
   const int n = s.pairs;

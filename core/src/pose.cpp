@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/pose.hpp"
 
 #include <algorithm>
@@ -7,7 +8,7 @@
 
 namespace vkservo {
 namespace {
-constexpr double kDegrees = 180.0 / M_PI;
+constexpr double kDegrees = kDegreesPerRadian;
 double angle_difference_deg(double a, double b) {
   double d = std::fmod(std::abs(a - b) * kDegrees, 360.0);
   return d > 180.0 ? 360.0 - d : d;

@@ -212,12 +212,11 @@ Shape4 Conv2dLayer::output_shape(const Shape4& input) const {
     fail("input " + input.str() + " has " + std::to_string(input.c) + " channels; the weights take " +
          std::to_string(in_per_group * p.groups) + " (" + std::to_string(in_per_group) + " per group x " +
          std::to_string(p.groups) + " groups)");
-  const uint32_t oh = window_output_size(input.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, p.dilation_h, false);
-  const uint32_t ow = window_output_size(input.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, p.dilation_w, false);
-  if (oh == 0 || ow == 0)
+  const Shape4 output = network::output_shape(OpParams{p}, input);  // the op's shape rule (op_case.hpp)
+  if (output.h == 0 || output.w == 0)
     fail("kernel " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the padded input " +
          input.str());
-  return {input.n, p.out_channels, oh, ow};
+  return output;
 }
 
 void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,

@@ -1,5 +1,6 @@
 #include "vkservo/network/maxpool2d_layer.hpp"
 
+#include "vkservo/network/op_case.hpp"
 #include "vkservo/network/window_size.hpp"
 #include "vkservo/network/kernel_shader.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -31,12 +32,11 @@ MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, cons
 
 Shape4 MaxPool2dLayer::output_shape(const Shape4& input) const {
   const MaxPool2dParams& p = params_;
-  const uint32_t oh = window_output_size(input.h, p.kernel_h, p.stride_h, p.pad_top, p.pad_bottom, 1, p.ceil_mode);
-  const uint32_t ow = window_output_size(input.w, p.kernel_w, p.stride_w, p.pad_left, p.pad_right, 1, p.ceil_mode);
-  if (oh == 0 || ow == 0)
+  const Shape4 output = network::output_shape(OpParams{p}, input);  // the op's shape rule (op_case.hpp)
+  if (output.h == 0 || output.w == 0)
     fail("window " + std::to_string(p.kernel_h) + "x" + std::to_string(p.kernel_w) + " does not fit the input " +
          input.str());
-  return {input.n, input.c, oh, ow};
+  return output;
 }
 
 void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& arena, const TensorView& input,

@@ -66,7 +66,7 @@ NetworkDesc paper_network(float width, uint32_t height, uint32_t image_width, ui
   desc.architecture = "paper";
   desc.height = height;
   desc.width = image_width;
-  desc.preprocess = {PreprocessSpec::Scale::caffe_mean, false, kCaffeMeanBgr};
+  desc.preprocess = PreprocessSpec::caffe_mean_bgr();
   Builder b(desc, seed);
   const uint32_t c1 = even(96, width), c2 = even(256, width), c3 = even(384, width), c5 = even(256, width);
   b.conv("conv1", c1, 11, 4, 0, 1, true);
@@ -93,7 +93,7 @@ NetworkDesc vsnet_network(float width, uint32_t height, uint32_t image_width, ui
   desc.architecture = "vsnet";
   desc.height = height;
   desc.width = image_width;
-  desc.preprocess = {PreprocessSpec::Scale::unit, true, {0, 0, 0}};
+  desc.preprocess = PreprocessSpec::unit_scale();
   Builder b(desc, seed);
   b.conv("conv1", scaled(64, width), 11, 4, 2, 1, true);
   b.pool("pool1", false);

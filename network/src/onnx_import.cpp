@@ -115,6 +115,14 @@ std::string signature_of(const onnx::NodeProto& node) {
 
 std::string node_name(const onnx::NodeProto& node) { return node.name().empty() ? node.output(0) : node.name(); }
 
+// strides and pads, as Conv and MaxPool both take them (pads: top, left, bottom, right).
+template <class WindowParams>
+void read_strides_and_pads(const GraphIndex& g, const onnx::NodeProto& n, WindowParams& p) {
+  const auto strides = g.axis_attribute(n, "strides", 2, 1, 1), pads = g.axis_attribute(n, "pads", 4, 0, 0);
+  std::tie(p.stride_h, p.stride_w) = std::tie(strides[0], strides[1]);
+  std::tie(p.pad_top, p.pad_left, p.pad_bottom, p.pad_right) = std::tie(pads[0], pads[1], pads[2], pads[3]);
+}
+
 Conv2dParams conv_params(const GraphIndex& g, const onnx::NodeProto& n, const std::vector<int64_t>& w_dims) {
   if (w_dims.size() != 4) g.fail(n, "only 2-D convolutions are supported (weight of rank " + std::to_string(w_dims.size()) + ")");
   const std::string pad_mode = string_attribute(n, "auto_pad", "NOTSET");
@@ -126,11 +134,9 @@ Conv2dParams conv_params(const GraphIndex& g, const onnx::NodeProto& n, const st
   const auto kernel = ints_attribute(n, "kernel_shape");
   if (!kernel.empty() && (kernel.size() != 2 || kernel[0] != w_dims[2] || kernel[1] != w_dims[3]))
     g.fail(n, "kernel_shape does not match the weight's shape");
-  const auto strides = g.axis_attribute(n, "strides", 2, 1, 1), dilations = g.axis_attribute(n, "dilations", 2, 1, 1),
-             pads = g.axis_attribute(n, "pads", 4, 0, 0);
-  std::tie(p.stride_h, p.stride_w) = std::tie(strides[0], strides[1]);
+  read_strides_and_pads(g, n, p);
+  const auto dilations = g.axis_attribute(n, "dilations", 2, 1, 1);
   std::tie(p.dilation_h, p.dilation_w) = std::tie(dilations[0], dilations[1]);
-  std::tie(p.pad_top, p.pad_left, p.pad_bottom, p.pad_right) = std::tie(pads[0], pads[1], pads[2], pads[3]);
   p.groups = g.to_u32(n, int_attribute(n, "group", 1), "group", 1);
   return p;
 }
@@ -143,11 +149,9 @@ MaxPool2dParams pool_params(const GraphIndex& g, const onnx::NodeProto& n) {
   if (int_attribute(n, "storage_order", 0) != 0) g.fail(n, "storage_order=1 is not supported");
   if (n.output_size() > 1 && !g.consumers(n.output(1)).empty()) g.fail(n, "the indices output is not supported");
   MaxPool2dParams p;
-  const auto kernel = g.axis_attribute(n, "kernel_shape", 2, 1, 1), strides = g.axis_attribute(n, "strides", 2, 1, 1),
-             pads = g.axis_attribute(n, "pads", 4, 0, 0);
+  const auto kernel = g.axis_attribute(n, "kernel_shape", 2, 1, 1);
   std::tie(p.kernel_h, p.kernel_w) = std::tie(kernel[0], kernel[1]);
-  std::tie(p.stride_h, p.stride_w) = std::tie(strides[0], strides[1]);
-  std::tie(p.pad_top, p.pad_left, p.pad_bottom, p.pad_right) = std::tie(pads[0], pads[1], pads[2], pads[3]);
+  read_strides_and_pads(g, n, p);
   p.ceil_mode = int_attribute(n, "ceil_mode", 0) != 0;
   return p;
 }
@@ -431,7 +435,7 @@ void read_metadata(const onnx::ModelProto& model, NetworkDesc& desc) {
     const std::string& key = entry.key();
     const std::string& value = entry.value();
     if (key == "vkservo.preprocess") {
-      if (value == "caffe_mean") desc.preprocess = {PreprocessSpec::Scale::caffe_mean, false, kCaffeMeanBgr};
+      if (value == "caffe_mean") desc.preprocess = PreprocessSpec::caffe_mean_bgr();
       else if (value == "unit_scale") desc.preprocess.scale = PreprocessSpec::Scale::unit;
       else throw ModelError("metadata vkservo.preprocess=" + value + " is not caffe_mean or unit_scale");
     } else if (key == "vkservo.label_convention") {
@@ -446,9 +450,7 @@ void read_metadata(const onnx::ModelProto& model, NetworkDesc& desc) {
     if (entry.key() == "vkservo.channel_order") {
       if (entry.value() != "rgb" && entry.value() != "bgr")
         throw ModelError("metadata vkservo.channel_order=" + entry.value() + " is not rgb or bgr");
-      const bool rgb = entry.value() == "rgb";
-      if (rgb != desc.preprocess.rgb) std::swap(desc.preprocess.mean[0], desc.preprocess.mean[2]);
-      desc.preprocess.rgb = rgb;
+      desc.preprocess = desc.preprocess.with_channel_order(entry.value() == "rgb");
     }
 }
 

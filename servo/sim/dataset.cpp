@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
 
 #include <atomic>
@@ -14,7 +15,7 @@
 
 namespace vkservo::servo::sim {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 // Beside labels.csv while a dataset is being written: the header its options give, so
 // that a resumed run can tell it continues the same dataset.
 constexpr const char* kStagingHeader = "options.txt";
@@ -54,7 +55,7 @@ std::filesystem::path staging_directory(const std::filesystem::path& directory) 
 
 Pose sample_pose(std::mt19937& rng, const SampleRanges& r) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double radius = r.radius_mm * std::sqrt(u(rng)) * 1e-3, angle = 2 * M_PI * u(rng);
+  const double radius = r.radius_mm * std::sqrt(u(rng)) * 1e-3, angle = 2 * kPi * u(rng);
   const double up = r.height_mm * u(rng) * 1e-3;
   auto symmetric = [&](double limit_deg) { return (2 * u(rng) - 1) * limit_deg * kDeg; };
   const double roll = symmetric(r.roll_pitch_deg), pitch = symmetric(r.roll_pitch_deg), yaw = symmetric(r.yaw_deg);
@@ -101,7 +102,7 @@ Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference
 }
 
 Pose random_partly_visible_start(std::mt19937& rng, const Renderer& renderer, const Pose& reference, double fraction) {
-  const double direction = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
+  const double direction = std::uniform_real_distribution<double>(0, 2 * kPi)(rng);
   return start_with_visible_fraction(renderer, reference, fraction, direction, random_start_offset(rng, 0, 10, 0.5));
 }
 

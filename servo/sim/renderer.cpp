@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/sim/renderer.hpp"
 
 #include <algorithm>
@@ -147,7 +148,7 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
   cv::Mat light(image.size(), CV_32F, cv::Scalar(1.0));
   const double w = image.cols, h = image.rows;
   if (o.gradient > 0) {
-    const double a = o.gradient_angle_deg * M_PI / 180.0, dx = std::cos(a), dy = std::sin(a);
+    const double a = radians(o.gradient_angle_deg), dx = std::cos(a), dy = std::sin(a);
     const double span = std::abs(dx) * w + std::abs(dy) * h;
     for (int y = 0; y < image.rows; ++y) {
       float* row = light.ptr<float>(y);
@@ -161,7 +162,7 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
     cv::Point2d c;  // y, then x: one draw a statement (in one call the order is the compiler's)
     c.y = h * u(rng);
     c.x = w * u(rng);
-    const double a = M_PI * u(rng), len = w + h;
+    const double a = kPi * u(rng), len = w + h;
     const cv::Point2d d(std::cos(a) * len, std::sin(a) * len);
     cv::line(band, c - d, c + d, cv::Scalar(1.0), static_cast<int>(w * (0.15 + 0.25 * u(rng))), cv::LINE_AA);
     // A soft edge; blurred at quarter size (it is smooth anyway), then scaled back.

@@ -1,10 +1,11 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/camera_geometry.hpp"
 
 #include <cmath>
 
 namespace vkservo::servo {
 
-double CameraGeometry::focal_px() const { return (width / 2.0) / std::tan(horizontal_fov_deg * M_PI / 360.0); }
+double CameraGeometry::focal_px() const { return (width / 2.0) / std::tan(radians(horizontal_fov_deg) / 2.0); }
 
 cv::Matx33d CameraGeometry::intrinsics() const {
   const double f = focal_px();
@@ -13,7 +14,7 @@ cv::Matx33d CameraGeometry::intrinsics() const {
 
 Pose CameraGeometry::world_from_default() const {
   // z down: a half turn about x.
-  return make_pose({0, 0, height_above_connector_m}, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())));
+  return make_pose({0, 0, height_above_connector_m}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())));
 }
 
 Pose CameraGeometry::world_from_camera(const Pose& t_d2e) const { return world_from_default() * t_d2e * ee_to_camera; }

@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/known_tilt.hpp"
 
 #include <Eigen/Dense>
@@ -80,7 +81,7 @@ Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
   Eigen::VectorXd wanted;
   if (points.size() < 3 || !project(tilt.camera, estimated_target, points, wanted)) return target;
   fit_translation(tilt.camera, points, wanted, target);
-  const double disagreement_deg = Eigen::AngleAxisd(untilt).angle() * 180.0 / M_PI;
+  const double disagreement_deg = degrees(Eigen::AngleAxisd(untilt).angle());
   const double cap_deg = std::max(0.0, tilt.max_resolved_tilt_deg);
   if (disagreement_deg > cap_deg) {
     const double kept = cap_deg / disagreement_deg;

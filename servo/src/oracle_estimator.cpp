@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 
 namespace vkservo::servo {
@@ -9,7 +10,7 @@ Pose OracleEstimator::estimate(const cv::Mat&) {
   const Pose truth = pair_label(reference_, robot_.pose(), LabelConvention::paper);
   const Pose scaled = interpolate(Pose::Identity(), truth, options_.scale);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double t = options_.translation_noise_mm * 1e-3, r = options_.rotation_noise_deg * M_PI / 180.0;
+  const double t = options_.translation_noise_mm * 1e-3, r = radians(options_.rotation_noise_deg);
   const Eigen::Vector3d rpy = roll_pitch_yaw(scaled.linear());
   // Each draw a statement of its own, in the order every recorded run was made with
   // (yaw, pitch, roll, then z, y, x): in one call the order would be the compiler's.

@@ -1,3 +1,4 @@
+#include "vkservo/core/angles.hpp"
 #include "vkservo/servo/servo_loop.hpp"
 
 #include <algorithm>
@@ -9,7 +10,7 @@
 namespace vkservo::servo {
 
 double translation_mm(const Pose& pose) { return pose.translation().norm() * 1000.0; }
-double rotation_deg(const Pose& pose) { return Eigen::AngleAxisd(pose.linear()).angle() * 180.0 / M_PI; }
+double rotation_deg(const Pose& pose) { return degrees(Eigen::AngleAxisd(pose.linear()).angle()); }
 
 namespace {
 
