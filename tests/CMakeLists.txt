@@ -35,7 +35,7 @@ target_compile_definitions(onnx_export_tests PRIVATE VKSERVO_EXPORT_DIR="${onnx_
 gtest_discover_tests(onnx_export_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS device FIXTURES_REQUIRED onnx_exports)
 add_test(NAME readme.importer_table COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/tools/make_export_fixtures.py' --list \
 --out '${onnx_exports}' > '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt' && \
-python3 '${CMAKE_CURRENT_SOURCE_DIR}/readme_importer_table.py' '${CMAKE_SOURCE_DIR}/README.md' '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt'")
+python3 '${CMAKE_CURRENT_SOURCE_DIR}/readme_importer_table.py' '${CMAKE_SOURCE_DIR}/docs/reference.md' '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt'")
 vkservo_test(pose_tests pose_preprocess_test.cpp device_limits_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
 vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp track_video_test.cpp)
@@ -336,11 +336,22 @@ set_tests_properties(readme.cpp_snippet_catches_a_stale_line PROPERTIES
 # and test scripts.
 add_test(NAME style.flake8 COMMAND /usr/bin/python3 -m flake8 tools bench tests python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
+# Every tracked C++ file is as .clang-format lays it out (clang-format 14, scripts/setup.sh);
+# `git ls-files '*.cpp' '*.hpp' | xargs clang-format -i` applies it.
+find_program(CLANG_FORMAT clang-format)
+if(NOT CLANG_FORMAT)
+  add_test(NAME style.clang_format COMMAND sh -c "echo 'clang-format not found: run scripts/setup.sh'; exit 1")
+elseif(EXISTS ${CMAKE_SOURCE_DIR}/.git)  # a source tree outside git has nothing to list
+  add_test(NAME style.clang_format COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()
+
 # Every vkservo command in the README's and the docs' shell blocks parses: the subcommand
 # exists and has each flag named; the scripts they run exist. The stale fixture shows a
 # flag, a subcommand and a script that went away are each caught.
 add_test(NAME readme.commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py ${CMAKE_SOURCE_DIR}/README.md
   $<TARGET_FILE:vkservo_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/docs/evaluation.md ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+  ${CMAKE_SOURCE_DIR}/docs/reference.md ${CMAKE_SOURCE_DIR}/docs/servo.md ${CMAKE_SOURCE_DIR}/docs/testing.md
   ${CMAKE_SOURCE_DIR}/docs/reliability.md ${CMAKE_SOURCE_DIR}/models/paper-w025.md ${CMAKE_SOURCE_DIR}/models/fine-w025.md
   ${CMAKE_SOURCE_DIR}/models/wide-w025.md)
 add_test(NAME readme.commands_catches_stale_ones COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py

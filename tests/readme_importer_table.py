@@ -1,7 +1,7 @@
-"""The README's importer table lists exactly the exports the tests load
+"""The importer table (docs/reference.md) lists exactly the exports the tests load
 (tools/make_export_fixtures.py --list), with the same descriptions.
 
-    python3 readme_importer_table.py README.md "<the script's --list output file>"
+    python3 readme_importer_table.py docs/reference.md "<the script's --list output file>"
 """
 import re
 import sys
