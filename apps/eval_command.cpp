@@ -45,8 +45,9 @@ void print_hard_cases(const eval::HardCases& cases, bool known_tilt) {
     std::cout << "\nhard cases: no dataset for " << cases.connector << " (--hard-connector), skipped\n";
     return;
   }
-  std::cout << "\nhard cases (" << cases.connector << "; iterative from starts with part of the connector visible): "
-            << (known_tilt ? "tilt known; " : "") << "images to converge, * = inserted\n";
+  std::cout << "\nhard cases (" << cases.connector
+            << "; iterative from starts with part of the connector visible): " << (known_tilt ? "tilt known; " : "")
+            << "images to converge, * = inserted\n";
   std::printf("%-8s %8s", "visible", "");
   for (int k = 0; k < cases.tests; ++k) std::printf("  test %-3d", k + 1);
   std::printf("  inserted\n");
@@ -56,8 +57,9 @@ void print_hard_cases(const eval::HardCases& cases, bool known_tilt) {
     for (int k = 0; k < cases.tests; ++k) {
       const eval::HardCaseRun& r = cases.runs[row + k];
       inserted += r.inserted;
-      const std::string cell = r.status == servo::ServoStatus::converged ? std::to_string(r.images) + (r.inserted ? "*" : "")
-                                                                          : servo::status_name(r.status);
+      const std::string cell = r.status == servo::ServoStatus::converged
+                                   ? std::to_string(r.images) + (r.inserted ? "*" : "")
+                                   : servo::status_name(r.status);
       std::printf("  %-8s", cell.c_str());
     }
     std::printf("  %d/%d\n", inserted, cases.tests);
@@ -82,11 +84,16 @@ void print_single_shot(const eval::EvalReport& report, const EvalCommandOptions&
 
 void print_trials_and_cases(const eval::EvalReport& report, const EvalCommandOptions& o) {
   const bool tilt = o.eval.known_tilt;
-  std::cout << "\ninsertion trials (paper's tolerance table), estimates from " << (o.one_order ? "one order" : "both orders")
+  std::cout << "\ninsertion trials (paper's tolerance table), estimates from "
+            << (o.one_order ? "one order" : "both orders")
             << ": one shot from a random test pose; iterative from up to " << o.eval.offset_mm << " mm / "
             << o.eval.offset_deg << " deg" << (tilt ? ", without and with the tilt known" : "")
-            << (o.estimator.wide_model.empty() ? "" : "; with the tilt known, the wide model " + o.estimator.wide_model + " for far starts")
-            << (o.estimator.fine_model.empty() ? "" : "; with the tilt known, the fine model " + o.estimator.fine_model + " for the last steps")
+            << (o.estimator.wide_model.empty()
+                    ? ""
+                    : "; with the tilt known, the wide model " + o.estimator.wide_model + " for far starts")
+            << (o.estimator.fine_model.empty()
+                    ? ""
+                    : "; with the tilt known, the fine model " + o.estimator.fine_model + " for the last steps")
             << "\n";
   std::printf("%-10s %8s %10s %10s %14s", "connector", "trials", "one shot", "iterative", "median images");
   if (tilt) std::printf(" %12s %14s", "known tilt", "median images");
@@ -122,8 +129,9 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   command->add_option("--connectors", e.connectors, "connectors to evaluate")->delimiter(',');
   command->add_option("--held-out", e.held_out, "the connector left out of training (marked in the tables)");
-  command->add_option("--pairs", e.pairs,
-                      "largest number of test pairs per connector (n^2 from the first n samples; 0: no single shot)")
+  command
+      ->add_option("--pairs", e.pairs,
+                   "largest number of test pairs per connector (n^2 from the first n samples; 0: no single shot)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--trials", e.trials, "insertion trials per connector")->check(CLI::NonNegativeNumber);
   command->add_option("--offset-mm", e.offset_mm, "largest start offset of the iterative trials");
@@ -137,16 +145,19 @@ void add_eval_command(CLI::App& app) {
                     "servo trials estimate from (reference, current) only, not both orders averaged");
   command->add_flag("--known-tilt", e.known_tilt,
                     "also run the iterative trials with the reference's tilt known, and the hard cases only so");
-  command->add_option("--fine-model", o->estimator.fine_model,
-                      "a second model for the last steps of the known-tilt trials (servo --fine-model)")
+  command
+      ->add_option("--fine-model", o->estimator.fine_model,
+                   "a second model for the last steps of the known-tilt trials (servo --fine-model)")
       ->transform(model_file());
-  command->add_option("--wide-model", o->estimator.wide_model,
-                      "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
+  command
+      ->add_option("--wide-model", o->estimator.wide_model,
+                   "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
       ->transform(model_file());
   command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
   command->callback([o] {
     if ((!o->estimator.fine_model.empty() || !o->estimator.wide_model.empty()) && !o->eval.known_tilt)
-      throw InputError("--fine-model and --wide-model take part in the known-tilt trials: add --known-tilt (see servo --help)");
+      throw InputError(
+          "--fine-model and --wide-model take part in the known-tilt trials: add --known-tilt (see servo --help)");
     if (!o->out.empty()) check_output_directory(o->out);  // before any work: nothing is overwritten
     o->eval.validate();
     o->estimator.both_orders = !o->one_order;

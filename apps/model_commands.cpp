@@ -62,12 +62,13 @@ void add_estimate_command(CLI::App& app) {
   command->callback([options, reference, current, repeat] {
     // The network is checked and planned on the device before any image is resized to its input.
     runtime::Context context;
-    network::SiameseProgram program(context, options->load(), /*timestamps=*/true, cli_kernel_policy(options->precision));
+    network::SiameseProgram program(context, options->load(), /*timestamps=*/true,
+                                    cli_kernel_policy(options->precision));
     const network::NetworkDesc& desc = program.desc();
     const auto image_a = network::preprocess(network::read_image(*reference), desc.preprocess, desc.channels,
                                              desc.height, desc.width, *reference);
-    const auto image_b = network::preprocess(network::read_image(*current), desc.preprocess, desc.channels,
-                                             desc.height, desc.width, *current);
+    const auto image_b = network::preprocess(network::read_image(*current), desc.preprocess, desc.channels, desc.height,
+                                             desc.width, *current);
     const LabelConvention convention = desc.convention;
     network::PoseVector raw{};
     std::vector<double> pair_ms, device_ms, cached_ms;
@@ -92,8 +93,7 @@ void add_estimate_command(CLI::App& app) {
               << "  \"translation_mm\": [" << mm.x() << ", " << mm.y() << ", " << mm.z() << "],\n"
               << "  \"quaternion_wxyz\": [" << v[3] << ", " << v[4] << ", " << v[5] << ", " << v[6] << "],\n"
               << "  \"roll_pitch_yaw_deg\": [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "],\n"
-              << "  \"label_convention\": \"" << (convention == LabelConvention::paper ? "paper" : "code")
-              << "\",\n"
+              << "  \"label_convention\": \"" << (convention == LabelConvention::paper ? "paper" : "code") << "\",\n"
               << std::setprecision(2) << "  \"ms_per_pair\": " << median(pair_ms) << ",\n"
               << "  \"device_ms_per_pair\": " << median(device_ms) << ",\n"
               << "  \"ms_per_estimate_with_cached_reference\": " << median(cached_ms) << ",\n"

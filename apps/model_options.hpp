@@ -16,10 +16,13 @@ struct ModelOptions {
   std::optional<network::Precision> precision;
 
   void add_to(CLI::App* command) {
-    command->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
+    command
+        ->add_option("--model", model, "ONNX model exported by tools/export_onnx.py (or any two-input Siamese export)")
         ->required()
         ->transform(model_file());
-    command->add_option("--preprocess", scale, "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
+    command
+        ->add_option("--preprocess", scale,
+                     "caffe_mean (0-255 minus the ImageNet mean) or unit (0-1); default: the model's metadata")
         ->check(CLI::IsMember({"caffe_mean", "unit"}));
     command->add_option("--channel-order", channel_order, "rgb or bgr; default: the model's metadata")
         ->check(CLI::IsMember({"rgb", "bgr"}));
@@ -33,8 +36,7 @@ struct ModelOptions {
     if (scale == "caffe_mean") desc.preprocess = network::PreprocessSpec::caffe_mean_bgr();
     if (scale == "unit") desc.preprocess = network::PreprocessSpec::unit_scale(desc.preprocess.rgb);
     if (!channel_order.empty()) desc.preprocess = desc.preprocess.with_channel_order(channel_order == "rgb");
-    if (!convention.empty())
-      desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
+    if (!convention.empty()) desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
     return desc;
   }
 };

@@ -49,28 +49,35 @@ struct ServoCommandOptions {
 void add_servo_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("servo", "Servo to a reference pose (in the simulator: --sim)");
   auto o = std::make_shared<ServoCommandOptions>();
-  command->add_flag("--sim", o->sim, "run in the simulator (a real arm plugs in through servo::Robot and servo::Camera)");
+  command->add_flag("--sim", o->sim,
+                    "run in the simulator (a real arm plugs in through servo::Robot and servo::Camera)");
   o->scene.add_to(command);
   o->light.add_to(command);
   o->look.add_to(command);
   command->add_option("--estimator", o->estimator, "network (needs --model) or oracle (knows the truth, adds noise)")
       ->check(CLI::IsMember({"network", "oracle"}));
   command->add_option("--model", o->models.model, "ONNX model for the network estimator")->transform(model_file());
-  command->add_option("--wide-model", o->models.wide_model,
-                      "a model for far starts, answering while the goal is beyond the coarse model's reach (trained on "
-                      "`vkservo dataset --radius-mm ...` data)")
+  command
+      ->add_option("--wide-model", o->models.wide_model,
+                   "a model for far starts, answering while the goal is beyond the coarse model's reach (trained on "
+                   "`vkservo dataset --radius-mm ...` data)")
       ->transform(model_file());
-  command->add_option("--fine-model", o->models.fine_model,
-                      "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
+  command
+      ->add_option("--fine-model", o->models.fine_model,
+                   "a second model for the last steps (needs --known-tilt; trained on `vkservo dataset --group` data)")
       ->transform(model_file());
-  command->add_option("--reference", o->reference, "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
+  command->add_option("--reference", o->reference,
+                      "reference pose x,y,z,roll,pitch,yaw (mm, deg; default: the default pose)");
   command->add_option("--start", o->start, "start pose relative to the reference; default: random (--seed)");
   command->add_option("--offset-mm", o->offset_mm, "largest random start offset in translation")
       ->check(finite_in(0, 1000));
-  command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation")->check(finite_in(0, 180));
-  command->add_option("--start-visible", o->start_visible,
-                      "a hard case: start sideways from the reference where only this fraction (0-1] of the connector is in "
-                      "view (random direction, turned 5-10 deg)")
+  command->add_option("--offset-deg", o->offset_deg, "largest random start offset in rotation")
+      ->check(finite_in(0, 180));
+  command
+      ->add_option(
+          "--start-visible", o->start_visible,
+          "a hard case: start sideways from the reference where only this fraction (0-1] of the connector is in "
+          "view (random direction, turned 5-10 deg)")
       ->check(finite_in(0, 1));
   command->add_option("--seed", o->look.seed, "seed of the random start, lighting and oracle noise");
   command->add_option("--noise-mm", o->noise_mm, "oracle noise per axis (uniform in +-)")->check(finite_in(0, 1000));
@@ -82,17 +89,22 @@ void add_servo_command(CLI::App& app) {
   command->add_option("--max-step-deg", o->loop.max_step_deg, "largest turn per image (trust region)");
   add_precision_option(command, o->models.precision);
   command->add_flag("--one-order", o->one_order,
-                   "estimate from (reference, current) only, not both orders of the pair averaged");
-  command->add_flag("--known-tilt", o->known_tilt,
-                   "the base is level: take the reference's tilt from the arm's kinematics and leave x, y, z and yaw to "
-                   "the image (servo/known_tilt.hpp)");
+                    "estimate from (reference, current) only, not both orders of the pair averaged");
+  command->add_flag(
+      "--known-tilt", o->known_tilt,
+      "the base is level: take the reference's tilt from the arm's kinematics and leave x, y, z and yaw to "
+      "the image (servo/known_tilt.hpp)");
   command->add_option("--out", o->out, "new (or empty) directory for strip.png, errors.png and iterations.csv");
   command->callback([o] {
-    if (!o->sim) throw InputError("only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
+    if (!o->sim)
+      throw InputError(
+          "only --sim is available from the command line; a real arm implements servo::Robot and servo::Camera");
     if (!o->out.empty()) check_output_directory(o->out);  // before any work: nothing is overwritten
-    if (o->estimator == "network" && o->models.model.empty()) throw InputError("--estimator network needs --model M.onnx");
+    if (o->estimator == "network" && o->models.model.empty())
+      throw InputError("--estimator network needs --model M.onnx");
     if (!o->models.fine_model.empty() && !o->known_tilt)
-      throw InputError("--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
+      throw InputError(
+          "--fine-model needs --known-tilt: the fine model was trained on pairs with no tilt between them");
     const servo::sim::Renderer renderer(o->scene.build(), o->light.build());
     const servo::sim::RenderOptions look = o->look.build();
     std::mt19937 rng(o->look.seed);
@@ -102,7 +114,9 @@ void add_servo_command(CLI::App& app) {
     if (o->start_visible > 0) {
       start = servo::sim::random_partly_visible_start(rng, renderer, reference, o->start_visible);
     } else {
-      start = (o->start.empty() ? servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.5) : parse_pose(o->start)) * reference;
+      start = (o->start.empty() ? servo::sim::random_start_offset(rng, o->offset_mm, o->offset_deg, 0.5)
+                                : parse_pose(o->start)) *
+              reference;
     }
     const cv::Mat reference_image = renderer.render(reference, look);
 
@@ -126,14 +140,16 @@ void add_servo_command(CLI::App& app) {
           robot, reference, servo::OracleOptions{o->noise_mm, o->noise_deg, 1.0, o->look.seed});
       estimator = oracle.get();
     }
-    std::cout << "servo in the simulator: " << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture)
-              << ", estimator " << o->estimator
-              << (o->estimator == "network" ? " (" + (o->models.wide_model.empty() ? "" : "wide " + o->models.wide_model + ", ") + o->models.model +
-                                                  (o->models.fine_model.empty() ? "" : ", fine " + o->models.fine_model) +
-                                                  " on " + device + ")"
-                                            : "")
-              << (o->known_tilt ? ", tilt known" : "")
-              << "\nreference " << format_pose(reference) << "\nstart     " << format_pose(start) << "\n";
+    std::cout << "servo in the simulator: "
+              << (o->scene.texture.empty() ? "connector " + o->scene.connector : o->scene.texture) << ", estimator "
+              << o->estimator
+              << (o->estimator == "network"
+                      ? " (" + (o->models.wide_model.empty() ? "" : "wide " + o->models.wide_model + ", ") +
+                            o->models.model + (o->models.fine_model.empty() ? "" : ", fine " + o->models.fine_model) +
+                            " on " + device + ")"
+                      : "")
+              << (o->known_tilt ? ", tilt known" : "") << "\nreference " << format_pose(reference) << "\nstart     "
+              << format_pose(start) << "\n";
     std::printf("%4s  %-44s  %9s %9s  %s\n", "iter", "pose (relative to the default pose)", "step mm", "step deg",
                 "true error: max mm, max deg; model");
     servo::ServoRun run;
@@ -154,8 +170,8 @@ void add_servo_command(CLI::App& app) {
     std::printf("%s: %s\nfinal error: x %.3f y %.3f z %.3f mm, roll %.3f pitch %.3f yaw %.3f deg\n",
                 servo::status_name(result.status).c_str(), result.reason.c_str(), e.x_mm, e.y_mm, e.z_mm, e.roll_deg,
                 e.pitch_deg, e.yaw_deg);
-    std::printf("insertion (paper's tolerance table, largest axis errors %.3f mm, %.3f deg): %s\n", e.max_translation_mm(),
-                e.max_rotation_deg(), inserted ? "SUCCEEDS" : "FAILS");
+    std::printf("insertion (paper's tolerance table, largest axis errors %.3f mm, %.3f deg): %s\n",
+                e.max_translation_mm(), e.max_rotation_deg(), inserted ? "SUCCEEDS" : "FAILS");
     if (!o->out.empty()) {
       const std::filesystem::path out(o->out);
       create_output_directory(out);
@@ -174,7 +190,8 @@ void add_servo_command(CLI::App& app) {
       write_file_atomically(out / "iterations.csv", csv.str());
       std::cout << "wrote " << o->out << "/strip.png, errors.png, iterations.csv\n";
     }
-    if (result.status != servo::ServoStatus::converged) throw Error("the servo loop " + servo::status_name(result.status));
+    if (result.status != servo::ServoStatus::converged)
+      throw Error("the servo loop " + servo::status_name(result.status));
   });
 }
 

@@ -46,7 +46,7 @@ void write_error_plot(const servo::ServoResult& result, const std::filesystem::p
   const int w = 720, h = 420, left = 70, right = 20, top = 30, bottom = 50;
   cv::Mat plot(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const int n = static_cast<int>(result.iterations.size()) + 1;  // + the final pose
-  const double lo = -2, hi = 2;                                   // log10 of 0.01 ... 100
+  const double lo = -2, hi = 2;                                  // log10 of 0.01 ... 100
   auto x_of = [&](int i) { return left + (w - left - right) * i / std::max(n - 1, 1); };
   auto y_of = [&](double v) {
     const double l = std::clamp(std::log10(std::max(v, 1e-2)), lo, hi);
@@ -68,10 +68,10 @@ void write_error_plot(const servo::ServoResult& result, const std::filesystem::p
   if (result.final_error) errors.push_back(*result.final_error);
   const cv::Scalar red(40, 40, 220), blue(200, 90, 30);
   for (size_t i = 0; i + 1 < errors.size(); ++i) {
-    cv::line(plot, {x_of(int(i)), y_of(errors[i].max_translation_mm())}, {x_of(int(i + 1)), y_of(errors[i + 1].max_translation_mm())},
-             red, 2, cv::LINE_AA);
-    cv::line(plot, {x_of(int(i)), y_of(errors[i].max_rotation_deg())}, {x_of(int(i + 1)), y_of(errors[i + 1].max_rotation_deg())},
-             blue, 2, cv::LINE_AA);
+    cv::line(plot, {x_of(int(i)), y_of(errors[i].max_translation_mm())},
+             {x_of(int(i + 1)), y_of(errors[i + 1].max_translation_mm())}, red, 2, cv::LINE_AA);
+    cv::line(plot, {x_of(int(i)), y_of(errors[i].max_rotation_deg())},
+             {x_of(int(i + 1)), y_of(errors[i + 1].max_rotation_deg())}, blue, 2, cv::LINE_AA);
   }
   cv::rectangle(plot, {left, top}, {w - right, h - bottom}, cv::Scalar(0, 0, 0));
   cv::putText(plot, "largest per-axis error vs iteration: translation (mm, red), rotation (deg, blue)", {left, 20},

@@ -26,8 +26,8 @@ struct TrajectoryOptions {
 
 // Frames from `from` to the end pose (interpolate: straight line, slerp), one lighting
 // draw per frame as render does; the video and the CSV are each put in place whole.
-void render_trajectory(const SceneOptions& scene, const LookOptions& look, const CameraLightOptions& light, const Pose& from,
-                       const TrajectoryOptions& o, const std::string& out) {
+void render_trajectory(const SceneOptions& scene, const LookOptions& look, const CameraLightOptions& light,
+                       const Pose& from, const TrajectoryOptions& o, const std::string& out) {
   const Pose to = parse_pose(o.to_pose);
   const std::filesystem::path poses(o.poses);
   if (!o.poses.empty() && (std::filesystem::is_directory(poses) ||
@@ -65,17 +65,20 @@ void add_render_command(CLI::App& app) {
   scene->add_to(command);
   look->add_to(command);
   light->add_to(command);
-  command->add_option("--pose", *pose, "end-effector pose relative to the default pose: x,y,z,roll,pitch,yaw (mm, deg)");
+  command->add_option("--pose", *pose,
+                      "end-effector pose relative to the default pose: x,y,z,roll,pitch,yaw (mm, deg)");
   command->add_option("--seed", look->seed, "seed of random lighting and noise");
   command->add_option("--out", *out, "PNG to write (a .avi with --to-pose)")->required();
-  command->add_option("--to-pose", trajectory->to_pose,
-                      "a video instead: --frames images moving from --pose to this pose (mm, deg), for `vkservo track`");
+  command->add_option(
+      "--to-pose", trajectory->to_pose,
+      "a video instead: --frames images moving from --pose to this pose (mm, deg), for `vkservo track`");
   command->add_option("--frames", trajectory->frames, "frames of the video")->check(CLI::Range(2, 100000));
   command->add_option("--fps", trajectory->fps, "frames per second of the video")->check(finite_in(0.1, 1000));
   command->add_option("--poses", trajectory->poses,
                       "CSV of each frame's pose (frame,x_m,y_m,z_m,qw,qx,qy,qz = T_d2e), for `vkservo track --poses`");
   command->callback([scene, look, light, pose, out, trajectory] {
-    if (!trajectory->to_pose.empty()) return render_trajectory(*scene, *look, *light, parse_pose(*pose), *trajectory, *out);
+    if (!trajectory->to_pose.empty())
+      return render_trajectory(*scene, *look, *light, parse_pose(*pose), *trajectory, *out);
     if (!trajectory->poses.empty()) throw InputError("--poses goes with --to-pose (a video)");
     // The format is known before anything is rendered (OpenCV picks it by extension).
     if (std::filesystem::is_directory(*out) || std::filesystem::path(*out).extension().empty() ||
@@ -112,8 +115,8 @@ void add_dataset_command(CLI::App& app) {
   command->add_option("--tilt-deg", options->ranges.roll_pitch_deg, "roll and pitch range, +- (paper: 5)");
   command->add_option("--yaw-deg", options->ranges.yaw_deg, "yaw range, +- (paper: 10)");
   command->add_flag("--resume", options->resume,
-                   "finish an interrupted run of the same command (its images are kept in the hidden .NAME.partial "
-                   "beside --out)");
+                    "finish an interrupted run of the same command (its images are kept in the hidden .NAME.partial "
+                    "beside --out)");
   command->add_option("--min-visible", options->min_visible,
                       "redraw poses that see less than this fraction of the connector (0 ... 1; for wide ranges)");
   command->callback([options, connector, plain, light, out] {

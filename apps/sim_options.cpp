@@ -13,7 +13,8 @@ namespace vkservo::apps {
 
 void SceneOptions::add_to(CLI::App* command) {
   command->add_option("--connector", connector, "A1 ... C3: shape A (blue), B (white), C (black), size 1-3");
-  command->add_option("--texture", texture, "an image file as the scene instead of a connector")->check(CLI::ExistingFile);
+  command->add_option("--texture", texture, "an image file as the scene instead of a connector")
+      ->check(CLI::ExistingFile);
   command->add_option("--texture-size", texture_size, "the texture's width and height in mm")
       ->expected(2)
       ->check(finite_in(1, 10000));
@@ -38,7 +39,8 @@ void LookOptions::add_to(CLI::App* command) {
       ->check(finite_in(0, 255));
   // Past 50 px a blur is a grey field; 1e5 ran for two minutes and 6.8 GB.
   command->add_option("--blur", render.blur_sigma, "blur in pixels, 0-50")->check(finite_in(0, 50));
-  command->add_option("--occlusion", render.occlusion, "fraction of the connector covered, 0-1")->check(finite_in(0, 1));
+  command->add_option("--occlusion", render.occlusion, "fraction of the connector covered, 0-1")
+      ->check(finite_in(0, 1));
   command->add_flag("--random-lighting", random, "draw lighting, noise and blur at random (from --seed)");
 }
 
@@ -74,7 +76,8 @@ Pose parse_pose(const std::string& text) {
   double v[6];
   std::string cell;
   for (int i = 0; i < 6; ++i) {
-    if (!std::getline(in, cell, ',')) throw InputError("pose '" + text + "': expected x,y,z,roll,pitch,yaw (mm, degrees)");
+    if (!std::getline(in, cell, ','))
+      throw InputError("pose '" + text + "': expected x,y,z,roll,pitch,yaw (mm, degrees)");
     try {
       v[i] = std::stod(cell);
     } catch (const std::exception&) {
@@ -95,7 +98,8 @@ Pose parse_pose(const std::string& text) {
 std::string format_pose(const Pose& pose) {
   const Eigen::Vector3d t = pose.translation() * 1e3, r = degrees(roll_pitch_yaw(pose.linear()));
   char text[160];
-  std::snprintf(text, sizeof text, "%7.2f %7.2f %7.2f mm %7.2f %7.2f %7.2f deg", t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
+  std::snprintf(text, sizeof text, "%7.2f %7.2f %7.2f mm %7.2f %7.2f %7.2f deg", t.x(), t.y(), t.z(), r.x(), r.y(),
+                r.z());
   return text;
 }
 

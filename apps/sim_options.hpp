@@ -12,7 +12,7 @@ namespace vkservo::apps {
 
 struct SceneOptions {
   std::string connector = "A1";
-  std::string texture;              // an image file instead of a connector
+  std::string texture;               // an image file instead of a connector
   std::vector<double> texture_size;  // its width and height in mm
   std::vector<double> offset_mm{0, 0};
 

@@ -113,9 +113,10 @@ void add_track_command(CLI::App& app) {
   command->add_option("--fine-model", o->estimator.fine_model, "a model for near poses (servo --fine-model)")
       ->transform(model_file());
   command->add_option("--reference", o->reference, "image taken at the pose to return to")->required();
-  command->add_option("--input", o->input,
-                      "frames: a video file, a camera (/dev/videoN or an index such as 0), an image folder or a glob "
-                      "('frames/*.png')")
+  command
+      ->add_option("--input", o->input,
+                   "frames: a video file, a camera (/dev/videoN or an index such as 0), an image folder or a glob "
+                   "('frames/*.png')")
       ->required();
   command->add_option("--poses", o->poses,
                       "CSV of each frame's robot pose (frame,x_m,y_m,z_m,qw,qx,qy,qz = T_d2e, as `render --poses` "
@@ -137,7 +138,8 @@ void add_track_command(CLI::App& app) {
     Estimator estimator(o->estimator);
     estimator.set_reference(reference);
     std::unique_ptr<servo::VideoOutput> video;
-    if (out.extension() == ".avi") video = std::make_unique<servo::VideoOutput>(out, camera.fps() > 0 ? camera.fps() : 10);
+    if (out.extension() == ".avi")
+      video = std::make_unique<servo::VideoOutput>(out, camera.fps() > 0 ? camera.fps() : 10);
     // For a strip, a bounded sample of the run (a camera runs until killed): every
     // `strip_stride`-th frame, thinned to every other one and the stride doubled whenever
     // 16 are held, so they stay evenly spread whatever the length.
@@ -148,8 +150,8 @@ void add_track_command(CLI::App& app) {
     int index = 0;
     for (; (o->max_frames == 0 || index < o->max_frames) && camera.read(frame); ++index) {
       const PoseEstimate e = estimator.estimate(frame);
-      std::cout << "{\"frame\": " << index << ", \"delta\": " << json_pose(e.delta) << ", \"convention\": \"" << convention
-                << "\", \"stage\": \"" << e.stage << "\"";
+      std::cout << "{\"frame\": " << index << ", \"delta\": " << json_pose(e.delta) << ", \"convention\": \""
+                << convention << "\", \"stage\": \"" << e.stage << "\"";
       if (!poses.empty()) {
         if (size_t(index) >= poses.size())
           throw InputError("--poses " + o->poses + ": has " + std::to_string(poses.size()) + " frames, the input more");

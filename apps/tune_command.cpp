@@ -16,8 +16,8 @@
 namespace vkservo::apps {
 
 void add_tune_command(CLI::App& app) {
-  CLI::App* command =
-      app.add_subcommand("tune", "Time every kernel variant of every layer of a model on this device and record the fastest");
+  CLI::App* command = app.add_subcommand(
+      "tune", "Time every kernel variant of every layer of a model on this device and record the fastest");
   auto options = std::make_shared<ModelOptions>();
   options->add_to(command);
   command->callback([options] {
@@ -35,8 +35,8 @@ void add_tune_command(CLI::App& app) {
               << " GFLOP/s (FMA shader), " << roofline.gb_per_s << " GB/s (the faster of storage copy and texel read)\n"
               << std::left << std::setw(name_width) << "layer" << std::setw(11) << "op" << std::setw(16) << "input"
               << std::setw(10) << "fastest" << std::setw(24) << "tile" << std::right << std::setw(10) << "ms"
-              << std::setw(10) << "GFLOP/s"
-              << std::setw(11) << "% roofline" << "   every variant (ms)\n";
+              << std::setw(10) << "GFLOP/s" << std::setw(11) << "% roofline"
+              << "   every variant (ms)\n";
     double total = 0;
     for (const network::OpCase& op : ops) {
       if (!network::KernelTuner::tunable(op, context.info())) continue;
@@ -46,12 +46,10 @@ void add_tune_command(CLI::App& app) {
                 << std::setw(16) << op.input.str() << std::setw(10)
                 << (result.variant.empty() ? "(none ran)" : result.variant) << std::setw(24)
                 << (result.variant.empty() ? "-" : network::KernelTuner::tile(op, result.variant)) << std::right
-                << std::setprecision(3)
-                << std::setw(10) << result.milliseconds << std::setprecision(2) << std::setw(10);
-      if (const double flops = network::op_flops(op); flops > 0)
-        std::cout << flops / result.milliseconds * 1e-6;
-      else
-        std::cout << "-";
+                << std::setprecision(3) << std::setw(10) << result.milliseconds << std::setprecision(2)
+                << std::setw(10);
+      if (const double flops = network::op_flops(op); flops > 0) std::cout << flops / result.milliseconds * 1e-6;
+      else std::cout << "-";
       std::cout << std::setprecision(1) << std::setw(10) << 100 * roofline.share(op, result.milliseconds) << "%  ";
       for (const auto& [variant, ms] : result.timings) std::cout << " " << variant << " " << std::setprecision(3) << ms;
       std::cout << std::endl;

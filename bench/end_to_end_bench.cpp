@@ -44,7 +44,6 @@ network::KernelPolicy with_precision(network::Precision precision) {
   return policy;
 }
 
-
 struct Shared {
   runtime::Context context;
   network::NetworkDesc desc = load();
@@ -140,8 +139,8 @@ int main(int argc, char** argv) {
       ->UseRealTime();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  std::cout << "device: " << shared().context.info().name << ", model: "
-            << (model_path() ? model_path() : "built-in paper network (random weights)") << "\n";
+  std::cout << "device: " << shared().context.info().name
+            << ", model: " << (model_path() ? model_path() : "built-in paper network (random weights)") << "\n";
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

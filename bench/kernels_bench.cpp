@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
   auto* runtime_copy = &network::measure_copy_bandwidth;
   auto* texel_read = &network::measure_texel_read_bandwidth;
   benchmark::RegisterBenchmark("roofline/peak_fma", bench::peak_flops)->UseManualTime()->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("roofline/copy", bench::bandwidth, runtime_copy)->UseManualTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("roofline/copy", bench::bandwidth, runtime_copy)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("roofline/texel_read", bench::bandwidth, texel_read)
       ->UseManualTime()
       ->Unit(benchmark::kMillisecond);
@@ -132,8 +134,9 @@ int main(int argc, char** argv) {
           precision == Precision::fp32 ? "paper" : "paper-" + std::string(network::name(precision));
       for (auto [variant, policy] : network::KernelTuner::variants(op, device)) {
         policy.precision = precision;
-        benchmark::RegisterBenchmark((group + "/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
-                                     [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
+        benchmark::RegisterBenchmark(
+            (group + "/" + op.name + "/" + variant + "/" + op.input.str()).c_str(),
+            [op, policy = policy](benchmark::State& state) { bench::time_op(state, op, policy); })
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.5);

@@ -126,7 +126,9 @@ NativeBandwidth native_read_bandwidth() {
   std::vector<double> sums(result.threads);
   __builtin_cpu_init();
   const bool avx2 = __builtin_cpu_supports("avx2");
-  auto read = [&](unsigned t) { sums[t] = avx2 ? read_avx2(data[t].data(), floats) : read_scalar(data[t].data(), floats); };
+  auto read = [&](unsigned t) {
+    sums[t] = avx2 ? read_avx2(data[t].data(), floats) : read_scalar(data[t].data(), floats);
+  };
   seconds_on_all_threads(read);  // first pass: pages resident, caches as they will be
   double best = 1e30;
   for (int pass = 0; pass < 3; ++pass) best = std::min(best, seconds_on_all_threads(read));

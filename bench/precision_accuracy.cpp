@@ -96,7 +96,8 @@ int run(int argc, char** argv) {
 
   const char* names[6] = {"x mm", "y mm", "z mm", "roll deg", "pitch deg", "yaw deg"};
   std::cout << "model " << model << ", " << pairs << " test pairs of " << connectors.size() << " connectors, device "
-            << context.info().name << "\n\n| precision | axis | mean error | moves the fp32 estimate: median | 99th pct | largest |\n"
+            << context.info().name
+            << "\n\n| precision | axis | mean error | moves the fp32 estimate: median | 99th pct | largest |\n"
             << "| --- | --- | --- | --- | --- | --- |\n"
             << std::fixed << std::setprecision(4);
   for (int p = 0; p < kPrecisions; ++p)
@@ -104,7 +105,8 @@ int run(int argc, char** argv) {
       std::cout << "| " << vkservo::network::name(precisions[p]) << " | " << names[k] << " | "
                 << errors[p][k] / double(pairs) << " | " << percentile(moves[p][k], 0.5) << " | "
                 << percentile(moves[p][k], 0.99) << " | " << percentile(moves[p][k], 1.0) << " |\n";
-  std::cout << "\n| precision | weights KiB | activations KiB | device memory in all KiB |\n| --- | --- | --- | --- |\n";
+  std::cout
+      << "\n| precision | weights KiB | activations KiB | device memory in all KiB |\n| --- | --- | --- | --- |\n";
   for (int p = 0; p < kPrecisions; ++p) {
     const auto r = estimators[p]->program().report();
     std::cout << "| " << vkservo::network::name(precisions[p]) << " | " << r.weight_bytes / 1024 << " | "

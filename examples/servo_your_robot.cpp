@@ -15,7 +15,7 @@
 class YourRobot : public vkservo::servo::Robot {
  public:
   vkservo::Pose pose() const override { return pose_; }  // read the arm's kinematics here
-  void move_to(const vkservo::Pose& target) override {    // command the arm here (and wait)
+  void move_to(const vkservo::Pose& target) override {   // command the arm here (and wait)
     const Eigen::Vector3d mm = target.translation() * 1000.0;
     std::cout << "move_to " << mm.x() << " " << mm.y() << " " << mm.z() << " mm\n";
     pose_ = target;

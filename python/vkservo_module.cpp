@@ -112,7 +112,8 @@ class PyEstimator {
   }
 
   PyPose estimate_pair(const py::array& reference, const py::array& current) {
-    const cv::Mat a = to_mat(reference, rgb_, "estimate_pair(reference)"), b = to_mat(current, rgb_, "estimate_pair(current)");
+    const cv::Mat a = to_mat(reference, rgb_, "estimate_pair(reference)"),
+                  b = to_mat(current, rgb_, "estimate_pair(current)");
     py::gil_scoped_release release;
     std::lock_guard lock(mutex_);
     return {estimator_->estimate_pair(a, b)};
@@ -162,8 +163,8 @@ PYBIND11_MODULE(vkservo, m) {
   static py::exception<vkservo::Error> error(m, "Error", PyExc_RuntimeError);
   static py::exception<vkservo::DeviceError> device_error(m, "DeviceError", error.ptr());
   static py::exception<vkservo::ModelError> model_error(m, "ModelError", error.ptr());
-  static py::object input_error = py::reinterpret_steal<py::object>(PyErr_NewException(
-      "vkservo.InputError", py::make_tuple(error, py::handle(PyExc_ValueError)).ptr(), nullptr));
+  static py::object input_error = py::reinterpret_steal<py::object>(
+      PyErr_NewException("vkservo.InputError", py::make_tuple(error, py::handle(PyExc_ValueError)).ptr(), nullptr));
   m.attr("InputError") = input_error;
   py::register_exception_translator([](std::exception_ptr thrown) {
     try {
@@ -184,10 +185,11 @@ PYBIND11_MODULE(vkservo, m) {
       .def_property_readonly("translation_mm", &PyPose::translation_mm)
       .def_property_readonly("quaternion_wxyz", &PyPose::quaternion_wxyz)
       .def_property_readonly("roll_pitch_yaw_deg", &PyPose::roll_pitch_yaw_deg)
-      .def_property_readonly("matrix", [](const PyPose& p) { return PyPose::matrix_of(p.estimate.delta); }, "4 x 4")
-      .def_property_readonly("convention", [](const PyPose& p) {
-        return p.estimate.convention == vkservo::LabelConvention::paper ? "paper" : "code";
-      })
+      .def_property_readonly(
+          "matrix", [](const PyPose& p) { return PyPose::matrix_of(p.estimate.delta); }, "4 x 4")
+      .def_property_readonly(
+          "convention",
+          [](const PyPose& p) { return p.estimate.convention == vkservo::LabelConvention::paper ? "paper" : "code"; })
       .def_property_readonly("stage", [](const PyPose& p) { return p.estimate.stage; })
       .def_property_readonly("preprocess_ms", [](const PyPose& p) { return p.estimate.preprocess_ms; })
       .def_property_readonly("device_ms", [](const PyPose& p) { return p.estimate.device_ms; })

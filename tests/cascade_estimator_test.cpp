@@ -63,7 +63,8 @@ TEST(CascadeEstimator, TheNarrowestStageWhoseReachHoldsTheGoalAnswers) {
       stub[k]->answer = random_pose(rng, kScaleMm[scale], kScaleDeg[scale]);
     }
     const bool coarse_trusted = translation_mm(stub[0]->answer) <= 20 && rotation_deg(stub[0]->answer) <= 15;
-    const bool fine_trusted = coarse_trusted && translation_mm(stub[1]->answer) <= 3 && rotation_deg(stub[1]->answer) <= 2.5;
+    const bool fine_trusted =
+        coarse_trusted && translation_mm(stub[1]->answer) <= 3 && rotation_deg(stub[1]->answer) <= 2.5;
     const int expected = fine_trusted ? 2 : coarse_trusted ? 1 : 0;
     const int before[3] = {stub[0]->estimates, stub[1]->estimates, stub[2]->estimates};
     const Pose answer = cascade.estimate(cv::Mat());

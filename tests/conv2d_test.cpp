@@ -87,7 +87,8 @@ TEST_P(ConvVariant, MatchesReference) {
   if (!network::Conv2dLayer::runs_on(kernel, device, params))
     GTEST_SKIP() << device.name << " cannot run the " << network::name(kernel) << " kernel: it is not tested here";
   // Under lower limits (VKSERVO_LIMITS) a variant declares what it needs and is not picked.
-  const std::string limit = network::Conv2dLayer::texel_limit(kernel, device, params, op.input.c / params.groups, op.input);
+  const std::string limit =
+      network::Conv2dLayer::texel_limit(kernel, device, params, op.input.c / params.groups, op.input);
   if (!limit.empty()) GTEST_SKIP() << "the " << network::name(kernel) << " kernel cannot run this case here: " << limit;
   network::KernelPolicy policy;
   policy.conv = kernel;
@@ -99,9 +100,9 @@ std::string variant_case_name(const ::testing::TestParamInfo<ConvVariantCase>& i
 // Every variant with every case it takes (winograd: the 3x3 stride-1 ones).
 std::vector<ConvVariantCase> variant_cases(const std::vector<OpCase>& ops) {
   std::vector<ConvVariantCase> cases;
-  for (network::ConvKernel kernel : {network::ConvKernel::portable, network::ConvKernel::subgroup,
-                                     network::ConvKernel::texel, network::ConvKernel::texel16,
-                                     network::ConvKernel::winograd})
+  for (network::ConvKernel kernel :
+       {network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel,
+        network::ConvKernel::texel16, network::ConvKernel::winograd})
     for (const OpCase& op : ops)
       if (network::Conv2dLayer::takes(kernel, std::get<Conv2dParams>(op.params))) cases.emplace_back(kernel, op);
   return cases;
@@ -133,8 +134,9 @@ TEST_F(ConvKernelChoice, TexelKernelWhereTheDeviceHasTexelBuffersThenSubgroupThe
   using network::ConvKernel;
   const runtime::DeviceInfo& device = context().info();
   const bool subgroup = device.subgroup_broadcast && device.subgroup_size >= 8;
-  EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::automatic),
-            device.texel_buffers ? "conv2d_texel" : subgroup ? "conv2d_subgroup" : "conv2d");
+  EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::automatic), device.texel_buffers ? "conv2d_texel"
+                                                                    : subgroup           ? "conv2d_subgroup"
+                                                                                         : "conv2d");
   // Depthwise-like layers (under 4 channels per group) keep the storage-buffer kernels.
   EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::automatic, 3), "conv2d");
   EXPECT_EQ(recorded_conv_shader(context(), ConvKernel::portable), "conv2d");
@@ -202,8 +204,9 @@ TEST_F(ConvKernelChoice, TexelViewsPastTheDeviceLimitFallBackOrAreRefusedNamingT
                                 network::ConvKernel::texel, {2, 2, 6, 6});
     FAIL() << "a texel view past the limit was accepted";
   } catch (const ShaderError& error) {
-    EXPECT_NE(std::string(error.what()).find("its input would be a texel view of 144 texels, past the device's "
-                                             "maxTexelBufferElements 64"),
+    EXPECT_NE(std::string(error.what())
+                  .find("its input would be a texel view of 144 texels, past the device's "
+                        "maxTexelBufferElements 64"),
               std::string::npos)
         << error.what();
   }
@@ -235,8 +238,8 @@ TEST_F(ConvKernelChoice, WinogradRecordsItsThreePassesAndIsRefusedOtherKernelSha
   }
 
   network::WeightArena weights(context());
-  for (const Conv2dParams& other : {conv(8, 5, 5, 1, {2, 2, 2, 2}), conv(8, 3, 3, 2, {1, 1, 1, 1}),
-                                    conv(8, 3, 3, 1, {2, 2, 2, 2}, 1, false, 2)}) {
+  for (const Conv2dParams& other :
+       {conv(8, 5, 5, 1, {2, 2, 2, 2}), conv(8, 3, 3, 2, {1, 1, 1, 1}), conv(8, 3, 3, 1, {2, 2, 2, 2}, 1, false, 2)}) {
     try {
       network::Conv2dLayer layer(context(), weights, "not3x3s1", other,
                                  std::vector<float>(size_t{8} * 4 * other.kernel_h * other.kernel_w, 0.1f), {},
@@ -325,7 +328,7 @@ TEST_F(ConvErrors, OutputBufferTooSmallOrOfTheWrongShapeIsRefused) {
   runtime::Sequence sequence(context());
   try {
     layer.record(sequence, arena, {runtime::BufferSlice::whole(input), in}, {runtime::BufferSlice::whole(output), out},
-               {});
+                 {});
     FAIL() << "an output buffer 4 bytes short was accepted";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("small_out"), std::string::npos) << error.what();

@@ -132,15 +132,15 @@ TEST_F(FilesTest, ImageHeadersGiveTheEncodedSize) {
   std::mt19937 rng(std::random_device{}());
   std::uniform_int_distribution<int> side(1, 300);
   const std::pair<const char*, ImageFormat> formats[] = {
-      {".png", ImageFormat::png},  {".jpg", ImageFormat::jpeg},  {".bmp", ImageFormat::bmp},
-      {".ppm", ImageFormat::pnm},  {".pgm", ImageFormat::pnm},   {".tiff", ImageFormat::tiff},
-      {".webp", ImageFormat::webp}};
+      {".png", ImageFormat::png}, {".jpg", ImageFormat::jpeg},  {".bmp", ImageFormat::bmp},  {".ppm", ImageFormat::pnm},
+      {".pgm", ImageFormat::pnm}, {".tiff", ImageFormat::tiff}, {".webp", ImageFormat::webp}};
   for (const auto& [extension, format] : formats) {
     for (int trial = 0; trial < 5; ++trial) {
       const int channels = std::string_view(extension) == ".pgm" ? 1 : 3;
       const cv::Mat image(side(rng), side(rng), CV_8UC(channels), cv::Scalar(20, 80, 140));
       std::vector<int> parameters;
-      if (std::string_view(extension) == ".webp" && trial % 2 == 1) parameters = {cv::IMWRITE_WEBP_QUALITY, 101};  // lossless
+      if (std::string_view(extension) == ".webp" && trial % 2 == 1)
+        parameters = {cv::IMWRITE_WEBP_QUALITY, 101};  // lossless
       std::vector<unsigned char> bytes;
       ASSERT_TRUE(cv::imencode(extension, image, bytes, parameters));
       EXPECT_EQ(image_format_from_signature(as_text(bytes)), format) << extension;
@@ -160,10 +160,13 @@ TEST_F(FilesTest, ImageHeadersGiveTheEncodedSize) {
 TEST_F(FilesTest, OtherImageFormatsAreRefusedBeforeDecoding) {
   std::string dicom(128, '\xd9');  // a DICOM preamble, then its magic
   dicom += "DICM\x01\x01\x01\x02SV\x95\x95";
-  std::vector<std::string> others = {dicom, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n",
+  std::vector<std::string> others = {dicom,
+                                     "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n",
                                      std::string("\x59\xA6\x6A\x95", 4) + std::string(28, '\0'),  // Sun raster
                                      std::string("\x76\x2f\x31\x01", 4) + std::string(28, '\0'),  // OpenEXR
-                                     "Pf\n2 2\n-1\n", "P7\nWIDTH 2\n", "plain text"};
+                                     "Pf\n2 2\n-1\n",
+                                     "P7\nWIDTH 2\n",
+                                     "plain text"};
   for (const char* extension : {".jp2", ".exr", ".hdr", ".ras"}) {
     std::vector<unsigned char> bytes;
     const cv::Mat image = std::string_view(extension) == ".exr" ? cv::Mat(64, 64, CV_32FC3, cv::Scalar(0.5))
@@ -191,7 +194,12 @@ TEST_F(FilesTest, BmpAndPnmHeadersClaimingTooManyPixelsAreRefused) {
   EXPECT_THROW(check_image_bytes("P5\n20000 10\n255\n", "huge.pgm"), InputError);
   EXPECT_THROW(check_image_bytes("P5 99999999999999999999999 1 255\n", "huge.pgm"), InputError);
   // fuzz_image: OpenCV takes any one byte after a number as its end (98160 x 8160)
-  EXPECT_THROW(check_image_bytes("P6\n98160\xff" "8160\xff" "8160\xff\xd8\xff" "3020", "huge.ppm"), InputError);
+  EXPECT_THROW(check_image_bytes("P6\n98160\xff"
+                                 "8160\xff"
+                                 "8160\xff\xd8\xff"
+                                 "3020",
+                                 "huge.ppm"),
+               InputError);
   EXPECT_NO_THROW(check_image_bytes("P5\n16384 10\n255\n", "wide.pgm"));
 }
 

@@ -52,7 +52,8 @@ TEST_P(DenseVariant, MatchesReference) {
   expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
 }
 INSTANTIATE_TEST_SUITE_P(Shapes, DenseVariant,
-                         ::testing::Combine(::testing::Values(network::DenseKernel::portable, network::DenseKernel::texel),
+                         ::testing::Combine(::testing::Values(network::DenseKernel::portable,
+                                                              network::DenseKernel::texel),
                                             ::testing::ValuesIn(cases())),
                          [](const ::testing::TestParamInfo<DenseVariantCase>& info) {
                            return std::string(network::name(std::get<0>(info.param))) + "_" +
@@ -67,11 +68,12 @@ TEST_F(DenseKernelChoice, TexelWhereTheInputsAreAMultipleOf4AndRefusedWhenForced
   const network::DenseLayer texel(context(), weights, "fc_texel", DenseParams{3, false}, std::vector<float>(3 * 8, 1.f),
                                   {});
   EXPECT_EQ(texel.kernel(), network::DenseKernel::texel);
-  const network::DenseLayer odd(context(), weights, "fc_odd", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f), {});
+  const network::DenseLayer odd(context(), weights, "fc_odd", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f),
+                                {});
   EXPECT_EQ(odd.kernel(), network::DenseKernel::portable);
   try {
-    network::DenseLayer forced(context(), weights, "fc_forced", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f), {},
-                               network::DenseKernel::texel);
+    network::DenseLayer forced(context(), weights, "fc_forced", DenseParams{3, false}, std::vector<float>(3 * 7, 1.f),
+                               {}, network::DenseKernel::texel);
     FAIL() << "the texel kernel was accepted for 7 inputs";
   } catch (const ShaderError& error) {
     EXPECT_NE(std::string(error.what()).find("layer fc_forced (Dense): kernel 'texel' cannot run on 7 inputs"),
@@ -170,8 +172,7 @@ TEST_F(DenseErrors, WrongFeatureCountIsRefused) {
 
 TEST_F(DenseErrors, BatchOverFourIsRefused) {
   network::LayerChain chain(context(), {5, 8, 1, 1});
-  chain.add<network::DenseLayer>("fc_batch", DenseParams{2, false}, std::vector<float>(16, 0.1f),
-                                 std::vector<float>{});
+  chain.add<network::DenseLayer>("fc_batch", DenseParams{2, false}, std::vector<float>(16, 0.1f), std::vector<float>{});
   EXPECT_THROW(chain.build(), InputError);
 }
 

@@ -24,7 +24,8 @@ DeviceInfo big_device() {
 
 TEST(DeviceLimits, ParsesTheIssuesProfileAndLowersADevice) {
   const DeviceLimits limits = DeviceLimits::parse(
-      "max_storage_buffer_range=64MiB,max_shared=16KiB,max_invocations=128,subgroup=none,fp16=0,max_texel_elements=65536");
+      "max_storage_buffer_range=64MiB,max_shared=16KiB,max_invocations=128,subgroup=none,fp16=0,max_texel_elements="
+      "65536");
   DeviceInfo d = big_device();
   limits.apply(d);
   EXPECT_EQ(d.max_storage_buffer_range, 64u << 20);

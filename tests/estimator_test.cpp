@@ -29,7 +29,8 @@ class EstimatorTest : public testing::VulkanTest {
   cv::Mat random_image(std::mt19937& rng, int width = 320, int height = 240) {
     cv::Mat image(height, width, CV_8UC3);
     std::uniform_int_distribution<int> byte(0, 255);
-    for (auto it = image.begin<cv::Vec3b>(); it != image.end<cv::Vec3b>(); ++it) *it = {uchar(byte(rng)), uchar(byte(rng)), uchar(byte(rng))};
+    for (auto it = image.begin<cv::Vec3b>(); it != image.end<cv::Vec3b>(); ++it)
+      *it = {uchar(byte(rng)), uchar(byte(rng)), uchar(byte(rng))};
     return image;
   }
   // The CPU reference's delta for (reference, current), through the same preprocessing.
@@ -45,7 +46,8 @@ class EstimatorTest : public testing::VulkanTest {
   static void expect_near(const Pose& got, const Pose& want, double tolerance) {
     // The outputs are O(0.1); fp32 over a few hundred thousand terms per output stays
     // well inside 1e-4 of that, as SiameseProgramTest bounds the raw outputs.
-    EXPECT_LT((got.matrix() - want.matrix()).cwiseAbs().maxCoeff(), tolerance) << got.matrix() << "\nvs\n" << want.matrix();
+    EXPECT_LT((got.matrix() - want.matrix()).cwiseAbs().maxCoeff(), tolerance) << got.matrix() << "\nvs\n"
+                                                                               << want.matrix();
   }
   EstimatorOptions options() {
     EstimatorOptions o;
@@ -91,14 +93,17 @@ TEST_F(EstimatorTest, LevelBasePriorGivesTargetsWithTheReferencesTilt) {
   Estimator estimator(context(), o);
   Estimator plain(context(), options());
   const cv::Mat a = random_image(rng), b = random_image(rng);
-  const Pose reference_pose = make_pose({0.002, -0.001, 0.003}, Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 0).normalized())));
-  const Pose current_pose = make_pose({-0.004, 0.002, 0.0}, Eigen::Quaterniond(Eigen::AngleAxisd(-0.08, Eigen::Vector3d(0, 1, 1).normalized())));
+  const Pose reference_pose = make_pose(
+      {0.002, -0.001, 0.003}, Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 0).normalized())));
+  const Pose current_pose = make_pose(
+      {-0.004, 0.002, 0.0}, Eigen::Quaterniond(Eigen::AngleAxisd(-0.08, Eigen::Vector3d(0, 1, 1).normalized())));
   estimator.set_reference(a, reference_pose);
   plain.set_reference(a);
   const PoseEstimate with_prior = estimator.estimate(b, current_pose);
   const PoseEstimate without = plain.estimate(b, current_pose);
   // The prior's definition (servo/known_tilt.hpp) applied to the plain estimate.
-  const Pose want = servo::with_known_tilt(without.target(current_pose), servo::KnownTilt::of_reference(reference_pose));
+  const Pose want =
+      servo::with_known_tilt(without.target(current_pose), servo::KnownTilt::of_reference(reference_pose));
   expect_near(with_prior.target(current_pose), want, 1e-6);
   // And its point: the target's tool axis is the reference's.
   const Eigen::Vector3d axis = with_prior.target(current_pose).linear().col(2), wanted = reference_pose.linear().col(2);
@@ -159,7 +164,7 @@ TEST(FindModel, PathsAsGivenNamesAmongTheShippedModels) {
   std::ofstream(dir / "mine.onnx") << "x";
   ::setenv("VKSERVO_MODEL_DIR", dir.c_str(), 1);
   EXPECT_EQ(find_model("mine.onnx"), dir / "mine.onnx");
-  EXPECT_EQ(find_model(kModel), kModel);  // an existing path is taken as it is
+  EXPECT_EQ(find_model(kModel), kModel);                                   // an existing path is taken as it is
   EXPECT_EQ(find_model("paper-w025.onnx").filename(), "paper-w025.onnx");  // the shipped one
   try {
     find_model("nothing-here.onnx");

@@ -37,7 +37,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
 }
 
 AxisErrors errors_from(const std::vector<std::string>& row, size_t first) {
-  return {std::stod(row[first]), std::stod(row[first + 1]), std::stod(row[first + 2]),
+  return {std::stod(row[first]),     std::stod(row[first + 1]), std::stod(row[first + 2]),
           std::stod(row[first + 3]), std::stod(row[first + 4]), std::stod(row[first + 5])};
 }
 
@@ -110,8 +110,9 @@ TEST_F(EvaluationTest, SingleShotMatchesPairByPairEstimates) {
   Pose delta[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      delta[i][j] = pairwise.estimate_pair(network::read_image((kData / "B1" / test[i].file).string()),
-                                           network::read_image((kData / "B1" / test[j].file).string()))
+      delta[i][j] = pairwise
+                        .estimate_pair(network::read_image((kData / "B1" / test[i].file).string()),
+                                       network::read_image((kData / "B1" / test[j].file).string()))
                         .delta;
   // The CSV holds 4 decimals (0.1 um, 1e-4 deg); the two paths differ by fp32 rounding.
   constexpr double kTolerance = 2e-3;
@@ -182,7 +183,8 @@ TEST_F(EvaluationTest, RefusesBadDataBeforeAnyWork) {
     eval::evaluate(estimator, o);
     FAIL() << "a connector without test samples was accepted";
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find((kData / "A1" / "labels.csv").string()), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find((kData / "A1" / "labels.csv").string()), std::string::npos)
+        << error.what();
   }
   o = eval_options();
   o.pairs = -1;

@@ -56,8 +56,15 @@ std::vector<OpCase> window_cases() {
 }
 
 enum class Kernel {
-  conv_portable, conv_subgroup, conv_texel, conv_texel16, conv_winograd, dense_portable, dense_texel,
-  window_portable, window_texel
+  conv_portable,
+  conv_subgroup,
+  conv_texel,
+  conv_texel16,
+  conv_winograd,
+  dense_portable,
+  dense_texel,
+  window_portable,
+  window_texel
 };
 struct Case {
   Kernel kernel;
@@ -65,8 +72,9 @@ struct Case {
   Precision precision;
 };
 std::string kernel_name(Kernel k) {
-  constexpr const char* names[] = {"conv_portable", "conv_subgroup", "conv_texel",     "conv_texel16",  "conv_winograd",
-                                   "dense_portable", "dense_texel",  "window_portable", "window_texel"};
+  constexpr const char* names[] = {"conv_portable", "conv_subgroup",   "conv_texel",
+                                   "conv_texel16",  "conv_winograd",   "dense_portable",
+                                   "dense_texel",   "window_portable", "window_texel"};
   return names[static_cast<int>(k)];
 }
 network::ConvKernel conv_kernel(Kernel k) {
@@ -101,8 +109,10 @@ network::KernelPolicy policy_for(Kernel k, Precision precision) {
   network::KernelPolicy policy;
   policy.tuning = network::Tuning::off;
   policy.precision = precision;
-  if (is_dense(k)) policy.dense = k == Kernel::dense_texel ? network::DenseKernel::texel : network::DenseKernel::portable;
-  else if (is_window(k)) policy.window = k == Kernel::window_texel ? network::WindowKernel::texel : network::WindowKernel::portable;
+  if (is_dense(k))
+    policy.dense = k == Kernel::dense_texel ? network::DenseKernel::texel : network::DenseKernel::portable;
+  else if (is_window(k))
+    policy.window = k == Kernel::window_texel ? network::WindowKernel::texel : network::WindowKernel::portable;
   else policy.conv = conv_kernel(k);
   return policy;
 }
@@ -119,7 +129,8 @@ class Fp16Storage : public VulkanTest, public ::testing::WithParamInterface<Case
     const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
     bool runs = true;
     if (is_dense(c.kernel))
-      runs = network::DenseLayer::runs_on(policy.dense, device, c.op.input.features(), c.op.input.elements(), c.precision);
+      runs =
+          network::DenseLayer::runs_on(policy.dense, device, c.op.input.features(), c.op.input.elements(), c.precision);
     else if (is_conv(c.kernel))
       runs = network::Conv2dLayer::runs_on(policy.conv, device, std::get<Conv2dParams>(c.op.params), c.precision);
     else
@@ -132,7 +143,8 @@ class Fp16Storage : public VulkanTest, public ::testing::WithParamInterface<Case
 };
 
 // The weight bytes the layer holds at `precision` (made, not run: no pipeline is built).
-uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const reference::OpData& data, Precision precision) {
+uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const reference::OpData& data,
+                             Precision precision) {
   network::WeightArena arena(context);
   const network::KernelPolicy policy = policy_for(c.kernel, precision);
   if (is_dense(c.kernel))
@@ -279,7 +291,8 @@ TEST_F(Fp16WeightErrors, PrecisionNamesParseAndAnUnknownOneIsRefused) {
     network::parse_precision("fp8", "--precision");
     FAIL() << "fp8 was taken";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--precision: unknown value 'fp8' (one of fp32, fp16-weights, fp16)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("--precision: unknown value 'fp8' (one of fp32, fp16-weights, fp16)"),
+              std::string::npos)
         << e.what();
   }
 }

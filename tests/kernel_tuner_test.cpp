@@ -22,14 +22,13 @@ using network::KernelTuner;
 using network::OpCase;
 
 std::filesystem::path fresh_directory(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-tuner-" + name + "-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vkservo-tuner-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir;
 }
 
-OpCase small_conv() {
-  return {"conv", {1, 16, 13, 13}, network::square_conv(24, 3, 1, 1, 1, true)};
-}
+OpCase small_conv() { return {"conv", {1, 16, 13, 13}, network::square_conv(24, 3, 1, 1, 1, true)}; }
 
 class KernelTunerTest : public VulkanTest {};
 
@@ -105,7 +104,8 @@ TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMat
   runtime::ContextOptions options = validated_options(&messages_);
   options.pipeline_cache_dir = dir;
   runtime::Context tuned_context(options);
-  const network::NetworkDesc desc = network::paper_network(0.125f, 131, 131);  // 131x131: every layer, a third of the time
+  const network::NetworkDesc desc =
+      network::paper_network(0.125f, 131, 131);  // 131x131: every layer, a third of the time
   network::KernelPolicy policy;
   policy.tuning = network::Tuning::measure;
   size_t progress_calls = 0, total = 0;
@@ -144,7 +144,8 @@ TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMat
       const runtime::DeviceInfo& device = tuned_context.info();
       if (const auto* conv = std::get_if<network::Conv2dParams>(&ops[i].params))
         fits = network::Conv2dLayer::texel_limit(network::parse_conv_kernel(result->variant, "record"), device, *conv,
-                                                 input.c / conv->groups, input).empty();
+                                                 input.c / conv->groups, input)
+                   .empty();
       else if (result->variant == "texel" && !std::holds_alternative<network::DenseParams>(ops[i].params))
         fits = input.elements() <= device.max_texel_buffer_elements;
       if (fits) EXPECT_EQ(row.kernel, result->variant) << row.name;

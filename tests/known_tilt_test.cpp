@@ -41,7 +41,8 @@ TEST(KnownTilt, AnEstimateThatAlreadyHasTheTiltIsLeftAsItIs) {
   for (int trial = 0; trial < 20; ++trial) {
     const Pose reference = sim::sample_pose(rng);
     // Moved, and turned about its own tool axis only.
-    const Pose estimate = pose_from_rpy({0.003, -0.002, 0.004}, 0, 0, 0) * reference * pose_from_rpy({0, 0, 0}, 0, 0, 0.05);
+    const Pose estimate =
+        pose_from_rpy({0.003, -0.002, 0.004}, 0, 0, 0) * reference * pose_from_rpy({0, 0, 0}, 0, 0, 0.05);
     const Pose fixed = with_known_tilt(estimate, KnownTilt::of_reference(reference));
     EXPECT_LT((fixed.matrix() - estimate.matrix()).norm(), 1e-9);
   }

@@ -26,7 +26,8 @@ std::vector<std::pair<std::string, std::string>> read_list(const std::string& fi
   std::vector<std::pair<std::string, std::string>> entries;
   std::string line;
   while (std::getline(in, line))
-    if (const size_t tab = line.find('\t'); tab != std::string::npos) entries.emplace_back(line.substr(0, tab), line.substr(tab + 1));
+    if (const size_t tab = line.find('\t'); tab != std::string::npos)
+      entries.emplace_back(line.substr(0, tab), line.substr(tab + 1));
   return entries;
 }
 

@@ -297,7 +297,8 @@ TEST(OnnxBounds, AnImageInputPastTheSizeLimitIsRefusedBeforeAnythingIsPlanned) {
   onnx::ModelProto model = load_fixture("paper_small.onnx");
   for (auto& input : *model.mutable_graph()->mutable_input())
     if (input.type().tensor_type().shape().dim_size() == 4)
-      input.mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim(2)->set_dim_value((int64_t{1} << 32) + 227);
+      input.mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim(2)->set_dim_value((int64_t{1} << 32) +
+                                                                                                  227);
   expect_model_error(model.SerializeAsString(), "rows; at most 16384 are supported");
 }
 
@@ -343,7 +344,8 @@ TEST(OnnxBounds, ANonFiniteWeightIsRefusedNamingTheLayerAndElement) {
   {
     onnx::ModelProto model = load_fixture("paper_small.onnx");
     poison_weight(model, "Conv", 5, std::numeric_limits<float>::quiet_NaN());
-    expect_model_error(model.SerializeAsString(), "weight holds nan at element 5 (every weight must be a finite number)");
+    expect_model_error(model.SerializeAsString(),
+                       "weight holds nan at element 5 (every weight must be a finite number)");
   }
   {
     onnx::ModelProto model = load_fixture("paper_small.onnx");

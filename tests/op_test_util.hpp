@@ -8,7 +8,9 @@
 
 namespace vkservo::network {
 // How gtest prints a case (instead of its bytes).
-inline void PrintTo(const OpCase& op, std::ostream* out) { *out << op.name << " " << op_kind(op.params) << " " << op.input.str(); }
+inline void PrintTo(const OpCase& op, std::ostream* out) {
+  *out << op.name << " " << op_kind(op.params) << " " << op.input.str();
+}
 }  // namespace vkservo::network
 
 namespace vkservo::testing {
@@ -24,8 +26,8 @@ inline reference::OpCheck expect_matches_reference(
     const network::KernelPolicy& policy = network::KernelPolicy::from_environment()) {
   const reference::OpData data = reference::random_op_data(op, seed);
   reference::OpCheck check = reference::check_op(context, op, data, 1, policy);
-  EXPECT_LE(check.comparison.max_error, tolerance)
-      << op.name << " (" << network::op_kind(op.params) << ", input " << op.input.str() << "): " << check.comparison.str();
+  EXPECT_LE(check.comparison.max_error, tolerance) << op.name << " (" << network::op_kind(op.params) << ", input "
+                                                   << op.input.str() << "): " << check.comparison.str();
   return check;
 }
 

@@ -25,8 +25,13 @@ Eigen::Isometry3d random_pose(std::mt19937& rng) {
 PoseVector to_vector(const Eigen::Isometry3d& t, double quaternion_scale) {
   const Eigen::Quaterniond q(t.linear());
   const Eigen::Vector3d p = t.translation();
-  return {float(p.x()), float(p.y()), float(p.z()), float(q.w() * quaternion_scale), float(q.x() * quaternion_scale),
-          float(q.y() * quaternion_scale), float(q.z() * quaternion_scale)};
+  return {float(p.x()),
+          float(p.y()),
+          float(p.z()),
+          float(q.w() * quaternion_scale),
+          float(q.x() * quaternion_scale),
+          float(q.y() * quaternion_scale),
+          float(q.z() * quaternion_scale)};
 }
 
 TEST(PoseOutput, BothConventionsLeadBackToTheReferencePose) {

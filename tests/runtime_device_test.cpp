@@ -97,10 +97,8 @@ class ScopedEnv {
     setenv(name, value, 1);
   }
   ~ScopedEnv() {
-    if (old_)
-      setenv(name_, old_->c_str(), 1);
-    else
-      unsetenv(name_);
+    if (old_) setenv(name_, old_->c_str(), 1);
+    else unsetenv(name_);
   }
 
  private:
@@ -149,7 +147,8 @@ TEST_F(ContextTest, ReportsTheLimitsThatMatter) {
 
 TEST_F(ContextTest, AllocationOverTheDeviceLimitIsAClearError) {
   try {
-    runtime::Buffer huge(context(), context().info().max_memory_allocation_size + 1, runtime::MemoryUse::device, "huge");
+    runtime::Buffer huge(context(), context().info().max_memory_allocation_size + 1, runtime::MemoryUse::device,
+                         "huge");
     FAIL();
   } catch (const DeviceError& error) {
     EXPECT_NE(std::string(error.what()).find("maxMemoryAllocationSize"), std::string::npos) << error.what();

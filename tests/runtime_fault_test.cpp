@@ -38,8 +38,7 @@ struct CopyWork {
     for (int i = 0; i < copies; ++i) {
       const auto& bindings = i % 2 ? backward : forward;
       sequence->dispatch(pipeline, sets[i % 2], runtime::PushConstants(pipeline).set("count", count),
-                         runtime::linear_grid(count, 64, context.info()), {bindings[0]},
-                         {bindings[1]}, "copy");
+                         runtime::linear_grid(count, 64, context.info()), {bindings[0]}, {bindings[1]}, "copy");
     }
   }
   runtime::Context context;
@@ -125,7 +124,8 @@ TEST_F(FaultTest, WorkOutlivingItsTimeoutIsDestroyedOnlyOnceItEnds) {
   work->sequence.reset();
   work->arena.reset();
   work->buffers.clear();
-  for (int i = 0; i < 6000 && work->context.work_in_flight(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 6000 && work->context.work_in_flight(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_FALSE(work->context.work_in_flight());
   work.reset();
   EXPECT_TRUE(messages_.empty());

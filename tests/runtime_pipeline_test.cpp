@@ -27,9 +27,8 @@ PipelineDesc copy_desc() { return {network::kernel_shader(ShaderId::roofline_cop
 class PipelineCacheTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("vkservo-cache-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("vkservo-cache-test-" + std::to_string(::getpid()) + "-" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
   }
   void TearDown() override {
@@ -112,10 +111,11 @@ TEST_F(PipelineTest, SharedMemoryOverTheLimitIsAShaderError) {
     context().pipeline(desc);
     FAIL() << "accepted";
   } catch (const ShaderError& error) {
-    EXPECT_NE(std::string(error.what()).find("bytes of shared memory per workgroup exceed " +
-                                             std::to_string(context().info().max_compute_shared_memory_size) +
-                                             " (maxComputeSharedMemorySize)"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(error.what())
+            .find("bytes of shared memory per workgroup exceed " +
+                  std::to_string(context().info().max_compute_shared_memory_size) + " (maxComputeSharedMemorySize)"),
+        std::string::npos)
         << error.what();
   }
 }

@@ -85,8 +85,8 @@ TEST(ServoLoop, NoisyOracleEndsWithinTheInsertionToleranceFromFarAway) {
   }
   const double rate = 100.0 * successes / trials;
   std::cout << "noisy oracle (+-0.6 mm, +-0.4 deg per axis) from 30 mm / 20 deg: " << successes << "/" << trials
-            << " insertions succeed (" << rate << "%), " << converged << " converged, "
-            << double(iterations) / trials << " images per trial on average\n";
+            << " insertions succeed (" << rate << "%), " << converged << " converged, " << double(iterations) / trials
+            << " images per trial on average\n";
   EXPECT_EQ(converged, trials);
   EXPECT_GE(rate, 97.5);
 }
@@ -124,7 +124,8 @@ TEST(ServoLoop, FarStartsMoveInStepsNoLongerThanTheTrustRegion) {
     for (const ServoIteration& it : result.iterations) {
       // The tool's own travel and turn (poses are of the tool in the default frame).
       EXPECT_LE((it.command.translation() - it.pose.translation()).norm() * 1000, run.options.max_step_mm + 1e-6);
-      EXPECT_LE(rotation_deg(Pose(it.command.linear() * it.pose.linear().transpose())), run.options.max_step_deg + 1e-6);
+      EXPECT_LE(rotation_deg(Pose(it.command.linear() * it.pose.linear().transpose())),
+                run.options.max_step_deg + 1e-6);
     }
   }
 }

@@ -21,10 +21,10 @@ TEST(Pose, RollPitchYawIsZyxAndRoundTrips) {
   std::uniform_real_distribution<double> angle(-1.2, 1.2);
   for (int trial = 0; trial < 100; ++trial) {
     const double roll = angle(rng), pitch = angle(rng), yaw = angle(rng);
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d r =
+        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     const Eigen::Vector3d rpy = roll_pitch_yaw(r);
     EXPECT_NEAR(rpy.x(), roll, 1e-9);
     EXPECT_NEAR(rpy.y(), pitch, 1e-9);
@@ -55,8 +55,9 @@ TEST(Pose, LabelsOfBothConventionsLeadBackToTheReference) {
   }
   // The two conventions differ unless the poses commute.
   const Pose a = pose_from_rpy({0.01, 0, 0}, 0, 0, 0.3), b = pose_from_rpy({0, 0.02, 0}, 0.2, 0, 0);
-  EXPECT_GT((pair_label(a, b, LabelConvention::paper).matrix() - pair_label(a, b, LabelConvention::code).matrix()).norm(),
-            1e-3);
+  EXPECT_GT(
+      (pair_label(a, b, LabelConvention::paper).matrix() - pair_label(a, b, LabelConvention::code).matrix()).norm(),
+      1e-3);
 }
 
 TEST(Pose, AxisErrorsInMillimetresAndDegrees) {
@@ -72,9 +73,9 @@ TEST(Pose, AxisErrorsInMillimetresAndDegrees) {
   EXPECT_NEAR(e.max_translation_mm(), 0.6, 1e-9);
   EXPECT_NEAR(e.max_rotation_deg(), 1.0, 1e-9);
   // Yaw across +-180 degrees is a small error, not 359 degrees.
-  EXPECT_NEAR(axis_errors(pose_from_rpy({0, 0, 0}, 0, 0, 179.5 * kDeg), pose_from_rpy({0, 0, 0}, 0, 0, -179.5 * kDeg))
-                  .yaw_deg,
-              1.0, 1e-9);
+  EXPECT_NEAR(
+      axis_errors(pose_from_rpy({0, 0, 0}, 0, 0, 179.5 * kDeg), pose_from_rpy({0, 0, 0}, 0, 0, -179.5 * kDeg)).yaw_deg,
+      1.0, 1e-9);
 }
 
 TEST(Pose, InterpolationOnSe3) {
@@ -102,7 +103,8 @@ TEST(Pose, BothOrdersKeepAConsistentEstimateAndCancelAnErrorBlindToTheOrder) {
     const Pose bias = pose_from_rpy({mm(rng), mm(rng), mm(rng)}, rad(rng), rad(rng), rad(rng));
     const Pose left = average_with_swapped(bias, bias);
     EXPECT_LT(Eigen::AngleAxisd(left.linear()).angle(), 1e-11);
-    EXPECT_LE(left.translation().norm(), 0.5 * bias.translation().norm() * Eigen::AngleAxisd(bias.linear()).angle() + 1e-12);
+    EXPECT_LE(left.translation().norm(),
+              0.5 * bias.translation().norm() * Eigen::AngleAxisd(bias.linear()).angle() + 1e-12);
   }
 }
 

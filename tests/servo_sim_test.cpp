@@ -36,7 +36,8 @@ SceneTexture dot_scene(const std::vector<cv::Point2d>& dots_mm) {
     for (int u = 0; u < scene.image.cols; ++u) {
       const double x = scene.left_mm + u * scene.mm_per_px, y = scene.top_mm - v * scene.mm_per_px;
       double dark = 0;
-      for (const auto& d : dots_mm) dark += std::exp(-((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y)) / (2 * sigma * sigma));
+      for (const auto& d : dots_mm)
+        dark += std::exp(-((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y)) / (2 * sigma * sigma));
       const auto value = static_cast<uint8_t>(std::lround(255 - 220 * std::min(dark, 1.0)));
       scene.image.at<cv::Vec3b>(v, u) = {value, value, value};
     }
@@ -161,7 +162,8 @@ TEST(Renderer, CameraLightPeaksAtTheCamerasFoot) {
 TEST(Renderer, NineConnectorsLookDifferent) {
   std::vector<cv::Mat> views;
   for (char shape : {'A', 'B', 'C'})
-    for (int size = 1; size <= 3; ++size) views.push_back(Renderer(connector_scene({shape, size})).render(Pose::Identity()));
+    for (int size = 1; size <= 3; ++size)
+      views.push_back(Renderer(connector_scene({shape, size})).render(Pose::Identity()));
   for (size_t i = 0; i < views.size(); ++i)
     for (size_t j = i + 1; j < views.size(); ++j) EXPECT_GT(cv::norm(views[i], views[j], cv::NORM_L1), 1e5);
 }
@@ -170,7 +172,8 @@ TEST(Renderer, OptionsChangeTheImageAndStayInRange) {
   const Renderer renderer(connector_scene({'C', 2}));
   const cv::Mat plain = renderer.render(Pose::Identity());
   RenderOptions o;
-  o.gradient = 0.3, o.shadow = 0.4, o.specular = 0.5, o.noise_sigma = 3, o.blur_sigma = 1, o.occlusion = 0.5, o.seed = 4;
+  o.gradient = 0.3, o.shadow = 0.4, o.specular = 0.5, o.noise_sigma = 3, o.blur_sigma = 1, o.occlusion = 0.5,
+  o.seed = 4;
   const cv::Mat changed = renderer.render(Pose::Identity(), o);
   EXPECT_EQ(changed.type(), CV_8UC3);
   EXPECT_GT(cv::norm(plain, changed, cv::NORM_L1), 1e6);
@@ -196,7 +199,7 @@ TEST(SimulatedCamera, EachFrameHasFreshNoiseButTheReferencesShadowAndSpot) {
   const double pixels = 3.0 * a.total();
   EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / pixels, 1.0);  // new noise: |N(0, 3) - N(0, 3)| ~ 3.4
   RenderOptions moved = look;
-  moved.seed = 10, moved.noise_sigma = 0;                 // the shadow and spot somewhere else
+  moved.seed = 10, moved.noise_sigma = 0;                                    // the shadow and spot somewhere else
   const double to_reference = cv::norm(a, reference, cv::NORM_L1) / pixels;  // noise only: ~2.4
   EXPECT_LT(to_reference, 3.0);
   EXPECT_GT(cv::norm(a, renderer.render(robot.pose(), moved), cv::NORM_L1) / pixels, to_reference + 1.0);
@@ -232,11 +235,13 @@ double rasterised_visible_fraction(const Renderer& renderer, const Pose& t_d2e) 
   for (const cv::Point2d c : {b.tl(), cv::Point2d(b.br().x, b.y), b.br(), cv::Point2d(b.x, b.br().y)})
     corners.push_back({c.x / 1000.0, c.y / 1000.0, 0.0});
   std::vector<cv::Point2d> projected;
-  cv::projectPoints(corners, rvec, cv::Vec3d(t.x(), t.y(), t.z()), renderer.camera().intrinsics(), cv::noArray(), projected);
+  cv::projectPoints(corners, rvec, cv::Vec3d(t.x(), t.y(), t.z()), renderer.camera().intrinsics(), cv::noArray(),
+                    projected);
   const int w = renderer.camera().width, h = renderer.camera().height, scale = 4;
   cv::Mat canvas(3 * h * scale, 3 * w * scale, CV_8U, cv::Scalar(0));
   std::vector<cv::Point> polygon;
-  for (const cv::Point2d& p : projected) polygon.emplace_back(int(std::lround((p.x + 0.5 + w) * scale)), int(std::lround((p.y + 0.5 + h) * scale)));
+  for (const cv::Point2d& p : projected)
+    polygon.emplace_back(int(std::lround((p.x + 0.5 + w) * scale)), int(std::lround((p.y + 0.5 + h) * scale)));
   cv::fillConvexPoly(canvas, polygon, cv::Scalar(1));
   const double all = cv::countNonZero(canvas);
   return all > 0 ? cv::countNonZero(canvas(cv::Rect(w * scale, h * scale, w * scale, h * scale))) / all : 0.0;
@@ -250,12 +255,15 @@ TEST(Renderer, StartsWithPartOfTheConnectorInViewMatchAnIndependentCount) {
     for (int k = 0; k < 3; ++k) {
       const Pose reference = sample_pose(rng);
       const double direction = angle(rng);
-      const Pose start = start_with_visible_fraction(renderer, reference, fraction, direction, random_start_offset(rng, 0, 10, 0.5));
-      EXPECT_NEAR(rasterised_visible_fraction(renderer, start), fraction, 0.02) << "fraction " << fraction << " test " << k;
+      const Pose start =
+          start_with_visible_fraction(renderer, reference, fraction, direction, random_start_offset(rng, 0, 10, 0.5));
+      EXPECT_NEAR(rasterised_visible_fraction(renderer, start), fraction, 0.02)
+          << "fraction " << fraction << " test " << k;
       EXPECT_NO_THROW(renderer.render(start));  // a partial view is a view
       // 2 mm further along the same direction loses more of the connector.
       const Pose further = make_pose(2e-3 * Eigen::Vector3d(std::cos(direction), std::sin(direction), 0),
-                                     Eigen::Quaterniond::Identity()) * start;
+                                     Eigen::Quaterniond::Identity()) *
+                           start;
       EXPECT_LT(*renderer.visible_fraction(further), fraction - 0.01);
     }
   }
@@ -468,7 +476,8 @@ TEST(Dataset, RecordsTheCamerasLightSoTrialsCanMatchIt) {
   for (int i : {0, 9}) {
     const cv::Mat on_disk = cv::imread((options.directory / lit[i].file).string());
     EXPECT_EQ(cv::norm(on_disk, renderer.render(lit[i].t_d2e), cv::NORM_INF), 0) << "sample " << i;
-    EXPECT_GT(cv::norm(on_disk, cv::imread((base / "plain" / lit[i].file).string()), cv::NORM_L1), 1e6) << "sample " << i;
+    EXPECT_GT(cv::norm(on_disk, cv::imread((base / "plain" / lit[i].file).string()), cv::NORM_L1), 1e6)
+        << "sample " << i;
   }
   // A header that names a light out of range is refused, naming the file.
   std::string text;
@@ -488,7 +497,8 @@ TEST(Dataset, RecordsTheCamerasLightSoTrialsCanMatchIt) {
 }
 
 TEST(Dataset, GroupsForAFineModelShareATiltAndDifferByLittle) {
-  const auto dir = std::filesystem::temp_directory_path() / ("vkservo-dataset-group-test-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vkservo-dataset-group-test-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   DatasetOptions options;
   options.directory = dir;
@@ -510,7 +520,8 @@ TEST(Dataset, GroupsForAFineModelShareATiltAndDifferByLittle) {
     EXPECT_EQ(samples[i].split, samples[i + 1].split);
     if (i > 0) {
       const Eigen::Vector3d previous = samples[i - 1].t_d2e.linear().col(2);
-      largest_tilt_between_groups = std::max(largest_tilt_between_groups, std::acos(std::min(1.0, previous.dot(axis_a))) / kDeg);
+      largest_tilt_between_groups =
+          std::max(largest_tilt_between_groups, std::acos(std::min(1.0, previous.dot(axis_a))) / kDeg);
     }
   }
   EXPECT_GT(largest_tilt_between_groups, 1.0);  // groups do start from different drawn poses

@@ -143,7 +143,8 @@ TEST(ShaderInterface, DamagedSpirvIsAShaderErrorNotACrash) {
   // Fresh random cuts and word changes: an interface or a ShaderError, never anything else.
   std::mt19937 rng(std::random_device{}());
   for (int trial = 0; trial < 300; ++trial) {
-    std::vector<uint32_t> damaged(words.begin(), words.begin() + std::uniform_int_distribution<size_t>(5, words.size())(rng));
+    std::vector<uint32_t> damaged(words.begin(),
+                                  words.begin() + std::uniform_int_distribution<size_t>(5, words.size())(rng));
     for (int k = 0; k < 3; ++k)
       damaged[std::uniform_int_distribution<size_t>(5, damaged.size() - 1)(rng)] = static_cast<uint32_t>(rng());
     try {
@@ -171,8 +172,14 @@ class ShaderInterfaceMismatch : public VulkanTest {
 PipelineDesc texel_conv() {
   return {network::kernel_shader(ShaderId::conv2d_texel),
           {64, 1, 1},
-          {{"RELU", 0}, {"PIXELS", 8}, {"CHANNEL_VECS", 2}, {"KERNEL_H", 3}, {"KERNEL_W", 3}, {"STRIDE_W", 1},
-           {"DILATION_W", 1}, {"IN_PER_GROUP", 4}},
+          {{"RELU", 0},
+           {"PIXELS", 8},
+           {"CHANNEL_VECS", 2},
+           {"KERNEL_H", 3},
+           {"KERNEL_W", 3},
+           {"STRIDE_W", 1},
+           {"DILATION_W", 1},
+           {"IN_PER_GROUP", 4}},
           {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}};
 }
 
@@ -181,8 +188,9 @@ TEST_F(ShaderInterfaceMismatch, EachDeliberateMismatchIsNamed) {
 
   PipelineDesc storage_for_texel = texel_conv();
   storage_for_texel.texel_formats = {};
-  EXPECT_NE(refusal(storage_for_texel).find("shader conv2d_texel: binding 0 (x) is a uniform texel buffer in the shader, "
-                                            "a storage buffer in the pipeline description"),
+  EXPECT_NE(refusal(storage_for_texel)
+                .find("shader conv2d_texel: binding 0 (x) is a uniform texel buffer in the shader, "
+                      "a storage buffer in the pipeline description"),
             std::string::npos)
       << refusal(storage_for_texel);
 
@@ -193,8 +201,9 @@ TEST_F(ShaderInterfaceMismatch, EachDeliberateMismatchIsNamed) {
 
   PipelineDesc one_constant_short = texel_conv();
   one_constant_short.constants.pop_back();
-  EXPECT_NE(refusal(one_constant_short).find("shader conv2d_texel: specialisation constant IN_PER_GROUP (constant_id "
-                                             "10) is not given"),
+  EXPECT_NE(refusal(one_constant_short)
+                .find("shader conv2d_texel: specialisation constant IN_PER_GROUP (constant_id "
+                      "10) is not given"),
             std::string::npos)
       << refusal(one_constant_short);
   PipelineDesc misspelt = texel_conv();
@@ -209,11 +218,13 @@ TEST_F(ShaderInterfaceMismatch, EachDeliberateMismatchIsNamed) {
 
   PipelineDesc five_formats = texel_conv();
   five_formats.texel_formats.resize(5, VK_FORMAT_UNDEFINED);
-  EXPECT_NE(refusal(five_formats).find("5 texel formats for its 4 bindings"), std::string::npos) << refusal(five_formats);
+  EXPECT_NE(refusal(five_formats).find("5 texel formats for its 4 bindings"), std::string::npos)
+      << refusal(five_formats);
 }
 
 TEST_F(ShaderInterfaceMismatch, PushConstantsAreSetByNameTypeAndRange) {
-  const runtime::ComputePipeline& lrn = context().pipeline({network::kernel_shader(ShaderId::lrn), {64, 1, 1}, {{"SIZE", 5}, {"RUN", 4}, {"BETA_THREE_QUARTERS", 1}}});
+  const runtime::ComputePipeline& lrn = context().pipeline(
+      {network::kernel_shader(ShaderId::lrn), {64, 1, 1}, {{"SIZE", 5}, {"RUN", 4}, {"BETA_THREE_QUARTERS", 1}}});
   runtime::PushConstants push(lrn);
   push.set("invocations", 10).set("channels", 3u).set("plane", uint64_t{49});
   push.set("alpha_over_size", 1e-4f).set("beta", 0.75f);

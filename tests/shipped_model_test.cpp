@@ -61,7 +61,8 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
     for (int k = 0; k < 3; ++k) {
       const auto [a, b] = make_pair(rng, renderer);
       const Pose estimate =
-          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))), desc.convention)
+          network::decode_pose(program.run_pair(prepare(renderer.render(a)), prepare(renderer.render(b))),
+                               desc.convention)
               .delta;
       const Pose truth = pair_label(a, b, desc.convention);
       scores.model.add(axis_errors(estimate, truth));
@@ -76,14 +77,16 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
 class ShippedModel : public VulkanTest {};
 
 TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
-  const Scores s = score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng, const servo::sim::Renderer&) {
-    const Pose a = servo::sim::sample_pose(rng);
-    return std::pair(a, servo::sim::sample_pose(rng));
-  });
+  const Scores s =
+      score_on_fixed_pairs(context(), "paper-w025.onnx", 42, [](std::mt19937& rng, const servo::sim::Renderer&) {
+        const Pose a = servo::sim::sample_pose(rng);
+        return std::pair(a, servo::sim::sample_pose(rng));
+      });
   const int n = s.pairs;
   std::cout << "shipped model on " << n << " fixed pairs: mean error " << s.model.mm / n << " mm, roll/pitch "
-            << s.model.roll_pitch / n << " deg, yaw " << s.model.yaw / n << " deg (predicting no motion: "
-            << s.identity.mm / n << " mm, " << s.identity.roll_pitch / n << " deg, " << s.identity.yaw / n << " deg)\n";
+            << s.model.roll_pitch / n << " deg, yaw " << s.model.yaw / n
+            << " deg (predicting no motion: " << s.identity.mm / n << " mm, " << s.identity.roll_pitch / n << " deg, "
+            << s.identity.yaw / n << " deg)\n";
   EXPECT_LT(s.model.mm / n, kBoundMm);
   EXPECT_LT(s.model.roll_pitch / n, kBoundRollPitchDeg);
   EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
@@ -134,16 +137,17 @@ TEST_F(ShippedModel, Fp16StorageMovesEachEstimateByLittle) {
 constexpr double kFineBoundMm = 0.29, kFineBoundYawDeg = 0.24;
 
 TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
-  const Scores s = score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    const Pose a = servo::sim::sample_pose(rng);
-    // One draw a statement (yaw, then z, y, x: the order these bounds were set with).
-    const double yaw = unit(rng);
-    Eigen::Vector3d move;
-    for (int axis = 2; axis >= 0; --axis) move[axis] = unit(rng);
-    const Pose b = pose_from_rpy(move * 2.5e-3, 0, 0, 0) * a * pose_from_rpy({0, 0, 0}, 0, 0, yaw * radians(1.5));
-    return std::pair(a, b);
-  });
+  const Scores s =
+      score_on_fixed_pairs(context(), "fine-w025.onnx", 43, [](std::mt19937& rng, const servo::sim::Renderer&) {
+        std::uniform_real_distribution<double> unit(-1.0, 1.0);
+        const Pose a = servo::sim::sample_pose(rng);
+        // One draw a statement (yaw, then z, y, x: the order these bounds were set with).
+        const double yaw = unit(rng);
+        Eigen::Vector3d move;
+        for (int axis = 2; axis >= 0; --axis) move[axis] = unit(rng);
+        const Pose b = pose_from_rpy(move * 2.5e-3, 0, 0, 0) * a * pose_from_rpy({0, 0, 0}, 0, 0, yaw * radians(1.5));
+        return std::pair(a, b);
+      });
   const int n = s.pairs;
   std::cout << "fine model on " << n << " fixed nearby pairs: mean error " << s.model.mm / n << " mm, yaw "
             << s.model.yaw / n << " deg (predicting no motion: " << s.identity.mm / n << " mm, " << s.identity.yaw / n
@@ -161,21 +165,22 @@ TEST_F(ShippedModel, FineModelOnFixedNearbyPairsStaysUnderItsBound) {
 constexpr double kWideBoundMm = 6.6;
 
 TEST_F(ShippedModel, WideModelOnFixedFarPairsStaysUnderItsBound) {
-  const Scores s = score_on_fixed_pairs(context(), "wide-w025.onnx", 44, [](std::mt19937& rng, const servo::sim::Renderer& renderer) {
-    const servo::sim::SampleRanges wide{130, 20, 5, 15};
-    auto draw = [&] {
-      for (int attempt = 0; attempt < 1000; ++attempt) {  // about half of the draws see enough of it
-        const Pose pose = servo::sim::sample_pose(rng, wide);
-        if (renderer.visible_fraction(pose).value_or(0.0) >= 0.3) return pose;
-      }
-      throw std::runtime_error("no wide pose in 1000 draws sees 30% of the connector");
-    };
-    const Pose a = draw();
-    return std::pair(a, draw());
-  });
+  const Scores s = score_on_fixed_pairs(
+      context(), "wide-w025.onnx", 44, [](std::mt19937& rng, const servo::sim::Renderer& renderer) {
+        const servo::sim::SampleRanges wide{130, 20, 5, 15};
+        auto draw = [&] {
+          for (int attempt = 0; attempt < 1000; ++attempt) {  // about half of the draws see enough of it
+            const Pose pose = servo::sim::sample_pose(rng, wide);
+            if (renderer.visible_fraction(pose).value_or(0.0) >= 0.3) return pose;
+          }
+          throw std::runtime_error("no wide pose in 1000 draws sees 30% of the connector");
+        };
+        const Pose a = draw();
+        return std::pair(a, draw());
+      });
   const int n = s.pairs;
-  std::cout << "wide model on " << n << " fixed far pairs: mean error " << s.model.mm / n << " mm (predicting no motion: "
-            << s.identity.mm / n << " mm)\n";
+  std::cout << "wide model on " << n << " fixed far pairs: mean error " << s.model.mm / n
+            << " mm (predicting no motion: " << s.identity.mm / n << " mm)\n";
   EXPECT_LT(s.model.mm / n, kWideBoundMm);
 }
 

@@ -94,8 +94,8 @@ NetworkDesc one_conv_network(uint32_t size, const network::Conv2dParams& conv, u
   desc.arm.push_back(
       {"conv", conv, uniform_values(rng, conv.out_channels * 3 * taps), uniform_values(rng, conv.out_channels)});
   const network::Shape4 features = network::output_shape(conv, desc.image_shape());
-  desc.head.push_back({"fc", network::DenseParams{7, false}, uniform_values(rng, 7 * 2 * features.features()),
-                       uniform_values(rng, 7)});
+  desc.head.push_back(
+      {"fc", network::DenseParams{7, false}, uniform_values(rng, 7 * 2 * features.features()), uniform_values(rng, 7)});
   return desc;
 }
 
@@ -209,7 +209,8 @@ TEST(SmallWorkgroupLimits, TheNetworkAdaptsItsKernelsAndMatchesTheReference) {
       const NetworkDesc desc = network::paper_network(0.125f);
       const auto a = random_image(desc, 31, -120, 130), b = random_image(desc, 32, -120, 130);
       SiameseProgram program(*context, desc, false, policy);
-      EXPECT_LE(reference::relative_error(program.run_pair(a, b), reference::run_network(desc, a, b)), kNetworkTolerance);
+      EXPECT_LE(reference::relative_error(program.run_pair(a, b), reference::run_network(desc, a, b)),
+                kNetworkTolerance);
     }
     for (const std::string& message : messages) ADD_FAILURE() << message;
   }
@@ -240,10 +241,11 @@ TEST(FullVsnet, MatchesTheReferenceWithinOneAndAHalfTimesTheWeightsOfMemory) {
     const network::ProgramReport report = program.report();
     const network::ProgramReport::Row& fc1 = report.head.front();
     const runtime::DeviceInfo& device = context->info();
-    const uint64_t limit = std::min(fc1.kernel == "texel" ? device.max_texel_buffer_elements * 16
-                                                          : device.max_storage_buffer_range,
-                                    device.max_memory_allocation_size);
-    EXPECT_GE(fc1.weight_chunks * limit, fc1.weight_bytes) << "fc1 (" << fc1.kernel << ") must be split to fit " << limit;
+    const uint64_t limit =
+        std::min(fc1.kernel == "texel" ? device.max_texel_buffer_elements * 16 : device.max_storage_buffer_range,
+                 device.max_memory_allocation_size);
+    EXPECT_GE(fc1.weight_chunks * limit, fc1.weight_bytes)
+        << "fc1 (" << fc1.kernel << ") must be split to fit " << limit;
     EXPECT_EQ(fc1.weight_chunks > 1, fc1.weight_bytes > limit) << fc1.kernel;
     pose = program.run_pair(a, b);
     std::cout << report.str();

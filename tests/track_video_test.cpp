@@ -80,9 +80,10 @@ TEST_F(TrackVideoTest, ShippedModelOnASimulatedVideoStaysWithinItsSingleShotFigu
   }
   EXPECT_EQ(k, kFrames);
   EXPECT_EQ(camera.frames_read(), kFrames);
-  std::printf("[ track    ] mean error over %d frames: x/y/z %.2f/%.2f/%.2f mm, roll/pitch/yaw %.2f/%.2f/%.2f deg; "
-              "the video adds at most %.3f mm, %.3f deg\n",
-              k, sum[0] / k, sum[1] / k, sum[2] / k, sum[3] / k, sum[4] / k, sum[5] / k, worst_added_mm, worst_added_deg);
+  std::printf(
+      "[ track    ] mean error over %d frames: x/y/z %.2f/%.2f/%.2f mm, roll/pitch/yaw %.2f/%.2f/%.2f deg; "
+      "the video adds at most %.3f mm, %.3f deg\n",
+      k, sum[0] / k, sum[1] / k, sum[2] / k, sum[3] / k, sum[4] / k, sum[5] / k, worst_added_mm, worst_added_deg);
   // Twelve frames along one path are not 20000 independent pairs: their mean may stray
   // above the documented mean, by 1.5x here at most.
   for (int a = 0; a < 3; ++a) {
@@ -96,7 +97,8 @@ TEST(VideoCamera, FoldersGlobsAndRefusals) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse("A1")));
-  for (const char* name : {"b.png", "a.png", "c.jpg"}) cv::imwrite((dir / name).string(), renderer.render(Pose::Identity()));
+  for (const char* name : {"b.png", "a.png", "c.jpg"})
+    cv::imwrite((dir / name).string(), renderer.render(Pose::Identity()));
   std::ofstream(dir / "notes.txt") << "not a frame";
   servo::VideoCamera folder(dir.string());
   EXPECT_FALSE(folder.is_live());
@@ -106,10 +108,11 @@ TEST(VideoCamera, FoldersGlobsAndRefusals) {
     ++frames;
     EXPECT_EQ(frame.type(), CV_8UC3);
   }
-  EXPECT_EQ(frames, 3);  // a, b, c; not the text file
+  EXPECT_EQ(frames, 3);                        // a, b, c; not the text file
   EXPECT_THROW(folder.capture(), InputError);  // at the end
   servo::VideoCamera pattern((dir / "*.png").string());
-  while (pattern.read(frame)) {}
+  while (pattern.read(frame)) {
+  }
   EXPECT_EQ(pattern.frames_read(), 2);
   try {
     servo::VideoCamera missing((dir / "missing.avi").string());
@@ -118,8 +121,8 @@ TEST(VideoCamera, FoldersGlobsAndRefusals) {
     EXPECT_NE(std::string(error.what()).find("missing.avi"), std::string::npos) << error.what();
   }
   EXPECT_THROW(servo::VideoCamera((dir / "notes.txt").string()), InputError);  // not a video
-  EXPECT_THROW(servo::VideoCamera((dir / "*.bmp").string()), InputError);       // matches nothing
-  EXPECT_THROW(servo::VideoOutput(dir / "out.mp4", 10), InputError);            // only .avi
+  EXPECT_THROW(servo::VideoCamera((dir / "*.bmp").string()), InputError);      // matches nothing
+  EXPECT_THROW(servo::VideoOutput(dir / "out.mp4", 10), InputError);           // only .avi
   {
     servo::VideoOutput unfinished(dir / "unfinished.avi", 10);
     unfinished.write(renderer.render(Pose::Identity()));

@@ -47,8 +47,9 @@ uint32_t VulkanTest::seed() {
     if (const char* fixed = std::getenv("VKSERVO_TEST_SEED")) return static_cast<uint32_t>(std::stoul(fixed));
     return std::random_device{}();
   }();
-  const uint32_t value = base + static_cast<uint32_t>(std::hash<std::string>{}(
-                                    ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const uint32_t value =
+      base +
+      static_cast<uint32_t>(std::hash<std::string>{}(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   ::testing::Test::RecordProperty("seed", std::to_string(base));
   std::cout << "[ seed     ] VKSERVO_TEST_SEED=" << base << "\n";
   return value;

@@ -17,10 +17,10 @@ namespace vkservo::testing {
 // VKSERVO_REQUIRE_DEVICE=1 (set by .ci/run): a missing device or validation layer fails
 // the tests that need one instead of skipping them, so such a machine cannot pass.
 bool device_required();
-#define VKSERVO_SKIP_WITHOUT_DEVICE(why)                                                              \
-  do {                                                                                                \
+#define VKSERVO_SKIP_WITHOUT_DEVICE(why)                                                                              \
+  do {                                                                                                                \
     if (::vkservo::testing::device_required()) FAIL() << "VKSERVO_REQUIRE_DEVICE=1, but no Vulkan device: " << (why); \
-    GTEST_SKIP() << "no Vulkan device: " << (why);                                                    \
+    GTEST_SKIP() << "no Vulkan device: " << (why);                                                                    \
   } while (0)
 
 // Options for a validated context whose messages land in `sink`.

@@ -84,10 +84,11 @@ std::string read_regular_file(const std::filesystem::path& path, uint64_t max_by
   struct stat info {};
   if (::fstat(file.fd, &info) != 0) throw InputError(name + ": " + reason(errno));
   if (!S_ISREG(info.st_mode))
-    throw InputError(name + ": not a regular file (" + (S_ISDIR(info.st_mode) ? "a directory" : "a FIFO, socket or device") + ")");
+    throw InputError(name + ": not a regular file (" +
+                     (S_ISDIR(info.st_mode) ? "a directory" : "a FIFO, socket or device") + ")");
   if (static_cast<uint64_t>(info.st_size) > max_bytes)
-    throw InputError(name + ": " + std::to_string(info.st_size) + " bytes, over the " + std::to_string(max_bytes >> 20) +
-                     " MiB limit for a " + std::string(what));
+    throw InputError(name + ": " + std::to_string(info.st_size) + " bytes, over the " +
+                     std::to_string(max_bytes >> 20) + " MiB limit for a " + std::string(what));
   std::string bytes(static_cast<size_t>(info.st_size), '\0');
   size_t done = 0;
   while (done < bytes.size()) {

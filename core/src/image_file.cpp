@@ -105,7 +105,8 @@ std::optional<ImageExtent> webp_extent(std::string_view bytes) {
   // 14-bit width and height at 26 and 28).
   if (bytes.size() < 30) return std::nullopt;
   const std::string_view chunk = bytes.substr(12, 4);
-  if (chunk == "VP8X") return ImageExtent{little_endian(bytes, 24, 3) + uint64_t{1}, little_endian(bytes, 27, 3) + uint64_t{1}};
+  if (chunk == "VP8X")
+    return ImageExtent{little_endian(bytes, 24, 3) + uint64_t{1}, little_endian(bytes, 27, 3) + uint64_t{1}};
   if (chunk == "VP8L" && static_cast<unsigned char>(bytes[20]) == 0x2F) {
     const uint32_t bits = little_endian(bytes, 21, 4);
     return ImageExtent{(bits & 0x3FFF) + uint64_t{1}, ((bits >> 14) & 0x3FFF) + uint64_t{1}};

@@ -67,7 +67,11 @@ double AxisErrors::max_rotation_deg() const { return std::max({roll_deg, pitch_d
 AxisErrors axis_errors(const Pose& estimate, const Pose& truth) {
   const Eigen::Vector3d dt = (estimate.translation() - truth.translation()).cwiseAbs() * 1000.0;
   const Eigen::Vector3d a = roll_pitch_yaw(estimate.linear()), b = roll_pitch_yaw(truth.linear());
-  return {dt.x(), dt.y(), dt.z(), angle_difference_deg(a.x(), b.x()), angle_difference_deg(a.y(), b.y()),
+  return {dt.x(),
+          dt.y(),
+          dt.z(),
+          angle_difference_deg(a.x(), b.x()),
+          angle_difference_deg(a.y(), b.y()),
           angle_difference_deg(a.z(), b.z())};
 }
 
@@ -76,7 +80,9 @@ Pose interpolate(const Pose& from, const Pose& to, double fraction) {
   return make_pose(from.translation() + fraction * (to.translation() - from.translation()), a.slerp(fraction, b));
 }
 
-Pose average_with_swapped(const Pose& forward, const Pose& swapped) { return interpolate(forward, swapped.inverse(), 0.5); }
+Pose average_with_swapped(const Pose& forward, const Pose& swapped) {
+  return interpolate(forward, swapped.inverse(), 0.5);
+}
 
 void check_pose(const Pose& pose, const std::string& what) {
   if (!pose.matrix().allFinite()) throw InputError(what + " has a value that is not finite (NaN or infinity)");

@@ -17,8 +17,8 @@ using Clock = std::chrono::steady_clock;
 
 Estimator::Estimator(EstimatorOptions options)
     : options_(std::move(options)),
-      owned_context_(std::make_unique<runtime::Context>(options_.context ? *options_.context
-                                                                         : runtime::ContextOptions::from_environment())),
+      owned_context_(std::make_unique<runtime::Context>(
+          options_.context ? *options_.context : runtime::ContextOptions::from_environment())),
       context_(owned_context_.get()) {
   load();
 }
@@ -38,7 +38,8 @@ void Estimator::load() {
   if (options_.precision) kernels.precision = *options_.precision;
   auto add = [&](const std::string& path, const char* name, double reach_mm, double reach_deg,
                  std::vector<servo::CascadeStage>& stages) {
-    auto stage = std::make_unique<NetworkEstimator>(*context_, network::import_onnx(find_model(path).string()), options_.both_orders, kernels);
+    auto stage = std::make_unique<NetworkEstimator>(*context_, network::import_onnx(find_model(path).string()),
+                                                    options_.both_orders, kernels);
     stages_.push_back(stage.get());
     stage_names_.push_back(name);
     stages.push_back({std::move(stage), reach_mm, reach_deg});
@@ -60,9 +61,11 @@ void Estimator::set_reference(const cv::Mat& reference_image, std::optional<Pose
 }
 
 PoseEstimate Estimator::estimate(const cv::Mat& current_image, std::optional<Pose> current_pose) {
-  if (!has_reference_) throw InputError("estimate() before set_reference(): give the estimator the reference image first");
+  if (!has_reference_)
+    throw InputError("estimate() before set_reference(): give the estimator the reference image first");
   double preprocess_before = 0, device_before = 0;
-  for (const NetworkEstimator* stage : stages_) preprocess_before += stage->preprocess_ms(), device_before += stage->device_ms();
+  for (const NetworkEstimator* stage : stages_)
+    preprocess_before += stage->preprocess_ms(), device_before += stage->device_ms();
   const auto start = Clock::now();
   PoseEstimate result;
   result.convention = cascade_->convention();
@@ -74,7 +77,8 @@ PoseEstimate Estimator::estimate(const cv::Mat& current_image, std::optional<Pos
     result.delta = pair_label(target, *current_pose, result.convention);
   }
   result.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  for (const NetworkEstimator* stage : stages_) result.preprocess_ms += stage->preprocess_ms(), result.device_ms += stage->device_ms();
+  for (const NetworkEstimator* stage : stages_)
+    result.preprocess_ms += stage->preprocess_ms(), result.device_ms += stage->device_ms();
   result.preprocess_ms -= preprocess_before;
   result.device_ms -= device_before;
   return result;

@@ -68,8 +68,9 @@ void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, cons
 
 // Insertion trials: the reference at a random test pose; one shot starts at another test
 // pose, the servo loop from up to the given offsets.
-void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample>& test, const servo::sim::Renderer& renderer,
-                      const EvalOptions& o, std::mt19937& rng, ConnectorResult& result, std::ostream& csv) {
+void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample>& test,
+                      const servo::sim::Renderer& renderer, const EvalOptions& o, std::mt19937& rng,
+                      ConnectorResult& result, std::ostream& csv) {
   TrialCounts& t = result.trials;
   for (int trial = 0; trial < o.trials; ++trial) {
     std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
@@ -79,8 +80,8 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
     auto record = [&](const char* mode, const servo::ServoResult& r) {
       const AxisErrors& e = *r.final_error;
       const bool inserted = r.status == servo::ServoStatus::converged && servo::insertion_succeeds(e);
-      csv << result.name << "," << result.held_out << "," << mode << "," << trial << "," << servo::status_name(r.status) << ","
-          << r.iterations.size() << ",";
+      csv << result.name << "," << result.held_out << "," << mode << "," << trial << "," << servo::status_name(r.status)
+          << "," << r.iterations.size() << ",";
       write_axes(csv, e);
       csv << "," << inserted << "\n";
       return inserted;
@@ -126,7 +127,8 @@ HardCases hard_cases(Estimator& estimator, const EvalOptions& o, std::mt19937& r
   if (test.empty()) throw InputError((dir / "labels.csv").string() + ": no test samples for the hard cases");
   const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(o.hard_connector)),
                                       servo::sim::read_dataset_camera(dir));
-  csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
+  csv << "connector,visible,test,start_mm,start_deg,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,"
+         "reason\n";
   for (const double fraction : {1.0, 0.5, 0.3}) {
     progress(o, "hard cases: " + std::to_string(int(fraction * 100)) + "% visible");
     for (int k = 0; k < o.hard_tests; ++k) {
@@ -160,8 +162,8 @@ HardCases hard_cases(Estimator& estimator, const EvalOptions& o, std::mt19937& r
 
 void EvalOptions::validate() const {
   if (pairs < 0 || trials < 0 || hard_tests < 0)
-    throw InputError("evaluation: pairs, trials and hard tests must not be negative (got " + std::to_string(pairs) + ", " +
-                     std::to_string(trials) + ", " + std::to_string(hard_tests) + ")");
+    throw InputError("evaluation: pairs, trials and hard tests must not be negative (got " + std::to_string(pairs) +
+                     ", " + std::to_string(trials) + ", " + std::to_string(hard_tests) + ")");
   if (!std::isfinite(offset_mm) || !std::isfinite(offset_deg) || offset_mm < 0 || offset_deg < 0)
     throw InputError("evaluation: the start offsets must be finite and not negative");
 }
@@ -230,7 +232,8 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
     single_shot(estimator.coarse(), dir, test, renderer, o.pairs, result, pairs_csv);
     progress(o, name + ": insertion trials");
     insertion_trials(estimator, test, renderer, o, rng, result, trials_csv);
-    for (int m = 0; m < method_count; ++m) (result.held_out ? report.held : report.training)[m].add(result.single_shot[m]);
+    for (int m = 0; m < method_count; ++m)
+      (result.held_out ? report.held : report.training)[m].add(result.single_shot[m]);
     (result.held_out ? report.held_trials : report.training_trials).add(result.trials);
   }
   report.single_shot_csv = pairs_csv.str();

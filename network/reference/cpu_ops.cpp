@@ -30,8 +30,8 @@ uint32_t pooled_size(int64_t in, int64_t kernel, int64_t stride, int64_t pad_beg
 
 std::vector<float> Result::as_float() const { return {value.begin(), value.end()}; }
 
-Result conv2d(const Shape4& in, std::span<const float> x, const network::Conv2dParams& p,
-              std::span<const float> weight, std::span<const float> bias) {
+Result conv2d(const Shape4& in, std::span<const float> x, const network::Conv2dParams& p, std::span<const float> weight,
+              std::span<const float> bias) {
   const int64_t cin_g = in.c / p.groups, cout_g = p.out_channels / p.groups;
   const int64_t kh_span = int64_t{p.dilation_h} * (p.kernel_h - 1) + 1;
   const int64_t kw_span = int64_t{p.dilation_w} * (p.kernel_w - 1) + 1;
@@ -82,7 +82,8 @@ Result maxpool2d(const Shape4& in, std::span<const float> x, const network::MaxP
         for (int64_t ky = 0; ky < p.kernel_h; ++ky)
           for (int64_t kx = 0; kx < p.kernel_w; ++kx) {
             const int64_t iy = y * p.stride_h - p.pad_top + ky, ix = xo * p.stride_w - p.pad_left + kx;
-            if (iy >= 0 && iy < in.h && ix >= 0 && ix < in.w) best = std::max(best, double{x[(plane * in.h + iy) * in.w + ix]});
+            if (iy >= 0 && iy < in.h && ix >= 0 && ix < in.w)
+              best = std::max(best, double{x[(plane * in.h + iy) * in.w + ix]});
           }
         r.value[o] = best;
         r.scale[o] = std::max(std::abs(best), kScaleFloor);

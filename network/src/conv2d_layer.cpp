@@ -54,7 +54,8 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, c
   };
   if (wanted != ConvKernel::automatic) {
     if (usable(wanted)) return wanted;
-    if (Conv2dLayer::runs_on(wanted, device, params) && !Conv2dLayer::precision_limit(wanted, device, precision).empty())
+    if (Conv2dLayer::runs_on(wanted, device, params) &&
+        !Conv2dLayer::precision_limit(wanted, device, precision).empty())
       return refuse(Conv2dLayer::precision_limit(wanted, device, precision));
     if (Conv2dLayer::runs_on(wanted, device, params))
       return refuse(Conv2dLayer::texel_limit(wanted, device, params, in_per_group, input));
@@ -132,12 +133,13 @@ std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInf
   const uint32_t out_per_group = p.out_channels / p.groups;
   if (kernel == ConvKernel::texel || kernel == ConvKernel::texel16) {
     const uint32_t vecs = kernel == ConvKernel::texel16 ? 4 : out_per_group <= 4 ? 1 : 2;
-    views.push_back({"weights", uint64_t{p.groups} * runtime::ceil_div(out_per_group, vecs * 4) * in_per_group * p.kernel_h *
-                                    p.kernel_w * vecs});
+    views.push_back({"weights", uint64_t{p.groups} * runtime::ceil_div(out_per_group, vecs * 4) * in_per_group *
+                                    p.kernel_h * p.kernel_w * vecs});
   } else if (kernel == ConvKernel::winograd) {
     views.push_back({"transformed weights", winograd::weight_texels(p, in_per_group)});
     if (input.elements() > 0)
-      views.push_back({"transformed input", winograd::transformed_texels(p, in_per_group, input, network::output_shape(OpParams{p}, input))});
+      views.push_back({"transformed input", winograd::transformed_texels(p, in_per_group, input,
+                                                                         network::output_shape(OpParams{p}, input))});
   } else {
     return {};
   }
@@ -186,7 +188,8 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
       p.dilation_w == 0)
     fail("kernel, stride and dilation must be positive");
   if (p.out_channels % p.groups != 0)
-    fail(std::to_string(p.out_channels) + " output channels do not divide into " + std::to_string(p.groups) + " groups");
+    fail(std::to_string(p.out_channels) + " output channels do not divide into " + std::to_string(p.groups) +
+         " groups");
   const uint64_t per_input_channel = uint64_t{p.out_channels} * p.kernel_h * p.kernel_w;
   if (weight.empty() || weight.size() % per_input_channel != 0)
     fail(std::to_string(weight.size()) + " weights do not form [" + std::to_string(p.out_channels) + "][C/groups][" +
@@ -242,12 +245,19 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     // rows take 2 tiles of 7, not 2 of 8 with 3 computed and dropped.
     const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
     const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
-    const runtime::ComputePipeline& pipeline = context_.pipeline(
-        {kernel_shader(half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel), {kTilesPerWorkgroup, 1, 1},
-         {{"RELU", p.relu}, {"PIXELS", pixels}, {"CHANNEL_VECS", channel_vecs_}, {"KERNEL_H", p.kernel_h},
-          {"KERNEL_W", p.kernel_w}, {"STRIDE_W", p.stride_w}, {"DILATION_W", p.dilation_w}, {"IN_PER_GROUP", in_per_group_}},
-         {half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT,
-          fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
+    const runtime::ComputePipeline& pipeline =
+        context_.pipeline({kernel_shader(half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel),
+                           {kTilesPerWorkgroup, 1, 1},
+                           {{"RELU", p.relu},
+                            {"PIXELS", pixels},
+                            {"CHANNEL_VECS", channel_vecs_},
+                            {"KERNEL_H", p.kernel_h},
+                            {"KERNEL_W", p.kernel_w},
+                            {"STRIDE_W", p.stride_w},
+                            {"DILATION_W", p.dilation_w},
+                            {"IN_PER_GROUP", in_per_group_}},
+                           {half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT,
+                            fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}});
     const runtime::BufferSlice bindings[] = {in, weight, bias, out};
     const runtime::PushConstants push = conv_push(pipeline, i, o, p);
     const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, kTilesPerWorkgroup),
@@ -261,22 +271,31 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
   // Every lane of conv2d_subgroup.comp runs (lanes past the end repeat the last tile), so a
   // small map gets a smaller workgroup, whole groups of 8 lanes.
-  const uint32_t local = subgroup ? static_cast<uint32_t>(std::min<uint64_t>(
-                                        kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
-                                  : kTilesPerWorkgroup;
+  const uint32_t local = subgroup
+                             ? static_cast<uint32_t>(std::min<uint64_t>(
+                                   kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
+                             : kTilesPerWorkgroup;
   const runtime::ComputePipeline& pipeline =
-      subgroup ? context_.pipeline({storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
-                                                    shaders::ShaderId::conv2d_subgroup_h16),
-                                    {local, 1, 1},
-                                    {{"RELU", p.relu}, {"PIXELS", pixels}, {"KERNEL_W", p.kernel_w}, {"STRIDE_W", p.stride_w},
-                                     {"DILATION_W", p.dilation_w}}})
-               : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
-                                                    shaders::ShaderId::conv2d_h16),
-                                    {kTilesPerWorkgroup, 1, 1},
-                                    {{"OC_PER_INVOCATION", channels}, {"RELU", p.relu}, {"PIXELS_PER_INVOCATION", pixels}}});
+      subgroup
+          ? context_.pipeline(
+                {storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
+                                 shaders::ShaderId::conv2d_subgroup_h16),
+                 {local, 1, 1},
+                 {{"RELU", p.relu},
+                  {"PIXELS", pixels},
+                  {"KERNEL_W", p.kernel_w},
+                  {"STRIDE_W", p.stride_w},
+                  {"DILATION_W", p.dilation_w}}})
+          : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
+                                               shaders::ShaderId::conv2d_h16),
+                               {kTilesPerWorkgroup, 1, 1},
+                               {{"OC_PER_INVOCATION", channels}, {"RELU", p.relu}, {"PIXELS_PER_INVOCATION", pixels}}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};
   runtime::PushConstants push = conv_push(pipeline, i, o, p);
-  push.set("kernel_h", p.kernel_h).set("kernel_w", p.kernel_w).set("stride_w", p.stride_w).set("dilation_w", p.dilation_w);
+  push.set("kernel_h", p.kernel_h)
+      .set("kernel_w", p.kernel_w)
+      .set("stride_w", p.stride_w)
+      .set("dilation_w", p.dilation_w);
   const std::array<uint32_t, 3> groups{runtime::ceil_div(tiles, local),
                                        p.groups * runtime::ceil_div(out_per_group, channels), o.n};
   sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);

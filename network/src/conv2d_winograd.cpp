@@ -12,12 +12,12 @@
 namespace vkservo::network::winograd {
 namespace {
 
-constexpr uint32_t kPositions = 16;      // the 4x4 transformed tile
-constexpr uint32_t kChannelVecs = 2;     // output channels / 4 per product invocation
+constexpr uint32_t kPositions = 16;   // the 4x4 transformed tile
+constexpr uint32_t kChannelVecs = 2;  // output channels / 4 per product invocation
 constexpr uint32_t kBlockChannels = 4 * kChannelVecs;
 constexpr uint32_t kMaxTilesPerInvocation = 8;
 constexpr uint32_t kWorkgroup = 64;
-constexpr uint64_t kTexelBytes = 16;     // RGBA32F
+constexpr uint64_t kTexelBytes = 16;  // RGBA32F
 
 // What the three passes need to know of one input shape.
 struct Geometry {
@@ -109,9 +109,10 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
   const runtime::BufferSlice product = b.workspace.sub(g.product_offset, g.product_bytes);
   constexpr VkFormat r32 = VK_FORMAT_R32_SFLOAT, rgba32 = VK_FORMAT_R32G32B32A32_SFLOAT, storage = VK_FORMAT_UNDEFINED;
   {
-    const runtime::ComputePipeline& pipeline = context.pipeline(
-        {kernel_shader(shaders::ShaderId::winograd_input), {kWorkgroup, 1, 1}, {{"IN_PER_GROUP", in_per_group}},
-         {half ? VK_FORMAT_R16_SFLOAT : r32, storage}});
+    const runtime::ComputePipeline& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::winograd_input),
+                                                                 {kWorkgroup, 1, 1},
+                                                                 {{"IN_PER_GROUP", in_per_group}},
+                                                                 {half ? VK_FORMAT_R16_SFLOAT : r32, storage}});
     const runtime::BufferSlice bindings[] = {b.input, transformed};
     runtime::PushConstants push(pipeline);
     push.set("in_channels", i.c).set("in_height", i.h).set("in_width", i.w);
@@ -126,7 +127,8 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
     const uint32_t per_invocation = runtime::ceil_div(g.tiles, runtime::ceil_div(g.tiles, kMaxTilesPerInvocation));
     const uint32_t tile_blocks = runtime::ceil_div(g.tiles, per_invocation);
     const runtime::ComputePipeline& pipeline =
-        context.pipeline({kernel_shader(shaders::ShaderId::winograd_gemm), {kWorkgroup, 1, 1},
+        context.pipeline({kernel_shader(shaders::ShaderId::winograd_gemm),
+                          {kWorkgroup, 1, 1},
                           {{"PIXELS", per_invocation}, {"CHANNEL_VECS", kChannelVecs}, {"QUADS", g.quads}},
                           {rgba32, fp16_weights ? VK_FORMAT_R16G16B16A16_SFLOAT : rgba32, storage}});
     const runtime::BufferSlice bindings[] = {transformed, b.weight, product};
@@ -138,10 +140,11 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
                       {transformed, b.weight}, {product}, layer + " product");
   }
   {
-    const runtime::ComputePipeline& pipeline =
-        context.pipeline({kernel_shader(half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output),
-                          {kWorkgroup, 1, 1},
-                          {{"RELU", p.relu}, {"CHANNEL_VECS", kChannelVecs}}, {rgba32, storage, storage}});
+    const runtime::ComputePipeline& pipeline = context.pipeline(
+        {kernel_shader(half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output),
+         {kWorkgroup, 1, 1},
+         {{"RELU", p.relu}, {"CHANNEL_VECS", kChannelVecs}},
+         {rgba32, storage, storage}});
     const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
     runtime::PushConstants push(pipeline);
     push.set("out_channels", o.c).set("out_height", o.h).set("out_width", o.w);

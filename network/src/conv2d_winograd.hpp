@@ -35,7 +35,8 @@ uint64_t workspace_bytes(runtime::Context& context, const Conv2dParams& params, 
 // RGBA32F texels of the transformed weights, and of the transformed input for an input
 // shape (each one texel view: both must fit the device's maxTexelBufferElements).
 uint64_t weight_texels(const Conv2dParams& params, uint32_t in_per_group);
-uint64_t transformed_texels(const Conv2dParams& params, uint32_t in_per_group, const Shape4& input, const Shape4& output);
+uint64_t transformed_texels(const Conv2dParams& params, uint32_t in_per_group, const Shape4& input,
+                            const Shape4& output);
 
 struct Bindings {
   runtime::BufferSlice input, weight, bias, output, workspace;

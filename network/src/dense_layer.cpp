@@ -12,7 +12,7 @@
 namespace vkservo::network {
 namespace {
 
-constexpr uint32_t kLocalSize = 256;  // a power of two: the shader reduces by halving
+constexpr uint32_t kLocalSize = 256;   // a power of two: the shader reduces by halving
 constexpr uint32_t kRowsPerGroup = 4;  // rows reduced together: fewer barriers, x reused
 
 constexpr uint32_t kTexelRowsPerGroup = 64;  // dense_texel.comp: one row per invocation
@@ -44,7 +44,8 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
                            ? "on " + device.name + ": its fp16 weights need RGBA16F uniform texel buffers"
                        : in_features % 4 ? "on " + std::to_string(in_features) + " inputs (not a multiple of 4)"
                                          : "here: its input would be a texel view past the device's "
-                                           "maxTexelBufferElements " + std::to_string(device.max_texel_buffer_elements)));
+                                           "maxTexelBufferElements " +
+                                               std::to_string(device.max_texel_buffer_elements)));
   if (wanted != DenseKernel::automatic && !(wanted == DenseKernel::texel ? texel : portable))
     throw ShaderError(refused + "on " + device.name + ": its fp16 " +
                       (precision == Precision::fp16 ? "activations" : "weights") + " need storageBuffer16BitAccess");
@@ -53,7 +54,10 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
     if (texel && (in_features / 4 <= device.max_texel_buffer_elements || !portable)) return DenseKernel::texel;
     if (!portable)
       throw ShaderError("layer " + layer + " (Dense): precision " + std::string(name(precision)) + " cannot run on " +
-                        device.name + ": fp16 " + (precision == Precision::fp16 ? "activations need storageBuffer16BitAccess" : "weights need storageBuffer16BitAccess or RGBA16F uniform texel buffers"));
+                        device.name + ": fp16 " +
+                        (precision == Precision::fp16
+                             ? "activations need storageBuffer16BitAccess"
+                             : "weights need storageBuffer16BitAccess or RGBA16F uniform texel buffers"));
     return DenseKernel::portable;
   }
   return wanted;
@@ -100,8 +104,9 @@ DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::str
   const uint64_t range = texel ? info.max_texel_buffer_elements * (fp16 ? 8 : 16) : info.max_storage_buffer_range;
   const uint64_t max_rows = std::min(range, info.max_memory_allocation_size) / row_bytes;
   if (max_rows == 0)
-    fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) + " bytes) exceeds " +
-         (texel ? "maxTexelBufferElements x texel bytes " : "maxStorageBufferRange ") + std::to_string(range));
+    fail("one weight row of " + std::to_string(in_features_) + " inputs (" + std::to_string(row_bytes) +
+         " bytes) exceeds " + (texel ? "maxTexelBufferElements x texel bytes " : "maxStorageBufferRange ") +
+         std::to_string(range));
   const uint64_t chunk_count = (out + max_rows - 1) / max_rows;
   const uint32_t rows_per_chunk = static_cast<uint32_t>((out + chunk_count - 1) / chunk_count);
   for (uint32_t begin = 0; begin < out; begin += rows_per_chunk) {
@@ -135,14 +140,18 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
-      texel ? context_.pipeline({kernel_shader(half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel),
-                                 {kTexelRowsPerGroup, 1, 1},
-                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"IN_VECS", in_features_ / 4}},
-                                 {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
-                                  fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({kernel_shader(half ? shaders::ShaderId::dense_h16 : fp16 ? shaders::ShaderId::dense_w16 : shaders::ShaderId::dense),
+      texel ? context_.pipeline(
+                  {kernel_shader(half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel),
+                   {kTexelRowsPerGroup, 1, 1},
+                   {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"IN_VECS", in_features_ / 4}},
+                   {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
+                    fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
+            : context_.pipeline({kernel_shader(half   ? shaders::ShaderId::dense_h16
+                                               : fp16 ? shaders::ShaderId::dense_w16
+                                                      : shaders::ShaderId::dense),
                                  {local, 1, 1},
-                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"ROWS", kRowsPerGroup}}, {},
+                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"ROWS", kRowsPerGroup}},
+                                 {},
                                  static_cast<uint32_t>(local * kRowsPerGroup * input.shape.n * sizeof(float))});
   const runtime::BufferSlice bias = weights_.slice(bias_);
   const uint32_t max_groups = context_.info().max_compute_workgroup_count[0];

@@ -24,15 +24,17 @@ std::vector<Support> kernel_support(const runtime::DeviceInfo& d) {
   };
   conv(ConvKernel::portable, "storage buffers only");
   conv(ConvKernel::subgroup, std::string("subgroup broadcast in compute with at least 8 lanes: ") +
-                                 (d.subgroup_broadcast ? "yes" : "no") + ", " + std::to_string(d.subgroup_size) + " lanes");
+                                 (d.subgroup_broadcast ? "yes" : "no") + ", " + std::to_string(d.subgroup_size) +
+                                 " lanes");
   conv(ConvKernel::texel, texel_reason(d));
   conv(ConvKernel::texel16, texel_reason(d));
   conv(ConvKernel::winograd, "3x3 stride-1 layers only; " + texel_reason(d));
   for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel})
     rows.push_back({"dense " + std::string(name(k)), DenseLayer::runs_on(k, d, 4096),
-                    k == DenseKernel::portable ? "storage buffers; weights over " + std::to_string(d.max_storage_buffer_range) +
-                                                     " bytes are split over bindings"
-                                               : "inputs of a multiple of 4 features; " + texel_reason(d)});
+                    k == DenseKernel::portable
+                        ? "storage buffers; weights over " + std::to_string(d.max_storage_buffer_range) +
+                              " bytes are split over bindings"
+                        : "inputs of a multiple of 4 features; " + texel_reason(d)});
   for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel})
     rows.push_back({"lrn/pool " + std::string(name(k)), runs_on(k, d.texel_buffers),
                     k == WindowKernel::portable ? "storage buffers only" : texel_reason(d)});
@@ -45,11 +47,12 @@ std::vector<Support> precision_support(const runtime::DeviceInfo& d) {
       {"fp32", true, "weights, activations and arithmetic in fp32: every device"},
       {"fp16-weights", d.storage_buffer_16bit || d.texel_buffers_fp16,
        "conv and dense weights in fp16, arithmetic fp32 (--precision fp16-weights); storage-buffer variants need "
-       "storageBuffer16BitAccess: " + yes(d.storage_buffer_16bit) + "; texel variants R16F/RGBA16F texel buffers: " +
-           yes(d.texel_buffers_fp16)},
+       "storageBuffer16BitAccess: " +
+           yes(d.storage_buffer_16bit) + "; texel variants R16F/RGBA16F texel buffers: " + yes(d.texel_buffers_fp16)},
       {"fp16", d.storage_buffer_16bit,
        "weights and activations in fp16, arithmetic fp32 (--precision fp16): storageBuffer16BitAccess: " +
-           yes(d.storage_buffer_16bit) + "; texel variants also R16F/RGBA16F texel buffers: " + yes(d.texel_buffers_fp16)},
+           yes(d.storage_buffer_16bit) +
+           "; texel variants also R16F/RGBA16F texel buffers: " + yes(d.texel_buffers_fp16)},
       {"fp16 arithmetic", false,
        "not offered by vkservo (fp32 sums in every mode); the device's shaderFloat16: " + yes(d.shader_float16)},
   };

@@ -10,9 +10,12 @@
 namespace vkservo::network {
 namespace {
 
-constexpr std::array<std::pair<ConvKernel, std::string_view>, 6> kConvNames{
-    {{ConvKernel::automatic, "auto"}, {ConvKernel::portable, "portable"}, {ConvKernel::subgroup, "subgroup"},
-     {ConvKernel::texel, "texel"}, {ConvKernel::texel16, "texel16"}, {ConvKernel::winograd, "winograd"}}};
+constexpr std::array<std::pair<ConvKernel, std::string_view>, 6> kConvNames{{{ConvKernel::automatic, "auto"},
+                                                                             {ConvKernel::portable, "portable"},
+                                                                             {ConvKernel::subgroup, "subgroup"},
+                                                                             {ConvKernel::texel, "texel"},
+                                                                             {ConvKernel::texel16, "texel16"},
+                                                                             {ConvKernel::winograd, "winograd"}}};
 constexpr std::array<std::pair<WindowKernel, std::string_view>, 3> kWindowNames{
     {{WindowKernel::automatic, "auto"}, {WindowKernel::portable, "portable"}, {WindowKernel::texel, "texel"}}};
 constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
@@ -81,7 +84,8 @@ WindowKernel resolve_window_kernel(WindowKernel wanted, bool texel_buffers, cons
 
 KernelPolicy KernelPolicy::from_environment() {
   KernelPolicy policy;
-  if (const char* conv = std::getenv("VKSERVO_CONV_KERNEL")) policy.conv = parse_conv_kernel(conv, "VKSERVO_CONV_KERNEL");
+  if (const char* conv = std::getenv("VKSERVO_CONV_KERNEL"))
+    policy.conv = parse_conv_kernel(conv, "VKSERVO_CONV_KERNEL");
   if (const char* dense = std::getenv("VKSERVO_DENSE_KERNEL"))
     policy.dense = parse_dense_kernel(dense, "VKSERVO_DENSE_KERNEL");
   if (const char* window = std::getenv("VKSERVO_WINDOW_KERNEL"))

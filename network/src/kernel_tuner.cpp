@@ -61,9 +61,8 @@ namespace {
 LayerDesc timing_layer(const OpCase& op) {
   LayerDesc desc{op.name, op.params, {}, {}};
   if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
-    desc.weight.assign(size_t{conv->out_channels} * (op.input.c / std::max(conv->groups, 1u)) * conv->kernel_h *
-                           conv->kernel_w,
-                       0.0f);
+    desc.weight.assign(
+        size_t{conv->out_channels} * (op.input.c / std::max(conv->groups, 1u)) * conv->kernel_h * conv->kernel_w, 0.0f);
   } else if (const auto* dense = std::get_if<DenseParams>(&op.params)) {
     desc.weight.assign(size_t{dense->out_features} * op.input.features(), 0.0f);
   }
@@ -115,7 +114,8 @@ KernelTuner::KernelTuner(runtime::Context& context, std::filesystem::path direct
     text = read_regular_file(file_, kMaxRecordBytes, "tuning record");
   } catch (const InputError& error) {
     // Missing is usual (nothing measured yet); anything else is said once, and measured anew.
-    if (std::filesystem::exists(std::filesystem::symlink_status(file_))) std::cerr << "vkservo: " << error.what() << "; ignored\n";
+    if (std::filesystem::exists(std::filesystem::symlink_status(file_)))
+      std::cerr << "vkservo: " << error.what() << "; ignored\n";
   }
   std::istringstream in(text);
   std::string line;
@@ -140,15 +140,17 @@ std::string KernelTuner::key(const OpCase& op) {
   key << op_kind(op.params) << " " << op.input.str();
   if (const auto* c = std::get_if<Conv2dParams>(&op.params))
     key << " out " << c->out_channels << " k " << c->kernel_h << "x" << c->kernel_w << " s " << c->stride_h << "x"
-        << c->stride_w << " p " << c->pad_top << "," << c->pad_left << "," << c->pad_bottom << "," << c->pad_right << " d "
-        << c->dilation_h << "x" << c->dilation_w << " g " << c->groups << (c->relu ? " relu" : "");
-  if (const auto* d = std::get_if<DenseParams>(&op.params)) key << " out " << d->out_features << (d->relu ? " relu" : "");
+        << c->stride_w << " p " << c->pad_top << "," << c->pad_left << "," << c->pad_bottom << "," << c->pad_right
+        << " d " << c->dilation_h << "x" << c->dilation_w << " g " << c->groups << (c->relu ? " relu" : "");
+  if (const auto* d = std::get_if<DenseParams>(&op.params))
+    key << " out " << d->out_features << (d->relu ? " relu" : "");
   return key.str();
 }
 
 std::string KernelTuner::tile(const OpCase& op, const std::string& variant) {
   try {
-    if (std::holds_alternative<Conv2dParams>(op.params)) return Conv2dLayer::tile(parse_conv_kernel(variant, "variant"));
+    if (std::holds_alternative<Conv2dParams>(op.params))
+      return Conv2dLayer::tile(parse_conv_kernel(variant, "variant"));
     if (std::holds_alternative<DenseParams>(op.params)) return DenseLayer::tile(parse_dense_kernel(variant, "variant"));
     parse_window_kernel(variant, "variant");
   } catch (const InputError&) {
@@ -205,7 +207,8 @@ void KernelTuner::save() const {
   std::error_code error;
   std::filesystem::create_directories(file_.parent_path(), error);
   std::ostringstream text;
-  for (const auto& [key, result] : results_) text << key << "\t" << result.variant << "\t" << result.milliseconds << "\n";
+  for (const auto& [key, result] : results_)
+    text << key << "\t" << result.variant << "\t" << result.milliseconds << "\n";
   try {
     write_file_atomically(file_, text.str());  // readers see the old record or the new one
   } catch (const InputError& failure) {

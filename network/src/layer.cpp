@@ -35,8 +35,8 @@ void Layer::check_activation_support() const {
 runtime::BufferSlice Layer::check_workspace(const runtime::BufferSlice& workspace, const Shape4& input) const {
   const uint64_t bytes = workspace_bytes(input);
   if (!workspace.buffer || workspace.size < bytes)
-    fail("the workspace " + (workspace.buffer ? workspace.describe() : std::string("(none)")) + " is shorter than the " +
-         std::to_string(bytes) + " bytes input " + input.str() + " needs");
+    fail("the workspace " + (workspace.buffer ? workspace.describe() : std::string("(none)")) +
+         " is shorter than the " + std::to_string(bytes) + " bytes input " + input.str() + " needs");
   return workspace.sub(0, bytes);
 }
 

@@ -31,7 +31,8 @@ std::unique_ptr<Layer> make_layer(runtime::Context& context, WeightArena& weight
     std::unique_ptr<Layer> operator()(const DenseParams& p) {
       DenseKernel kernel = policy.dense;
       const uint64_t in_features = p.out_features ? d.weight.size() / p.out_features : 0;
-      if (record_fails(DenseLayer::runs_on(kernel, context.info(), in_features, policy.input.elements(), policy.precision)))
+      if (record_fails(
+              DenseLayer::runs_on(kernel, context.info(), in_features, policy.input.elements(), policy.precision)))
         kernel = DenseKernel::automatic;
       return std::make_unique<DenseLayer>(context, weights, d.name, p, std::move(d.weight), std::move(d.bias), kernel,
                                           policy.input, policy.precision);

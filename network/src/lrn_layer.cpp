@@ -20,11 +20,11 @@ constexpr uint32_t kMaxSize = 63;  // the shaders unroll the window
 std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
 
 LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel,
-                    const Shape4& largest_input, Precision precision)
+                   const Shape4& largest_input, Precision precision)
     : Layer(context, std::move(name), precision), params_(params) {
   check_activation_support();
-  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (LRN)", largest_input.elements(),
-                                  context_.info().max_texel_buffer_elements);
+  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (LRN)",
+                                  largest_input.elements(), context_.info().max_texel_buffer_elements);
   if (params_.size == 0 || params_.size > kMaxSize)
     fail("size " + std::to_string(params_.size) + " is outside 1-" + std::to_string(kMaxSize) +
          " (the kernels unroll the window)");
@@ -48,7 +48,9 @@ void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& are
   const ShaderId shader =
       texel ? (half ? ShaderId::lrn_texel_h16 : ShaderId::lrn_texel) : (half ? ShaderId::lrn_h16 : ShaderId::lrn);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {kernel_shader(shader), {kLocalSize, 1, 1}, {{"SIZE", params_.size}, {"RUN", kChannelsPerInvocation}, {"BETA_THREE_QUARTERS", three_quarters}},
+      {kernel_shader(shader),
+       {kLocalSize, 1, 1},
+       {{"SIZE", params_.size}, {"RUN", kChannelsPerInvocation}, {"BETA_THREE_QUARTERS", three_quarters}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& shape = input.shape;
@@ -62,6 +64,8 @@ void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& are
                     runtime::linear_grid(invocations, kLocalSize, context_.info()), {in}, {out}, name_);
 }
 
-double LrnLayer::flops(const Shape4& input) const { return static_cast<double>(input.elements()) * (2.0 * params_.size + 4); }
+double LrnLayer::flops(const Shape4& input) const {
+  return static_cast<double>(input.elements()) * (2.0 * params_.size + 4);
+}
 
 }  // namespace vkservo::network

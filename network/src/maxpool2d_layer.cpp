@@ -15,12 +15,12 @@ constexpr uint32_t kLocalSize = 64;
 
 }  // namespace
 
-MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params, WindowKernel kernel,
-                                const Shape4& largest_input, Precision precision)
+MaxPool2dLayer::MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params,
+                               WindowKernel kernel, const Shape4& largest_input, Precision precision)
     : Layer(context, std::move(name), precision), params_(params) {
   check_activation_support();
-  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (MaxPool2d)", largest_input.elements(),
-                                  context_.info().max_texel_buffer_elements);
+  kernel_ = resolve_window_kernel(kernel, texel_reads_at(precision_, context_.info()), name_ + " (MaxPool2d)",
+                                  largest_input.elements(), context_.info().max_texel_buffer_elements);
   const MaxPool2dParams& p = params_;
   if (p.kernel_h == 0 || p.kernel_w == 0 || p.stride_h == 0 || p.stride_w == 0)
     fail("kernel and stride must be positive");
@@ -48,7 +48,9 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
   const ShaderId shader = texel ? (half ? ShaderId::maxpool2d_texel_h16 : ShaderId::maxpool2d_texel)
                                 : (half ? ShaderId::maxpool2d_h16 : ShaderId::maxpool2d);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {kernel_shader(shader), {kLocalSize, 1, 1}, {{"KERNEL_H", p.kernel_h}, {"KERNEL_W", p.kernel_w}},
+      {kernel_shader(shader),
+       {kLocalSize, 1, 1},
+       {{"KERNEL_H", p.kernel_h}, {"KERNEL_W", p.kernel_w}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});
   const runtime::BufferSlice bindings[] = {in, out};
   const Shape4& i = input.shape;

@@ -21,7 +21,7 @@ std::string dims_text(const onnx::TensorProto& t) {
 int64_t GraphIndex::element_count(const onnx::TensorProto& t, const onnx::NodeProto* user) const {
   int64_t count = 1;
   for (int64_t d : t.dims()) {
-    const std::string why = d < 0                       ? "has a negative dimension"
+    const std::string why = d < 0                               ? "has a negative dimension"
                             : d > 0 && count > kMaxElements / d ? "has more than 2^34 elements"
                                                                 : "";
     if (!why.empty()) {
@@ -108,7 +108,8 @@ std::vector<int64_t> GraphIndex::ints(const std::string& tensor, const onnx::Nod
   const int64_t count = element_count(*t, &user);
   std::vector<int64_t> values;
   if (t->has_raw_data()) {
-    if (t->raw_data().size() != static_cast<size_t>(count) * sizeof(int64_t)) fail(user, "constant '" + tensor + "' is truncated");
+    if (t->raw_data().size() != static_cast<size_t>(count) * sizeof(int64_t))
+      fail(user, "constant '" + tensor + "' is truncated");
     values.resize(static_cast<size_t>(count));
     if (count > 0) std::memcpy(values.data(), t->raw_data().data(), t->raw_data().size());
   } else {
@@ -131,7 +132,8 @@ std::optional<float> GraphIndex::scalar(const std::string& tensor) const {
   return std::nullopt;
 }
 
-uint32_t GraphIndex::to_u32(const onnx::NodeProto& node, int64_t value, const std::string& what, int64_t minimum) const {
+uint32_t GraphIndex::to_u32(const onnx::NodeProto& node, int64_t value, const std::string& what,
+                            int64_t minimum) const {
   if (value < minimum || value > int64_t{UINT32_MAX})
     fail(node, what + " = " + std::to_string(value) + " is outside [" + std::to_string(minimum) + ", " +
                    std::to_string(UINT32_MAX) + "]");
@@ -146,7 +148,8 @@ std::vector<uint32_t> GraphIndex::axis_attribute(const onnx::NodeProto& node, co
     fail(node, "attribute '" + name + "' has " + std::to_string(values.size()) + " values; a 2-D op takes " +
                    std::to_string(count));
   std::vector<uint32_t> out;
-  for (size_t i = 0; i < count; ++i) out.push_back(to_u32(node, values[i], name + "[" + std::to_string(i) + "]", minimum));
+  for (size_t i = 0; i < count; ++i)
+    out.push_back(to_u32(node, values[i], name + "[" + std::to_string(i) + "]", minimum));
   return out;
 }
 

@@ -19,13 +19,14 @@
 namespace vkservo::network {
 namespace {
 
-using onnx_import::GraphIndex;
 using onnx_import::float_attribute;
+using onnx_import::GraphIndex;
 using onnx_import::int_attribute;
 using onnx_import::ints_attribute;
 using onnx_import::string_attribute;
 
-constexpr const char* kArmOps = "Conv, Relu, LRN (or PyTorch's decomposition of it), MaxPool, Flatten, Reshape, Dropout, Identity";
+constexpr const char* kArmOps =
+    "Conv, Relu, LRN (or PyTorch's decomposition of it), MaxPool, Flatten, Reshape, Dropout, Identity";
 constexpr const char* kHeadOps = "Gemm, MatMul + Add, Relu, Dropout, Identity, Flatten";
 
 // What one step of an arm does; two arms must produce the same steps.
@@ -51,10 +52,12 @@ struct Branch {
 // Unsqueeze -> Concat, written for dynamic_axes or without constant folding).
 constexpr int64_t kBatch = std::numeric_limits<int64_t>::min(), kUnknown = kBatch + 1;
 
-std::vector<int64_t> shape_values(GraphIndex& g, const std::string& tensor, const onnx::NodeProto& user, int depth = 0) {
+std::vector<int64_t> shape_values(GraphIndex& g, const std::string& tensor, const onnx::NodeProto& user,
+                                  int depth = 0) {
   if (g.constant(tensor)) return g.ints(tensor, user);
   const std::optional<size_t> producer = g.producer(tensor);
-  if (!producer || depth > 16) g.fail(user, "its shape input '" + tensor + "' is neither a constant nor the batch size");
+  if (!producer || depth > 16)
+    g.fail(user, "its shape input '" + tensor + "' is neither a constant nor the batch size");
   const onnx::NodeProto& n = g.node(*producer);
   const std::string& op = n.op_type();
   g.mark_used(*producer);
@@ -84,8 +87,9 @@ std::vector<int64_t> shape_values(GraphIndex& g, const std::string& tensor, cons
     }
     return out;
   }
-  g.fail(n, "computes a reshape's shape in a way vkservo does not follow (it follows Shape, Gather, Unsqueeze, "
-            "Squeeze, Concat, Cast and constants)");
+  g.fail(n,
+         "computes a reshape's shape in a way vkservo does not follow (it follows Shape, Gather, Unsqueeze, "
+         "Squeeze, Concat, Cast and constants)");
 }
 
 // A Reshape in an arm must flatten each image: [N or 1 or 0 or -1, K or -1] (not both -1).
@@ -93,13 +97,18 @@ std::vector<int64_t> shape_values(GraphIndex& g, const std::string& tensor, cons
 std::optional<int64_t> flatten_of_reshape(GraphIndex& g, const onnx::NodeProto& n) {
   const std::vector<int64_t> shape = shape_values(g, n.input(1), n);
   const bool allow_zero = int_attribute(n, "allowzero", 0) != 0;
-  const bool batch = shape.size() == 2 && (shape[0] == kBatch || shape[0] == 1 || shape[0] == -1 || (shape[0] == 0 && !allow_zero));
+  const bool batch =
+      shape.size() == 2 && (shape[0] == kBatch || shape[0] == 1 || shape[0] == -1 || (shape[0] == 0 && !allow_zero));
   const bool features = shape.size() == 2 && (shape[1] == -1 || shape[1] > 0);
   if (!batch || !features || (shape[0] == -1 && shape[1] == -1)) {
     std::string text;
-    for (int64_t v : shape) text += (text.empty() ? "" : ", ") + (v == kBatch ? std::string("N") : v == kUnknown ? std::string("?") : std::to_string(v));
-    g.fail(n, "reshapes to [" + text + "]; in an arm only a flatten of each image is supported: [N, -1] or [N, K] "
-              "(N: the batch size, 1, 0 or -1)");
+    for (int64_t v : shape)
+      text += (text.empty() ? "" : ", ") + (v == kBatch     ? std::string("N")
+                                            : v == kUnknown ? std::string("?")
+                                                            : std::to_string(v));
+    g.fail(n, "reshapes to [" + text +
+                  "]; in an arm only a flatten of each image is supported: [N, -1] or [N, K] "
+                  "(N: the batch size, 1, 0 or -1)");
   }
   if (shape[1] > 0) return shape[1];
   return std::nullopt;
@@ -124,9 +133,11 @@ void read_strides_and_pads(const GraphIndex& g, const onnx::NodeProto& n, Window
 }
 
 Conv2dParams conv_params(const GraphIndex& g, const onnx::NodeProto& n, const std::vector<int64_t>& w_dims) {
-  if (w_dims.size() != 4) g.fail(n, "only 2-D convolutions are supported (weight of rank " + std::to_string(w_dims.size()) + ")");
+  if (w_dims.size() != 4)
+    g.fail(n, "only 2-D convolutions are supported (weight of rank " + std::to_string(w_dims.size()) + ")");
   const std::string pad_mode = string_attribute(n, "auto_pad", "NOTSET");
-  if (pad_mode != "NOTSET" && pad_mode != "VALID") g.fail(n, "auto_pad=" + pad_mode + " is not supported (use explicit pads)");
+  if (pad_mode != "NOTSET" && pad_mode != "VALID")
+    g.fail(n, "auto_pad=" + pad_mode + " is not supported (use explicit pads)");
   Conv2dParams p;
   p.out_channels = g.to_u32(n, w_dims[0], "the weight's output channels", 1);
   p.kernel_h = g.to_u32(n, w_dims[2], "the weight's kernel height", 1);
@@ -196,7 +207,8 @@ std::optional<Step> match_torch_lrn(GraphIndex& g, const std::string& x, std::st
         if (auto v = g.scalar(in)) return v;
       return std::nullopt;
     };
-    if (n.op_type() == "AveragePool") size = ints_attribute(n, "kernel_shape").empty() ? 0 : ints_attribute(n, "kernel_shape")[0];
+    if (n.op_type() == "AveragePool")
+      size = ints_attribute(n, "kernel_shape").empty() ? 0 : ints_attribute(n, "kernel_shape")[0];
     if (n.op_type() == "Mul" && i != square) alpha = constant_input();
     if (n.op_type() == "Add") bias = constant_input();
     if (n.op_type() == "Pow") beta = constant_input();
@@ -235,9 +247,9 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
     for (size_t u : g.consumers(t))
       if (g.node(u).op_type() != "Shape") users.push_back(u);
     if (users.size() != 1)
-      g.fail(g.node(users.empty() ? g.consumers(t)[0] : users[0]),
-             "tensor '" + t + "' of the arm of input '" + input + "' feeds " + std::to_string(users.size()) +
-                 " nodes; an arm must be one chain of ops");
+      g.fail(g.node(users.empty() ? g.consumers(t)[0] : users[0]), "tensor '" + t + "' of the arm of input '" + input +
+                                                                       "' feeds " + std::to_string(users.size()) +
+                                                                       " nodes; an arm must be one chain of ops");
     const size_t index = users[0];
     const onnx::NodeProto& n = g.node(index);
     if (n.op_type() == "Concat") {
@@ -258,10 +270,12 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
     } else if (op == "Relu") {
       step.relu = true;
     } else if (op == "LRN") {
-      step.layer = LayerDesc{node_name(n),
-                             LrnParams{g.to_u32(n, int_attribute(n, "size", 0), "size", 1), float_attribute(n, "alpha", 1e-4f),
-                                       float_attribute(n, "beta", 0.75f), float_attribute(n, "bias", 1.0f)},
-                             {}, {}};
+      step.layer =
+          LayerDesc{node_name(n),
+                    LrnParams{g.to_u32(n, int_attribute(n, "size", 0), "size", 1), float_attribute(n, "alpha", 1e-4f),
+                              float_attribute(n, "beta", 0.75f), float_attribute(n, "bias", 1.0f)},
+                    {},
+                    {}};
     } else if (op == "MaxPool") {
       step.layer = LayerDesc{node_name(n), pool_params(g, n), {}, {}};
     } else if (op == "Flatten") {
@@ -303,13 +317,12 @@ void check_same_arms(const GraphIndex& g, const Branch& a, const Branch& b) {
     }
     const Step &x = a.steps[i], &y = b.steps[i];
     std::string why;
-    if (x.signature != y.signature)
-      why = "different ops or attributes";
+    if (x.signature != y.signature) why = "different ops or attributes";
     else if (x.layer && (x.layer->weight != y.layer->weight || x.layer->bias != y.layer->bias))
       why = "different weights (the arms must share them)";
     if (!why.empty())
-      g.fail("the arms of inputs '" + a.input + "' and '" + b.input + "' differ first at " + g.describe(g.node(x.node)) +
-             " and " + g.describe(g.node(y.node)) + ": " + why);
+      g.fail("the arms of inputs '" + a.input + "' and '" + b.input + "' differ first at " +
+             g.describe(g.node(x.node)) + " and " + g.describe(g.node(y.node)) + ": " + why);
   }
 }
 
@@ -322,9 +335,9 @@ void check_flatten_features(const GraphIndex& g, const NetworkDesc& desc, const 
   const auto [k, node] = *branch.flatten_features;
   if (static_cast<int64_t>(shape.features()) != k)
     g.fail(g.node(node), "reshapes each image to " + std::to_string(k) + " features, but the arm gives " +
-                             std::to_string(shape.c) + " x " + std::to_string(shape.h) + " x " + std::to_string(shape.w) +
-                             " = " + std::to_string(shape.features()) + " for a " + std::to_string(desc.height) + " x " +
-                             std::to_string(desc.width) + " input");
+                             std::to_string(shape.c) + " x " + std::to_string(shape.h) + " x " +
+                             std::to_string(shape.w) + " = " + std::to_string(shape.features()) + " for a " +
+                             std::to_string(desc.height) + " x " + std::to_string(desc.width) + " input");
 }
 
 // Steps to layers: ReLUs fold into the Conv or dense layer before them.
@@ -341,7 +354,8 @@ void append_layers(const GraphIndex& g, std::vector<Step>& steps, std::vector<La
       if (auto* d = std::get_if<DenseParams>(&layers.back().params)) relu = &d->relu;
     }
     if (!relu || *relu)
-      g.fail(g.node(step.node), "a Relu must follow a Conv or a dense layer directly (vkservo fuses it into that layer)");
+      g.fail(g.node(step.node),
+             "a Relu must follow a Conv or a dense layer directly (vkservo fuses it into that layer)");
     *relu = true;
   }
 }
@@ -417,10 +431,10 @@ std::string walk_head(GraphIndex& g, std::string t, std::vector<LayerDesc>& laye
 // What may follow the last dense layer: F.normalize of the quaternion and the concat
 // with the translation, which vkservo does on the host.
 void check_tail(GraphIndex& g) {
-  static const std::set<std::string> kTail = {"Slice",  "ReduceL2", "ReduceSum", "Clip",     "Shape",   "Expand",
-                                              "Div",    "Concat",   "Constant",  "Unsqueeze", "Squeeze", "Gather",
-                                              "Sqrt",   "Mul",      "Max",       "Identity", "Pow",     "Cast",
-                                              "Reshape", "ConstantOfShape", "Split", "Add"};
+  static const std::set<std::string> kTail = {
+      "Slice",     "ReduceL2",        "ReduceSum", "Clip", "Shape", "Expand", "Div",      "Concat", "Constant",
+      "Unsqueeze", "Squeeze",         "Gather",    "Sqrt", "Mul",   "Max",    "Identity", "Pow",    "Cast",
+      "Reshape",   "ConstantOfShape", "Split",     "Add"};
   for (size_t i = 0; i < g.node_count(); ++i) {
     if (g.used(i)) continue;
     const onnx::NodeProto& n = g.node(i);
@@ -491,7 +505,10 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
       const int64_t limit = d == 1 ? 64 : 16384;
       if (shape.dim(d).dim_value() > limit)
         g.fail("input '" + image->name() + "' has " + std::to_string(shape.dim(d).dim_value()) + " " +
-               (d == 1 ? "channels" : d == 2 ? "rows" : "columns") + "; at most " + std::to_string(limit) + " are supported");
+               (d == 1   ? "channels"
+                : d == 2 ? "rows"
+                         : "columns") +
+               "; at most " + std::to_string(limit) + " are supported");
       dims[d - 1] = static_cast<uint32_t>(shape.dim(d).dim_value());
     }
     if (image == images[0]) std::tie(desc.channels, desc.height, desc.width) = std::tie(dims[0], dims[1], dims[2]);
@@ -517,8 +534,8 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
   for (const LayerDesc& layer : desc.head) check_finite(g, layer);
   const auto* last = std::get_if<DenseParams>(&desc.head.back().params);
   if (!last || last->out_features != 7)
-    g.fail("the last dense layer '" + desc.head.back().name + "' has " +
-           std::to_string(last ? last->out_features : 0) + " outputs; a pose needs 7 (translation, quaternion)");
+    g.fail("the last dense layer '" + desc.head.back().name + "' has " + std::to_string(last ? last->out_features : 0) +
+           " outputs; a pose needs 7 (translation, quaternion)");
   check_tail(g);
   read_metadata(model, desc);
   return desc;

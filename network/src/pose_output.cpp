@@ -2,9 +2,7 @@
 
 namespace vkservo::network {
 
-Pose PoseEstimate::target(const Pose& current) const {
-  return reference_from_label(delta, current, convention);
-}
+Pose PoseEstimate::target(const Pose& current) const { return reference_from_label(delta, current, convention); }
 
 PoseEstimate decode_pose(const PoseVector& outputs, LabelConvention convention) {
   PoseVector7 v;

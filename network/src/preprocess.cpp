@@ -23,7 +23,8 @@ std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, 
     case 3: bgr = image; break;
     case 4: cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR); break;
     default:
-      throw InputError(what + " has " + std::to_string(image.channels()) + " channels; vkservo takes 1 (gray), 3 (BGR) or 4 (BGRA)");
+      throw InputError(what + " has " + std::to_string(image.channels()) +
+                       " channels; vkservo takes 1 (gray), 3 (BGR) or 4 (BGRA)");
   }
   cv::Mat converted;
   if (channels == 3 && bgr.channels() == 1) cv::cvtColor(bgr, converted, cv::COLOR_GRAY2BGR);
@@ -61,7 +62,8 @@ cv::Mat decode_image(std::string_view bytes, const std::string& what) {
   } catch (const cv::Exception& error) {
     throw InputError(what + ": cannot read the image: " + error.msg);
   }
-  if (image.empty()) throw InputError(what + ": cannot read the image (damaged, or a variant its decoder does not take)");
+  if (image.empty())
+    throw InputError(what + ": cannot read the image (damaged, or a variant its decoder does not take)");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }

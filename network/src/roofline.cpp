@@ -28,7 +28,8 @@ uint32_t local_size(const runtime::DeviceInfo& info) {
 
 RooflineSample measure_peak_flops(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
-  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_fma), {local, 1, 1}, {{"ITERATIONS", kIterations}}});
+  const auto& pipeline =
+      context.pipeline({kernel_shader(shaders::ShaderId::roofline_fma), {local, 1, 1}, {{"ITERATIONS", kIterations}}});
   runtime::Buffer out(context, uint64_t{kInvocations} * 16, runtime::MemoryUse::device, "fma out");
   runtime::DescriptorArena arena(context, 1, 1);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(out)};
@@ -42,8 +43,7 @@ RooflineSample measure_peak_flops(runtime::Context& context) {
 
 RooflineSample measure_copy_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
-  const auto& pipeline =
-      context.pipeline({kernel_shader(shaders::ShaderId::roofline_copy), {local, 1, 1}, {}});
+  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_copy), {local, 1, 1}, {}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "copy in");
   runtime::Buffer out(context, kCopyBytes, runtime::MemoryUse::device, "copy out");
   runtime::DescriptorArena arena(context, 1, 2);
@@ -61,8 +61,10 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   const uint32_t local = local_size(context.info());
   constexpr uint32_t kTexelsPerInvocation = 64;
   const uint32_t invocations = static_cast<uint32_t>(kCopyBytes / 16 / kTexelsPerInvocation);
-  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_texel), {local, 1, 1},
-                                           {{"TEXELS", kTexelsPerInvocation}}, {VK_FORMAT_R32G32B32A32_SFLOAT}});
+  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_texel),
+                                           {local, 1, 1},
+                                           {{"TEXELS", kTexelsPerInvocation}},
+                                           {VK_FORMAT_R32G32B32A32_SFLOAT}});
   runtime::Buffer in(context, kCopyBytes, runtime::MemoryUse::device, "texel in");
   runtime::Buffer out(context, uint64_t{invocations} * 16, runtime::MemoryUse::device, "texel sums");
   runtime::DescriptorArena arena(context, 1, 2);

@@ -24,9 +24,14 @@ Shape4 with_batch(Shape4 shape, uint32_t batch) {
 }  // namespace
 
 SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy)
-    : context_(context), desc_(std::move(desc)), image_shape_(desc_.image_shape(1)), weights_(context),
-      precision_(policy.precision), element_(activation_element_bytes(policy.precision)) {
-  if (desc_.arm.empty() || desc_.head.empty()) throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
+    : context_(context),
+      desc_(std::move(desc)),
+      image_shape_(desc_.image_shape(1)),
+      weights_(context),
+      precision_(policy.precision),
+      element_(activation_element_bytes(policy.precision)) {
+  if (desc_.arm.empty() || desc_.head.empty())
+    throw ModelError("network '" + desc_.architecture + "' has no arm or no head");
   if (image_shape_.elements() == 0) throw ModelError("network '" + desc_.architecture + "' has an empty input shape");
   std::vector<KernelPolicy> policies = tuned_policies(policy);
   size_t next_policy = 0;
@@ -121,7 +126,8 @@ void SiameseProgram::plan() {
   tensors.push_back({feature_bytes_, k, k + 1});
   for (uint32_t j = 1; j <= m; ++j) tensors.push_back({head_shapes_[j].bytes(element_), k + j, k + j + 1});
   for (uint32_t i = 0; i < k; ++i) tensors.push_back({arm_[i]->workspace_bytes(arm_shapes_[i]), i + 1, i + 1});
-  for (uint32_t j = 0; j < m; ++j) tensors.push_back({head_[j]->workspace_bytes(head_shapes_[j]), k + 1 + j, k + 1 + j});
+  for (uint32_t j = 0; j < m; ++j)
+    tensors.push_back({head_[j]->workspace_bytes(head_shapes_[j]), k + 1 + j, k + 1 + j});
   const uint64_t alignment = std::max<uint64_t>(
       {256, context_.info().min_storage_buffer_offset_alignment, context_.info().min_texel_buffer_offset_alignment});
   const ActivationPlan plan = plan_activations(tensors, alignment);
@@ -136,7 +142,8 @@ void SiameseProgram::plan() {
   using runtime::MemoryUse;
   activations_ = std::make_unique<runtime::Buffer>(context_, plan.total_bytes, MemoryUse::device, "activations");
   features_ = std::make_unique<runtime::Buffer>(context_, 2 * feature_bytes_, MemoryUse::device, "features");
-  staging_in_ = std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(element_), MemoryUse::upload, "images in");
+  staging_in_ =
+      std::make_unique<runtime::Buffer>(context_, 2 * image_shape_.bytes(element_), MemoryUse::upload, "images in");
   staging_out_ =
       std::make_unique<runtime::Buffer>(context_, head_shapes_.back().bytes(element_), MemoryUse::readback, "pose out");
 }
@@ -163,8 +170,7 @@ void SiameseProgram::record_arm(runtime::Sequence& sequence, uint32_t batch, uin
                                                  ? features.sub(slot_offset, out.bytes(element_))
                                                  : arena.sub(arm_offsets_[i + 1], out.bytes(element_));
     arm_[i]->record(sequence, *descriptors_, {arena.sub(arm_offsets_[i], in.bytes(element_)), in, element_},
-                    {destination, out, element_},
-                    workspace(arena, i));
+                    {destination, out, element_}, workspace(arena, i));
   }
   if (!direct)  // the slot's offset is not a legal binding offset on this device: copy instead
     sequence.copy(arena.sub(arm_offsets_.back(), feature_bytes_), features.sub(slot_offset, feature_bytes_),

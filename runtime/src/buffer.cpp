@@ -36,8 +36,8 @@ const char* use_name(MemoryUse use) {
 Buffer::Buffer(Context& context, uint64_t bytes, MemoryUse use, std::string label)
     : context_(&context), device_(context.device()), size_(bytes), label_(std::move(label)) {
   context.ensure_usable();
-  const std::string what = (label_.empty() ? std::string("buffer") : label_) + " (" + std::to_string(bytes) + " bytes, " +
-                           use_name(use) + ")";
+  const std::string what = (label_.empty() ? std::string("buffer") : label_) + " (" + std::to_string(bytes) +
+                           " bytes, " + use_name(use) + ")";
   if (bytes == 0) throw InputError("cannot create an empty " + what);
   const uint64_t limit = context.info().max_memory_allocation_size;
   if (limit && bytes > limit)
@@ -62,9 +62,7 @@ Buffer::Buffer(Context& context, uint64_t bytes, MemoryUse use, std::string labe
       type = find_memory_type(memory, requirements.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
       if (!type) type = find_memory_type(memory, requirements.memoryTypeBits, 0, 0);
       break;
-    case MemoryUse::upload:
-      type = find_memory_type(memory, requirements.memoryTypeBits, host, 0);
-      break;
+    case MemoryUse::upload: type = find_memory_type(memory, requirements.memoryTypeBits, host, 0); break;
     case MemoryUse::readback:
       type = find_memory_type(memory, requirements.memoryTypeBits, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
       break;

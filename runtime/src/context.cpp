@@ -21,7 +21,8 @@ std::optional<std::string> env(const char* name) {
 }
 
 std::filesystem::path default_cache_dir() {
-  if (auto dir = env("VKSERVO_CACHE_DIR")) return *dir == "none" ? std::filesystem::path() : std::filesystem::path(*dir);
+  if (auto dir = env("VKSERVO_CACHE_DIR"))
+    return *dir == "none" ? std::filesystem::path() : std::filesystem::path(*dir);
   if (auto xdg = env("XDG_CACHE_HOME")) return std::filesystem::path(*xdg) / "vkservo";
   if (auto home = env("HOME")) return std::filesystem::path(*home) / ".cache" / "vkservo";
   return {};
@@ -41,9 +42,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagB
                                                 VkDebugUtilsMessageTypeFlagsEXT,
                                                 const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   const char* level = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
-  std::string message = std::string("validation ") + level + ": " +
-                        (data->pMessageIdName ? data->pMessageIdName : "") + ": " +
-                        (data->pMessage ? data->pMessage : "");
+  std::string message = std::string("validation ") + level + ": " + (data->pMessageIdName ? data->pMessageIdName : "") +
+                        ": " + (data->pMessage ? data->pMessage : "");
   static_cast<Context*>(user)->report_validation_message(message);
   return VK_FALSE;
 }
@@ -114,7 +114,8 @@ Context::~Context() {
 }
 
 void Context::release() {
-  if (hung_fence_ && vkWaitForFences(device_, 1, &hung_fence_, VK_TRUE, nanoseconds(options_.fence_timeout)) == VK_TIMEOUT) {
+  if (hung_fence_ &&
+      vkWaitForFences(device_, 1, &hung_fence_, VK_TRUE, nanoseconds(options_.fence_timeout)) == VK_TIMEOUT) {
     // Freeing what the device still runs on crashes drivers (lavapipe's queue thread):
     // leak it all instead; the process is about to give it back anyway.
     std::cerr << "vkservo: work on '" << info_.name << "' still running " << options_.fence_timeout.count()
@@ -195,7 +196,8 @@ void Context::create_instance() {
     auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
     if (!create_messenger) throw DeviceError("vkCreateDebugUtilsMessengerEXT is missing although validation is on");
-    vkservo::check(create_messenger(instance_, &messenger_info, nullptr, &messenger_), "vkCreateDebugUtilsMessengerEXT");
+    vkservo::check(create_messenger(instance_, &messenger_info, nullptr, &messenger_),
+                   "vkCreateDebugUtilsMessengerEXT");
   }
 }
 
@@ -242,7 +244,8 @@ void Context::check(VkResult result, const char* call) {
 }
 
 void Context::ensure_usable() const {
-  if (lost_) throw DeviceError("the Vulkan device '" + info_.name + "' was lost; create a new Context", VK_ERROR_DEVICE_LOST);
+  if (lost_)
+    throw DeviceError("the Vulkan device '" + info_.name + "' was lost; create a new Context", VK_ERROR_DEVICE_LOST);
 }
 
 void Context::submit_and_wait(VkCommandBuffer commands, VkFence fence) {
@@ -298,10 +301,8 @@ void Context::track_allocation(int64_t delta) {
 void Context::report_validation_message(const std::string& message) {
   ++validation_messages_;
   std::lock_guard lock(validation_mutex_);
-  if (options_.on_validation_message)
-    options_.on_validation_message(message);
-  else
-    std::cerr << "vkservo: " << message << "\n";
+  if (options_.on_validation_message) options_.on_validation_message(message);
+  else std::cerr << "vkservo: " << message << "\n";
 }
 
 }  // namespace vkservo::runtime

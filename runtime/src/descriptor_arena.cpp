@@ -99,10 +99,8 @@ VkDescriptorSet DescriptorArena::allocate(const ComputePipeline& pipeline, std::
     writes[i].dstBinding = static_cast<uint32_t>(i);
     writes[i].descriptorCount = 1;
     writes[i].descriptorType = desc.descriptor_type(static_cast<uint32_t>(i));
-    if (views[i] != VK_NULL_HANDLE)
-      writes[i].pTexelBufferView = &views[i];
-    else
-      writes[i].pBufferInfo = &infos[i];
+    if (views[i] != VK_NULL_HANDLE) writes[i].pTexelBufferView = &views[i];
+    else writes[i].pBufferInfo = &infos[i];
   }
   vkUpdateDescriptorSets(context_.device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
   return set;

@@ -92,7 +92,8 @@ DeviceInfo query_device(VkPhysicalDevice handle, uint32_t index) {
   for (VkFormat format : {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT}) {
     VkFormatProperties format_properties{};
     vkGetPhysicalDeviceFormatProperties(handle, format, &format_properties);
-    if (!(format_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT)) info.texel_buffers_fp16 = false;
+    if (!(format_properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT))
+      info.texel_buffers_fp16 = false;
   }
   info.max_push_constants_size = limits.maxPushConstantsSize;
   info.max_compute_shared_memory_size = limits.maxComputeSharedMemorySize;
@@ -118,7 +119,8 @@ DeviceInfo query_device(VkPhysicalDevice handle, uint32_t index) {
   VkPhysicalDeviceMemoryProperties memory{};
   vkGetPhysicalDeviceMemoryProperties(handle, &memory);
   for (uint32_t i = 0; i < memory.memoryHeapCount; ++i)
-    if (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) info.device_local_bytes += memory.memoryHeaps[i].size;
+    if (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+      info.device_local_bytes += memory.memoryHeaps[i].size;
 
   fill_queue_family(info);
   info.timestamps = limits.timestampComputeAndGraphics && info.timestamp_valid_bits > 0;
@@ -144,8 +146,11 @@ void check_instance_result(VkResult result) {
     std::string where = "the JSON files in /usr/share/vulkan/icd.d";
     for (const char* variable : {"VK_DRIVER_FILES", "VK_ICD_FILENAMES", "VK_ADD_DRIVER_FILES"})
       if (const char* value = std::getenv(variable); value && *value) where = std::string(variable) + "=" + value;
-    throw DeviceError(std::string(kNoDeviceHelp) + ". vkCreateInstance returned VK_ERROR_OUT_OF_HOST_MEMORY, as the Vulkan "
-                      "loader does for a malformed driver manifest: check " + where, result);
+    throw DeviceError(std::string(kNoDeviceHelp) +
+                          ". vkCreateInstance returned VK_ERROR_OUT_OF_HOST_MEMORY, as the Vulkan "
+                          "loader does for a malformed driver manifest: check " +
+                          where,
+                      result);
   }
   check(result, "vkCreateInstance");
 }
@@ -178,12 +183,14 @@ uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::option
     for (const DeviceInfo& d : devices) {
       const bool match = is_index ? std::to_string(d.index) == wanted : lower(d.name).find(wanted) != std::string::npos;
       if (!match) continue;
-      if (!usable(d)) throw DeviceError("VKSERVO_DEVICE=" + *selector + " selects '" + d.name + "', which has no compute queue");
+      if (!usable(d))
+        throw DeviceError("VKSERVO_DEVICE=" + *selector + " selects '" + d.name + "', which has no compute queue");
       return d.index;
     }
     std::string listing;
     for (const DeviceInfo& d : devices) listing += "\n  " + std::to_string(d.index) + ": " + d.name;
-    throw DeviceError("VKSERVO_DEVICE=" + *selector + " matches no Vulkan device (give an index or part of a name); devices:" +
+    throw DeviceError("VKSERVO_DEVICE=" + *selector +
+                      " matches no Vulkan device (give an index or part of a name); devices:" +
                       (listing.empty() ? std::string(" none") : listing));
   }
   const DeviceInfo* best = nullptr;
@@ -213,22 +220,26 @@ std::string describe(const DeviceInfo& d) {
   std::ostringstream out;
   out << d.index << ": " << d.name << " (" << type_name(d.type) << ", Vulkan " << api_version_string(d.api_version)
       << (d.driver.empty() ? "" : ", " + d.driver) << ")\n"
-      << "    maxStorageBufferRange         " << d.max_storage_buffer_range << " (" << mib(d.max_storage_buffer_range) << ")\n"
-      << "    maxMemoryAllocationSize       " << d.max_memory_allocation_size << " (" << mib(d.max_memory_allocation_size) << ")\n"
+      << "    maxStorageBufferRange         " << d.max_storage_buffer_range << " (" << mib(d.max_storage_buffer_range)
+      << ")\n"
+      << "    maxMemoryAllocationSize       " << d.max_memory_allocation_size << " ("
+      << mib(d.max_memory_allocation_size) << ")\n"
       << "    maxComputeSharedMemorySize    " << d.max_compute_shared_memory_size << "\n"
       << "    maxComputeWorkGroupInvocations " << d.max_compute_workgroup_invocations << "\n"
-      << "    maxComputeWorkGroupSize       " << d.max_compute_workgroup_size[0] << " x " << d.max_compute_workgroup_size[1]
-      << " x " << d.max_compute_workgroup_size[2] << "\n"
+      << "    maxComputeWorkGroupSize       " << d.max_compute_workgroup_size[0] << " x "
+      << d.max_compute_workgroup_size[1] << " x " << d.max_compute_workgroup_size[2] << "\n"
       << "    subgroupSize                  " << d.subgroup_size
       << (d.subgroup_broadcast ? " (broadcast in compute)" : "") << "\n"
       << "    shaderFloat16                 " << (d.shader_float16 ? "yes" : "no") << "\n"
       << "    storageBuffer16BitAccess      " << (d.storage_buffer_16bit ? "yes" : "no") << "\n"
       << "    R16F/RGBA16F texel buffers    " << (d.texel_buffers_fp16 ? "yes" : "no") << "\n"
       << "    timestamps                    "
-      << (d.timestamps ? "yes (" + std::to_string(d.timestamp_valid_bits) + " bits, " + std::to_string(d.timestamp_period_ns) + " ns/tick)"
+      << (d.timestamps ? "yes (" + std::to_string(d.timestamp_valid_bits) + " bits, " +
+                             std::to_string(d.timestamp_period_ns) + " ns/tick)"
                        : std::string("no"))
       << "\n"
-      << "    compute queue family          " << d.compute_queue_family << (d.compute_only_queue ? " (compute only)" : "") << "\n"
+      << "    compute queue family          " << d.compute_queue_family
+      << (d.compute_only_queue ? " (compute only)" : "") << "\n"
       << "    device-local memory           " << mib(d.device_local_bytes) << "\n";
   return out.str();
 }

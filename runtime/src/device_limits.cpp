@@ -61,9 +61,12 @@ DeviceLimits DeviceLimits::parse(std::string_view text, const std::string& what)
     const std::string_view key = item.substr(0, equals), value = item.substr(equals + 1);
     if (key == "max_storage_buffer_range") limits.max_storage_buffer_range = parse_count(key, value, true, what);
     else if (key == "max_texel_elements") limits.max_texel_buffer_elements = parse_count(key, value, false, what);
-    else if (key == "max_invocations") limits.max_workgroup_invocations = to_u32(parse_count(key, value, false, what), key, what);
-    else if (key == "max_shared") limits.max_shared_memory_bytes = to_u32(parse_count(key, value, true, what), key, what);
-    else if (key == "subgroup") limits.subgroup_size = value == "none" ? 0 : to_u32(parse_count(key, value, false, what), key, what);
+    else if (key == "max_invocations")
+      limits.max_workgroup_invocations = to_u32(parse_count(key, value, false, what), key, what);
+    else if (key == "max_shared")
+      limits.max_shared_memory_bytes = to_u32(parse_count(key, value, true, what), key, what);
+    else if (key == "subgroup")
+      limits.subgroup_size = value == "none" ? 0 : to_u32(parse_count(key, value, false, what), key, what);
     else if (key == "fp16") limits.fp16 = parse_flag(key, value, what);
     else if (key == "texel") limits.texel_buffers = parse_flag(key, value, what);
     else
@@ -95,11 +98,13 @@ void DeviceLimits::apply(DeviceInfo& info) const {
 
 std::string DeviceLimits::str() const {
   std::vector<std::string> items;
-  if (max_storage_buffer_range) items.push_back("max_storage_buffer_range=" + std::to_string(*max_storage_buffer_range));
+  if (max_storage_buffer_range)
+    items.push_back("max_storage_buffer_range=" + std::to_string(*max_storage_buffer_range));
   if (max_texel_buffer_elements) items.push_back("max_texel_elements=" + std::to_string(*max_texel_buffer_elements));
   if (max_workgroup_invocations) items.push_back("max_invocations=" + std::to_string(*max_workgroup_invocations));
   if (max_shared_memory_bytes) items.push_back("max_shared=" + std::to_string(*max_shared_memory_bytes));
-  if (subgroup_size) items.push_back("subgroup=" + (*subgroup_size ? std::to_string(*subgroup_size) : std::string("none")));
+  if (subgroup_size)
+    items.push_back("subgroup=" + (*subgroup_size ? std::to_string(*subgroup_size) : std::string("none")));
   if (fp16) items.push_back(std::string("fp16=") + (*fp16 ? "1" : "0"));
   if (texel_buffers) items.push_back(std::string("texel=") + (*texel_buffers ? "1" : "0"));
   std::string text;

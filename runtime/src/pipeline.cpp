@@ -37,7 +37,8 @@ void check_interface(const ShaderInterface& interface, const PipelineDesc& desc)
     throw ShaderError("shader " + shader + ": " + std::to_string(desc.texel_formats.size()) +
                       " texel formats for its " + std::to_string(interface.bindings.size()) + " bindings");
   for (uint32_t id = 0; id < 3; ++id)
-    if (interface.constants.empty() || interface.constants[std::min<size_t>(id, interface.constants.size() - 1)].id != id)
+    if (interface.constants.empty() ||
+        interface.constants[std::min<size_t>(id, interface.constants.size() - 1)].id != id)
       throw ShaderError("shader " + shader + ": no local_size_" + "xyz"[id] + "_id = " + std::to_string(id) +
                         " (vkservo sets the local size by specialisation constants 0-2)");
 }
@@ -84,8 +85,8 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc, const Shader
                       std::to_string(info.max_compute_workgroup_invocations) + " (maxComputeWorkGroupInvocations)");
   if (desc.shared_memory_bytes > info.max_compute_shared_memory_size)
     throw ShaderError("shader " + shader + ": " + std::to_string(desc.shared_memory_bytes) +
-                      " bytes of shared memory per workgroup exceed " + std::to_string(info.max_compute_shared_memory_size) +
-                      " (maxComputeSharedMemorySize)");
+                      " bytes of shared memory per workgroup exceed " +
+                      std::to_string(info.max_compute_shared_memory_size) + " (maxComputeSharedMemorySize)");
   if (interface.push_constant_bytes > info.max_push_constants_size)
     throw ShaderError("shader " + shader + ": " + std::to_string(interface.push_constant_bytes) +
                       " bytes of push constants exceed " + std::to_string(info.max_push_constants_size) +
@@ -99,8 +100,10 @@ void check_limits(const DeviceInfo& info, const PipelineDesc& desc, const Shader
                         " does not offer");
   // The _w16 and _h16 variants declare 16-bit storage; without the feature the module is invalid.
   if ((shader.ends_with("_w16") || shader.ends_with("_h16")) && !info.storage_buffer_16bit)
-    throw ShaderError("shader " + shader + " holds fp16 values in storage buffers, which needs "
-                      "storageBuffer16BitAccess; " + info.name + " lacks it");
+    throw ShaderError("shader " + shader +
+                      " holds fp16 values in storage buffers, which needs "
+                      "storageBuffer16BitAccess; " +
+                      info.name + " lacks it");
 }
 
 }  // namespace

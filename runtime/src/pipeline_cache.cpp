@@ -49,7 +49,8 @@ PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, std::files
       data.assign(bytes.begin(), bytes.end());
     } catch (const InputError& error) {
       // Missing is usual (the first start); a directory or FIFO there is said, and passed by.
-      if (std::filesystem::exists(std::filesystem::symlink_status(file_))) std::cerr << "vkservo: " << error.what() << "; ignored\n";
+      if (std::filesystem::exists(std::filesystem::symlink_status(file_)))
+        std::cerr << "vkservo: " << error.what() << "; ignored\n";
     }
     if (!header_matches(data, info)) data.clear();
   }

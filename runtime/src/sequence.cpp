@@ -63,7 +63,7 @@ Sequence::Sequence(Context& context, bool timestamps)
 
 Sequence::~Sequence() {
   context_.retire([device = context_.device(), pool = context_.command_pool(), commands = commands_, fence = fence_,
-                    queries = queries_] {
+                   queries = queries_] {
     if (commands) vkFreeCommandBuffers(device, pool, 1, &commands);
     if (fence) vkDestroyFence(device, fence, nullptr);
     if (queries) vkDestroyQueryPool(device, queries, nullptr);
@@ -84,8 +84,8 @@ void Sequence::dispatch(const ComputePipeline& pipeline, VkDescriptorSet set, st
       throw InputError(label + ": " + std::to_string(groups[i]) + " workgroups in dimension " + std::to_string(i) +
                        " is outside 1.." + std::to_string(info.max_compute_workgroup_count[i]) +
                        " (maxComputeWorkGroupCount)");
-  steps_.push_back({&pipeline, set, {push.begin(), push.end()}, groups, std::move(reads), std::move(writes),
-                    std::move(label)});
+  steps_.push_back(
+      {&pipeline, set, {push.begin(), push.end()}, groups, std::move(reads), std::move(writes), std::move(label)});
 }
 
 void Sequence::copy(BufferSlice from, BufferSlice to, std::string label) {

@@ -10,12 +10,34 @@ namespace {
 
 // The SPIR-V opcodes, decorations and storage classes read here (SPIR-V spec, 3.x).
 enum Op : uint32_t {
-  kOpName = 5, kOpMemberName = 6, kOpTypeInt = 21, kOpTypeFloat = 22, kOpTypeVector = 23, kOpTypeImage = 25,
-  kOpTypeSampledImage = 27, kOpTypeArray = 28, kOpTypeRuntimeArray = 29, kOpTypeStruct = 30, kOpTypePointer = 32,
-  kOpConstant = 43, kOpSpecConstantTrue = 48, kOpSpecConstantFalse = 49, kOpSpecConstant = 50, kOpVariable = 59,
-  kOpDecorate = 71, kOpMemberDecorate = 72,
+  kOpName = 5,
+  kOpMemberName = 6,
+  kOpTypeInt = 21,
+  kOpTypeFloat = 22,
+  kOpTypeVector = 23,
+  kOpTypeImage = 25,
+  kOpTypeSampledImage = 27,
+  kOpTypeArray = 28,
+  kOpTypeRuntimeArray = 29,
+  kOpTypeStruct = 30,
+  kOpTypePointer = 32,
+  kOpConstant = 43,
+  kOpSpecConstantTrue = 48,
+  kOpSpecConstantFalse = 49,
+  kOpSpecConstant = 50,
+  kOpVariable = 59,
+  kOpDecorate = 71,
+  kOpMemberDecorate = 72,
 };
-enum Decoration : uint32_t { kSpecId = 1, kBlock = 2, kBufferBlock = 3, kArrayStride = 6, kBinding = 33, kSet = 34, kOffset = 35 };
+enum Decoration : uint32_t {
+  kSpecId = 1,
+  kBlock = 2,
+  kBufferBlock = 3,
+  kArrayStride = 6,
+  kBinding = 33,
+  kSet = 34,
+  kOffset = 35
+};
 enum StorageClass : uint32_t { kUniformConstant = 0, kUniform = 2, kPushConstant = 9, kStorageBuffer = 12 };
 constexpr uint32_t kMagic = 0x07230203, kDimBuffer = 5;
 
@@ -59,7 +81,10 @@ class Reader {
 
   void take(uint32_t op, std::span<const uint32_t> operands) {
     switch (op) {
-      case kOpName: need(operands, 1, "OpName"); names_[operands[0]] = literal(operands.subspan(1)); break;
+      case kOpName:
+        need(operands, 1, "OpName");
+        names_[operands[0]] = literal(operands.subspan(1));
+        break;
       case kOpMemberName:
         need(operands, 2, "OpMemberName");
         member_names_[{operands[0], operands[1]}] = literal(operands.subspan(2));
@@ -75,8 +100,15 @@ class Reader {
           member_offsets_[{operands[0], operands[1]}] = operands[3];
         }
         break;
-      case kOpTypeInt: case kOpTypeFloat: case kOpTypeVector: case kOpTypeImage: case kOpTypeSampledImage:
-      case kOpTypeArray: case kOpTypeRuntimeArray: case kOpTypeStruct: case kOpTypePointer:
+      case kOpTypeInt:
+      case kOpTypeFloat:
+      case kOpTypeVector:
+      case kOpTypeImage:
+      case kOpTypeSampledImage:
+      case kOpTypeArray:
+      case kOpTypeRuntimeArray:
+      case kOpTypeStruct:
+      case kOpTypePointer:
         need(operands, 1, "a type");
         types_[operands[0]] = {op, {operands.begin() + 1, operands.end()}};
         break;
@@ -84,7 +116,9 @@ class Reader {
         need(operands, 3, "OpConstant");
         constants_[operands[1]] = operands[2];
         break;
-      case kOpSpecConstantTrue: case kOpSpecConstantFalse: case kOpSpecConstant:
+      case kOpSpecConstantTrue:
+      case kOpSpecConstantFalse:
+      case kOpSpecConstant:
         need(operands, 2, "a specialisation constant");
         spec_constants_.push_back(operands[1]);
         break;
@@ -118,8 +152,11 @@ class Reader {
     if (depth > 16) fail("types nested over 16 deep");
     const Type& t = type(id);
     switch (t.op) {
-      case kOpTypeInt: case kOpTypeFloat: need(t.operands, 1, "a scalar type"); return t.operands[0] / 8;
-      case kOpTypeVector: need(t.operands, 2, "OpTypeVector"); return bytes_of(t.operands[0], depth + 1) * t.operands[1];
+      case kOpTypeInt:
+      case kOpTypeFloat: need(t.operands, 1, "a scalar type"); return t.operands[0] / 8;
+      case kOpTypeVector:
+        need(t.operands, 2, "OpTypeVector");
+        return bytes_of(t.operands[0], depth + 1) * t.operands[1];
       case kOpTypeArray: {
         need(t.operands, 2, "OpTypeArray");
         const auto length = constants_.find(t.operands[1]);
@@ -131,7 +168,8 @@ class Reader {
         uint32_t end = 0;
         for (uint32_t m = 0; m < t.operands.size(); ++m) {
           const auto offset = member_offsets_.find({id, m});
-          end = std::max(end, (offset == member_offsets_.end() ? 0 : offset->second) + bytes_of(t.operands[m], depth + 1));
+          end = std::max(end,
+                         (offset == member_offsets_.end() ? 0 : offset->second) + bytes_of(t.operands[m], depth + 1));
         }
         return end;
       }
@@ -147,7 +185,8 @@ class Reader {
     if (storage == kUniformConstant) {
       const Type& image = t.op == kOpTypeSampledImage ? type(t.operands.at(0)) : t;
       if (image.op == kOpTypeImage && image.operands.size() >= 6 && image.operands[1] == kDimBuffer)
-        return image.operands[5] == 2 ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        return image.operands[5] == 2 ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                      : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     }
     fail("binding " + name + " is a kind of descriptor vkservo does not bind (only storage buffers and texel buffers)");
   }
@@ -168,11 +207,10 @@ class Reader {
           const auto offset = member_offsets_.find({pointee, m});
           const auto name = member_names_.find({pointee, m});
           const Type& member = type(block.operands[m]);
-          interface.push_members.push_back({name == member_names_.end() ? "" : name->second,
-                                            offset == member_offsets_.end() ? 0 : offset->second,
-                                            bytes_of(block.operands[m]), member.op == kOpTypeFloat,
-                                            member.op == kOpTypeInt && member.operands.size() > 1 &&
-                                                member.operands[1] == 1});
+          interface.push_members.push_back(
+              {name == member_names_.end() ? "" : name->second, offset == member_offsets_.end() ? 0 : offset->second,
+               bytes_of(block.operands[m]), member.op == kOpTypeFloat,
+               member.op == kOpTypeInt && member.operands.size() > 1 && member.operands[1] == 1});
         }
         interface.push_constant_bytes = bytes_of(pointee);
         continue;
@@ -188,9 +226,8 @@ class Reader {
     // The local size: a composite (gl_WorkGroupSize) of spec constants 0-2, named by id.
     for (auto& constant : interface.constants)
       if (constant.name.empty() && constant.id < 3) constant.name = std::string("local_size_") + "xyz"[constant.id];
-    std::sort(interface.bindings.begin(), interface.bindings.end(), [](const auto& a, const auto& b) {
-      return std::pair(a.set, a.binding) < std::pair(b.set, b.binding);
-    });
+    std::sort(interface.bindings.begin(), interface.bindings.end(),
+              [](const auto& a, const auto& b) { return std::pair(a.set, a.binding) < std::pair(b.set, b.binding); });
     std::sort(interface.push_members.begin(), interface.push_members.end(),
               [](const auto& a, const auto& b) { return a.offset < b.offset; });
     std::sort(interface.constants.begin(), interface.constants.end(),
@@ -225,7 +262,6 @@ const PushMember* ShaderInterface::push_member(std::string_view name) const {
     if (m.name == name) return &m;
   return nullptr;
 }
-
 
 ShaderInterface reflect_shader(std::span<const uint32_t> words, std::string_view shader) {
   return Reader(words, shader).read();

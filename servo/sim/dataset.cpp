@@ -26,7 +26,8 @@ void open_staging(const std::filesystem::path& staging, const std::string& heade
   std::error_code error;
   if (std::filesystem::exists(std::filesystem::symlink_status(staging))) {
     if (!resume)
-      throw InputError(staging.string() + " holds an interrupted run of this dataset: rerun with --resume and the same "
+      throw InputError(staging.string() +
+                       " holds an interrupted run of this dataset: rerun with --resume and the same "
                        "options to finish it, or delete it");
     std::string earlier;
     try {
@@ -35,8 +36,8 @@ void open_staging(const std::filesystem::path& staging, const std::string& heade
       throw InputError(std::string(e.what()) + ": " + staging.string() + " is not a vkservo dataset being written");
     }
     if (earlier != header)
-      throw InputError("--resume: " + staging.string() + " was started with other options:\n  " + earlier + "this run:\n  " +
-                       header + "rerun with the same options, or delete it");
+      throw InputError("--resume: " + staging.string() + " was started with other options:\n  " + earlier +
+                       "this run:\n  " + header + "rerun with the same options, or delete it");
     // A writer killed mid-image leaves its temporary; the image itself is then redone.
     for (const auto& entry : std::filesystem::directory_iterator(staging))
       if (is_atomic_write_temporary(entry.path().filename().string())) std::filesystem::remove(entry.path(), error);
@@ -84,15 +85,18 @@ Pose random_start_offset(std::mt19937& rng, double max_mm, double max_deg, doubl
 
 Pose start_with_visible_fraction(const Renderer& renderer, const Pose& reference, double fraction, double direction_rad,
                                  const Pose& rotation) {
-  if (!(fraction > 0 && fraction <= 1)) throw InputError("visible fraction must lie in (0, 1], not " + std::to_string(fraction));
+  if (!(fraction > 0 && fraction <= 1))
+    throw InputError("visible fraction must lie in (0, 1], not " + std::to_string(fraction));
   const Eigen::Vector3d direction(std::cos(direction_rad), std::sin(direction_rad), 0);
-  auto moved = [&](double metres) { return make_pose(direction * metres, Eigen::Quaterniond::Identity()) * rotation * reference; };
+  auto moved = [&](double metres) {
+    return make_pose(direction * metres, Eigen::Quaterniond::Identity()) * rotation * reference;
+  };
   auto seen = [&](double metres) { return renderer.visible_fraction(moved(metres)).value_or(0.0); };
   // Full view needs the whole body inside (up to float rounding of the clipped area).
   const double wanted = fraction >= 1 ? 1 - 1e-6 : fraction;
   if (seen(0) < wanted)
-    throw InputError("the turned reference pose sees only " + std::to_string(seen(0) * 100) + "% of the connector, less than " +
-                     std::to_string(fraction * 100) + "%");
+    throw InputError("the turned reference pose sees only " + std::to_string(seen(0) * 100) +
+                     "% of the connector, less than " + std::to_string(fraction * 100) + "%");
   double inside = 0, outside = 0.5;  // half a metre sideways sees nothing at any servo height
   for (int i = 0; i < 50; ++i) {
     const double middle = (inside + outside) / 2;
@@ -123,7 +127,8 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
   if (!(r.radius_mm >= 0) || !(r.height_mm >= 0) || !(r.roll_pitch_deg >= 0) || !(r.yaw_deg >= 0))
     throw InputError("dataset sampling ranges must not be negative");
   if (!(o.min_visible >= 0 && o.min_visible <= 1))
-    throw InputError("dataset: the smallest visible fraction (min_visible) must lie in [0, 1], not " + std::to_string(o.min_visible));
+    throw InputError("dataset: the smallest visible fraction (min_visible) must lie in [0, 1], not " +
+                     std::to_string(o.min_visible));
   if (o.count > kMaxDatasetImages)
     throw InputError("dataset count " + std::to_string(o.count) + " is over the " + std::to_string(kMaxDatasetImages) +
                      " images one dataset may hold");
@@ -159,8 +164,8 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
       const Pose pose = sample_pose(rng, o.ranges);
       if (o.min_visible <= 0 || renderer.visible_fraction(pose).value_or(0.0) >= o.min_visible) return pose;
     }
-    throw InputError("dataset: no pose in " + std::to_string(kTries) + " draws sees " + std::to_string(o.min_visible * 100) +
-                     "% of the connector; widen the view or narrow the ranges");
+    throw InputError("dataset: no pose in " + std::to_string(kTries) + " draws sees " +
+                     std::to_string(o.min_visible * 100) + "% of the connector; widen the view or narrow the ranges");
   };
   Pose centre = Pose::Identity();
   for (int i = 0; i < o.count; ++i) {
@@ -195,7 +200,8 @@ std::vector<Sample> write_dataset(const DatasetOptions& o, const std::function<v
       const std::filesystem::path file = staging / samples[i].file;
       try {
         // Written whole or not at all, so an image already there (a resumed run) is complete.
-        if (!std::filesystem::is_regular_file(file)) write_image(file, renderer.render(samples[i].t_d2e, looks[i]), png);
+        if (!std::filesystem::is_regular_file(file))
+          write_image(file, renderer.render(samples[i].t_d2e, looks[i]), png);
       } catch (const std::exception& error) {
         std::lock_guard lock(mutex);
         if (failure.empty()) failure = error.what();

@@ -78,7 +78,8 @@ void RenderOptions::validate() const {
 }
 
 Renderer::Renderer(SceneTexture scene, CameraModel camera) : scene_(std::move(scene)), camera_(camera) {
-  if (scene_.image.empty() || scene_.image.type() != CV_8UC3) throw InputError("the scene texture must be an 8-bit BGR image");
+  if (scene_.image.empty() || scene_.image.type() != CV_8UC3)
+    throw InputError("the scene texture must be an 8-bit BGR image");
   camera_.validate();
 }
 
@@ -105,8 +106,10 @@ std::optional<double> Renderer::visible_fraction(const Pose& t_d2e) const {
     outline.push_back(cv::Point2f(project_mm(t_d2e, corner)));
   }
   // The image is the square of pixel centres widened by half a pixel.
-  const std::vector<cv::Point2f> image{{-0.5f, -0.5f}, {camera_.width - 0.5f, -0.5f},
-                                       {camera_.width - 0.5f, camera_.height - 0.5f}, {-0.5f, camera_.height - 0.5f}};
+  const std::vector<cv::Point2f> image{{-0.5f, -0.5f},
+                                       {camera_.width - 0.5f, -0.5f},
+                                       {camera_.width - 0.5f, camera_.height - 0.5f},
+                                       {-0.5f, camera_.height - 0.5f}};
   const double area = std::abs(cv::contourArea(outline));
   if (area <= 0) return 0.0;
   std::vector<cv::Point2f> inside;
@@ -116,8 +119,7 @@ std::optional<double> Renderer::visible_fraction(const Pose& t_d2e) const {
 
 void Renderer::check_visible(const Pose& t_d2e) const {
   const std::optional<double> fraction = visible_fraction(t_d2e);
-  if (!fraction)
-    throw InputError("the camera looks away from the scene: the connector is behind it (nothing visible)");
+  if (!fraction) throw InputError("the camera looks away from the scene: the connector is behind it (nothing visible)");
   if (*fraction <= 0) {
     const cv::Rect2d& b = scene_.connector_mm;
     const cv::Point2d p = project_mm(t_d2e, {b.x + b.width / 2, b.y + b.height / 2});
@@ -189,8 +191,7 @@ cv::Mat Renderer::render(const Pose& t_d2e, const RenderOptions& o) const {
     cv::Point centre;  // y, then x, as the shadow's centre
     centre.y = int(h * (0.2 + 0.6 * u(rng)));
     centre.x = int(w * (0.2 + 0.6 * u(rng)));
-    cv::circle(spot, centre, int(w * 0.03),
-               cv::Scalar(255.0 * o.specular), cv::FILLED, cv::LINE_AA);
+    cv::circle(spot, centre, int(w * 0.03), cv::Scalar(255.0 * o.specular), cv::FILLED, cv::LINE_AA);
     cv::GaussianBlur(spot, spot, cv::Size(0, 0), w * 0.03);
     cv::Mat spot3;
     cv::merge(std::vector<cv::Mat>{spot, spot, spot}, spot3);

@@ -53,9 +53,9 @@ struct Layout {
 
 Layout layout(int size) {
   switch (size) {
-    case 1: return {{5, 4}, 16.9, 8.3};          // DE-9
-    case 2: return {{5, 5, 5}, 16.9, 9.2};       // DE-15 (VGA)
-    default: return {{13, 12}, 38.9, 8.3};       // DB-25
+    case 1: return {{5, 4}, 16.9, 8.3};     // DE-9
+    case 2: return {{5, 5, 5}, 16.9, 9.2};  // DE-15 (VGA)
+    default: return {{13, 12}, 38.9, 8.3};  // DB-25
   }
 }
 
@@ -71,8 +71,9 @@ SceneTexture connector_scene(const ConnectorSpec& connector, cv::Point2d offset,
   SceneTexture scene;
   scene.mm_per_px = mm_per_px;
   const double sheet_w = 297, sheet_h = 210;  // A4, landscape
-  scene.image = cv::Mat(static_cast<int>(std::lround(sheet_h / mm_per_px)), static_cast<int>(std::lround(sheet_w / mm_per_px)),
-                        CV_8UC3, cv::Scalar(236, 238, 240));  // white paper, slightly warm
+  scene.image =
+      cv::Mat(static_cast<int>(std::lround(sheet_h / mm_per_px)), static_cast<int>(std::lround(sheet_w / mm_per_px)),
+              CV_8UC3, cv::Scalar(236, 238, 240));  // white paper, slightly warm
   scene.left_mm = -sheet_w / 2 + mm_per_px / 2;
   scene.top_mm = sheet_h / 2 - mm_per_px / 2;
   Canvas canvas{scene};

@@ -14,7 +14,8 @@ cv::Matx33d CameraGeometry::intrinsics() const {
 
 Pose CameraGeometry::world_from_default() const {
   // z down: a half turn about x.
-  return make_pose({0, 0, height_above_connector_m}, Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())));
+  return make_pose({0, 0, height_above_connector_m},
+                   Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())));
 }
 
 Pose CameraGeometry::world_from_camera(const Pose& t_d2e) const { return world_from_default() * t_d2e * ee_to_camera; }

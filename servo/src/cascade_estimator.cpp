@@ -13,8 +13,9 @@ CascadeEstimator::CascadeEstimator(std::vector<CascadeStage> stages) : stages_(s
     const CascadeStage& s = stages_[k];
     if (!s.estimator) throw InputError("cascade stage " + std::to_string(k) + " has no estimator");
     if (s.estimator->convention() != stages_.front().estimator->convention())
-      throw InputError("cascade stage " + std::to_string(k) + "'s label convention (" + convention_name(s.estimator->convention()) +
-                       ") differs from the first stage's (" + convention_name(stages_.front().estimator->convention()) + ")");
+      throw InputError("cascade stage " + std::to_string(k) + "'s label convention (" +
+                       convention_name(s.estimator->convention()) + ") differs from the first stage's (" +
+                       convention_name(stages_.front().estimator->convention()) + ")");
     if (k >= 2 && !(s.reach_mm <= stages_[k - 1].reach_mm && s.reach_deg <= stages_[k - 1].reach_deg))
       throw InputError("cascade stage " + std::to_string(k) + "'s reach (" + std::to_string(s.reach_mm) + " mm, " +
                        std::to_string(s.reach_deg) + " deg) is wider than the stage before it");

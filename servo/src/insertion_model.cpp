@@ -36,6 +36,8 @@ bool insertion_succeeds(double max_translation_mm, double max_rotation_deg) {
                          grid_index(std::abs(max_rotation_deg), kToleranceStepDeg));
 }
 
-bool insertion_succeeds(const AxisErrors& e) { return insertion_succeeds(e.max_translation_mm(), e.max_rotation_deg()); }
+bool insertion_succeeds(const AxisErrors& e) {
+  return insertion_succeeds(e.max_translation_mm(), e.max_rotation_deg());
+}
 
 }  // namespace vkservo::servo

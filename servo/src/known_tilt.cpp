@@ -85,7 +85,8 @@ Pose with_known_tilt(const Pose& estimated_target, const KnownTilt& tilt) {
   const double cap_deg = std::max(0.0, tilt.max_resolved_tilt_deg);
   if (disagreement_deg > cap_deg) {
     const double kept = cap_deg / disagreement_deg;
-    target.translation() = estimated_target.translation() + kept * (target.translation() - estimated_target.translation());
+    target.translation() =
+        estimated_target.translation() + kept * (target.translation() - estimated_target.translation());
   }
   return target;
 }

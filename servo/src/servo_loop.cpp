@@ -20,7 +20,8 @@ struct ToolMotion {
   double mm, deg;
 };
 ToolMotion tool_motion(const Pose& from, const Pose& to) {
-  return {(to.translation() - from.translation()).norm() * 1000.0, rotation_deg(Pose(to.linear() * from.linear().transpose()))};
+  return {(to.translation() - from.translation()).norm() * 1000.0,
+          rotation_deg(Pose(to.linear() * from.linear().transpose()))};
 }
 
 }  // namespace
@@ -30,7 +31,8 @@ void ServoOptions::validate() const {
   if (!in_unit(gain) || !in_unit(fine_gain)) throw InputError("servo gains must lie in (0, 1]");
   if (max_iterations < 1 || min_fine_iterations < 0 || growth_limit < 1)
     throw InputError("servo iteration limits must be positive");
-  if (!(stop_translation_mm > 0) || !(stop_rotation_deg > 0)) throw InputError("servo stop thresholds must be positive");
+  if (!(stop_translation_mm > 0) || !(stop_rotation_deg > 0))
+    throw InputError("servo stop thresholds must be positive");
   if (!(max_step_mm > 0) || !(max_step_deg > 0)) throw InputError("servo step limits must be positive");
   if (!(max_fine_drift_mm > 0) || !(max_fine_drift_deg > 0)) throw InputError("servo drift limits must be positive");
 }
@@ -105,7 +107,8 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
         result.iterations.push_back(it);
         if (run.on_iteration) run.on_iteration(it);
         return finish(ServoStatus::diverged,
-                      "drifted " + std::to_string(drift.mm).substr(0, 4) + " mm, " + std::to_string(drift.deg).substr(0, 4) +
+                      "drifted " + std::to_string(drift.mm).substr(0, 4) + " mm, " +
+                          std::to_string(drift.deg).substr(0, 4) +
                           " deg since the estimate came within the fine radius, and it still does not shrink: the "
                           "estimator does not see this motion");
       }
@@ -122,15 +125,17 @@ ServoResult run_servo(const cv::Mat& reference_image, PoseEstimator& estimator, 
     if (growing >= o.growth_limit)
       return finish(ServoStatus::diverged, "the estimated step grew " + std::to_string(growing) + " times in a row");
     // A start outside the box (a far hard case) may come back, but no move goes farther out.
-    const bool farther_out = (translation_mm(it.command) > o.workspace_mm && translation_mm(it.command) > translation_mm(it.pose)) ||
-                             (rotation_deg(it.command) > o.workspace_deg && rotation_deg(it.command) > rotation_deg(it.pose));
+    const bool farther_out =
+        (translation_mm(it.command) > o.workspace_mm && translation_mm(it.command) > translation_mm(it.pose)) ||
+        (rotation_deg(it.command) > o.workspace_deg && rotation_deg(it.command) > rotation_deg(it.pose));
     if (farther_out)
       return finish(ServoStatus::diverged, "the commanded pose leaves the workspace (" +
                                                std::to_string(static_cast<int>(o.workspace_mm)) + " mm, " +
                                                std::to_string(static_cast<int>(o.workspace_deg)) + " deg)");
     robot.move_to(it.command);
   }
-  return finish(ServoStatus::not_converged, "no convergence within " + std::to_string(o.max_iterations) + " iterations");
+  return finish(ServoStatus::not_converged,
+                "no convergence within " + std::to_string(o.max_iterations) + " iterations");
 }
 
 }  // namespace vkservo::servo

@@ -13,7 +13,8 @@ namespace vkservo::servo {
 namespace {
 
 bool is_index(const std::string& text) {
-  return !text.empty() && text.size() <= 3 && std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
+  return !text.empty() && text.size() <= 3 &&
+         std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
 bool is_image_name(const std::filesystem::path& path) {
@@ -52,14 +53,16 @@ VideoCamera::VideoCamera(const std::string& source) : source_(source) {
     live_ = true;
     capture_->open(source, cv::CAP_V4L2);
   } else {
-    if (!fs::is_regular_file(source, error)) throw InputError("video source " + source + ": no such file, camera or folder");
+    if (!fs::is_regular_file(source, error))
+      throw InputError("video source " + source + ": no such file, camera or folder");
     // FFmpeg reads every common container (and the Motion JPEG AVI that VideoOutput
     // writes); the other backends only add noise on stderr for a file that is no video.
     capture_->open(source, cv::CAP_FFMPEG);
   }
   if (!capture_->isOpened())
-    throw InputError("video source " + source + ": OpenCV cannot open it" +
-                     (live_ ? " (is the camera connected, and readable by this user?)" : " (not a video format it reads)"));
+    throw InputError(
+        "video source " + source + ": OpenCV cannot open it" +
+        (live_ ? " (is the camera connected, and readable by this user?)" : " (not a video format it reads)"));
 }
 
 VideoCamera::~VideoCamera() = default;
@@ -79,8 +82,8 @@ bool VideoCamera::read(cv::Mat& frame) {
 cv::Mat VideoCamera::capture() {
   cv::Mat frame;
   if (!read(frame))
-    throw InputError("video source " + source_ + (live_ ? ": the camera gave no frame" : ": no more frames") + " after " +
-                     std::to_string(frames_read_));
+    throw InputError("video source " + source_ + (live_ ? ": the camera gave no frame" : ": no more frames") +
+                     " after " + std::to_string(frames_read_));
   return frame;
 }
 

@@ -9,7 +9,8 @@ namespace vkservo::servo {
 
 VideoOutput::VideoOutput(const std::filesystem::path& path, double fps) : path_(path), fps_(fps) {
   if (path.extension() != ".avi") throw InputError("video " + path.string() + ": only .avi (Motion JPEG) is written");
-  if (!(fps > 0 && fps <= 1000)) throw InputError("video " + path.string() + ": frames per second must be in (0, 1000]");
+  if (!(fps > 0 && fps <= 1000))
+    throw InputError("video " + path.string() + ": frames per second must be in (0, 1000]");
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error))
@@ -30,16 +31,18 @@ void VideoOutput::write(const cv::Mat& frame) {
     throw InputError("video " + path_.string() + ": frame " + std::to_string(frames_) + " is not 8-bit BGR");
   if (!writer_) {
     size_ = frame.size();
-    writer_ = std::make_unique<cv::VideoWriter>(temporary_.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, size_);
-    if (!writer_->isOpened()) throw InputError("video " + path_.string() + ": OpenCV cannot write " + temporary_.string());
+    writer_ = std::make_unique<cv::VideoWriter>(temporary_.string(), cv::CAP_OPENCV_MJPEG,
+                                                cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, size_);
+    if (!writer_->isOpened())
+      throw InputError("video " + path_.string() + ": OpenCV cannot write " + temporary_.string());
     // OpenCV's own MJPEG writer, near-lossless: through FFmpeg's writer at its default
     // quality the blocking moved the shipped model's estimates by up to 0.46 mm, at this
     // quality by up to 0.24 mm (tests/track_video_test.cpp prints it).
     writer_->set(cv::VIDEOWRITER_PROP_QUALITY, kQuality);
   } else if (frame.size() != size_) {
-    throw InputError("video " + path_.string() + ": frame " + std::to_string(frames_) + " is " + std::to_string(frame.cols) +
-                     "x" + std::to_string(frame.rows) + ", the video " + std::to_string(size_.width) + "x" +
-                     std::to_string(size_.height));
+    throw InputError("video " + path_.string() + ": frame " + std::to_string(frames_) + " is " +
+                     std::to_string(frame.cols) + "x" + std::to_string(frame.rows) + ", the video " +
+                     std::to_string(size_.width) + "x" + std::to_string(size_.height));
   }
   writer_->write(frame);
   ++frames_;

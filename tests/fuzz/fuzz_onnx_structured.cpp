@@ -32,24 +32,45 @@ const onnx::ModelProto& base_model() {
 
 // Values where bounds checks live: signs, 32-bit edges, 64-bit edges.
 int64_t interesting(uint32_t pick, int32_t raw) {
-  static constexpr int64_t kValues[] = {0, 1, -1, 2, 3, 4, 7, 11, 227, 4096, 16384, 16385, INT32_MAX,
-                                        int64_t{1} << 31, (int64_t{1} << 32) + 1, (int64_t{1} << 32) + 4,
-                                        INT64_MAX, INT64_MIN, -(int64_t{1} << 31)};
+  static constexpr int64_t kValues[] = {0,
+                                        1,
+                                        -1,
+                                        2,
+                                        3,
+                                        4,
+                                        7,
+                                        11,
+                                        227,
+                                        4096,
+                                        16384,
+                                        16385,
+                                        INT32_MAX,
+                                        int64_t{1} << 31,
+                                        (int64_t{1} << 32) + 1,
+                                        (int64_t{1} << 32) + 4,
+                                        INT64_MAX,
+                                        INT64_MIN,
+                                        -(int64_t{1} << 31)};
   constexpr uint32_t count = sizeof(kValues) / sizeof(kValues[0]);
   return pick % 2 ? kValues[(pick / 2) % count] : raw;
 }
 
 float special_float(uint32_t pick, int32_t raw) {
-  const float values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                          -std::numeric_limits<float>::infinity(), 3e38f, 0.0f, -0.0f, 1e-45f};
+  const float values[] = {std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity(),
+                          3e38f,
+                          0.0f,
+                          -0.0f,
+                          1e-45f};
   if (pick % 2) return values[(pick / 2) % 7];
   float f;
   std::memcpy(&f, &raw, sizeof f);
   return f;
 }
 
-const char* const kOps[] = {"Conv", "Relu", "LRN", "MaxPool", "Flatten", "Reshape", "Concat", "Gemm",
-                            "MatMul", "Add", "Dropout", "Identity", "Transpose", "Constant", "Unknown"};
+const char* const kOps[] = {"Conv",   "Relu", "LRN",     "MaxPool",  "Flatten",   "Reshape",  "Concat", "Gemm",
+                            "MatMul", "Add",  "Dropout", "Identity", "Transpose", "Constant", "Unknown"};
 
 void mutate(onnx::ModelProto& model, uint8_t kind, uint16_t which, uint8_t pick, int32_t raw) {
   onnx::GraphProto& g = *model.mutable_graph();

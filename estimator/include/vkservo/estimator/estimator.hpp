@@ -106,7 +106,7 @@ class Estimator {
   std::unique_ptr<runtime::Context> owned_context_;
   runtime::Context* context_;
   std::unique_ptr<servo::CascadeEstimator> cascade_;
-  NetworkEstimator* coarse_ = nullptr;  // owned by cascade_
+  NetworkEstimator* coarse_ = nullptr;     // owned by cascade_
   std::vector<NetworkEstimator*> stages_;  // owned by cascade_, widest first
   std::vector<std::string> stage_names_;
   std::optional<Pose> reference_pose_;

@@ -55,7 +55,7 @@ const char* method_name(Method method);
 
 struct TrialCounts {
   int one_shot = 0, iterative = 0, tilt = 0, count = 0;  // inserted, of count trials
-  std::vector<int> images, tilt_images;                 // of the converged iterative runs
+  std::vector<int> images, tilt_images;                  // of the converged iterative runs
   void add(const TrialCounts& other);
 };
 
@@ -78,7 +78,7 @@ struct HardCaseRun {
 struct HardCases {
   std::string connector;
   bool has_dataset = false;
-  int tests = 0;  // per difficulty
+  int tests = 0;                  // per difficulty
   std::vector<HardCaseRun> runs;  // visible 100%, 50%, 30%; tests each
 };
 

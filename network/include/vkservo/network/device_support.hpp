@@ -10,9 +10,9 @@
 namespace vkservo::network {
 
 struct Support {
-  std::string what;   // "conv subgroup", "fp16 weights", ...
+  std::string what;  // "conv subgroup", "fp16 weights", ...
   bool runs = false;
-  std::string why;    // what it needs, and what the device has
+  std::string why;  // what it needs, and what the device has
 };
 
 std::vector<Support> kernel_support(const runtime::DeviceInfo& device);

@@ -18,7 +18,7 @@
 namespace vkservo::runtime {
 class Context;
 struct DeviceInfo;
-}
+}  // namespace vkservo::runtime
 
 namespace vkservo::network {
 
@@ -34,7 +34,8 @@ class KernelTuner {
   KernelTuner(runtime::Context& context, std::filesystem::path directory);
 
   // Every variant of `op` this device runs, as a name and a policy that forces it.
-  static std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op, const runtime::DeviceInfo& device);
+  static std::vector<std::pair<std::string, KernelPolicy>> variants(const OpCase& op,
+                                                                    const runtime::DeviceInfo& device);
   // Whether the layer has variants to choose from on this device.
   static bool tunable(const OpCase& op, const runtime::DeviceInfo& device);
   static std::string key(const OpCase& op);

@@ -30,8 +30,7 @@ class LayerChain {
     std::unique_ptr<L> layer;
     if constexpr (std::is_constructible_v<L, runtime::Context&, WeightArena&, Args...>)
       layer = std::make_unique<L>(context_, weights_, std::forward<Args>(args)...);
-    else
-      layer = std::make_unique<L>(context_, std::forward<Args>(args)...);
+    else layer = std::make_unique<L>(context_, std::forward<Args>(args)...);
     L& result = *layer;
     layers_.push_back(std::move(layer));
     return result;

@@ -9,8 +9,8 @@ namespace vkservo::network {
 class LrnLayer : public Layer {
  public:
   LrnLayer(runtime::Context& context, std::string name, const LrnParams& params,
-           WindowKernel kernel = WindowKernel::automatic,
-           const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
+           WindowKernel kernel = WindowKernel::automatic, const Shape4& largest_input = {0, 0, 0, 0},
+           Precision precision = Precision::fp32);
   std::string kind() const override { return "LRN"; }
   const LrnParams& params() const { return params_; }
   // What one invocation computes (both variants), for the tuner's table.

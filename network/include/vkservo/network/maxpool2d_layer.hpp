@@ -10,8 +10,8 @@ namespace vkservo::network {
 class MaxPool2dLayer : public Layer {
  public:
   MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params,
-                 WindowKernel kernel = WindowKernel::automatic,
-                 const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
+                 WindowKernel kernel = WindowKernel::automatic, const Shape4& largest_input = {0, 0, 0, 0},
+                 Precision precision = Precision::fp32);
   std::string kind() const override { return "MaxPool2d"; }
   const MaxPool2dParams& params() const { return params_; }
   std::string variant() const override { return std::string(network::name(kernel_)); }

@@ -22,9 +22,8 @@ struct LayerDesc {
 
 // Which relative pose the network was trained to output (see vkservo/core/pose.hpp).
 
-
 struct NetworkDesc {
-  std::string architecture;  // "paper", "vsnet", or what the model file says
+  std::string architecture;                      // "paper", "vsnet", or what the model file says
   uint32_t channels = 3, height = 0, width = 0;  // one image
   std::vector<LayerDesc> arm, head;
   PreprocessSpec preprocess;

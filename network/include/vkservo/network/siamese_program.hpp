@@ -35,7 +35,7 @@ struct ProgramReport {
   struct Row {
     std::string name, kind;
     std::string kernel;  // the variant it runs, where the layer has several
-    Shape4 output;  // in the pair recording (arm layers at batch 2)
+    Shape4 output;       // in the pair recording (arm layers at batch 2)
     uint64_t weight_bytes = 0;
     size_t weight_chunks = 1;  // bindings a large dense weight was split into (device limits)
   };
@@ -43,7 +43,7 @@ struct ProgramReport {
   Precision precision = Precision::fp32;  // how the weights are held
   uint64_t weight_bytes = 0, activation_bytes = 0, feature_bytes = 0, staging_bytes = 0;
   uint64_t unplanned_activation_bytes = 0;  // one buffer per tensor, for comparison
-  uint64_t device_bytes = 0;  // everything this program holds on the device
+  uint64_t device_bytes = 0;                // everything this program holds on the device
   std::string str() const;
 };
 
@@ -102,10 +102,10 @@ class SiameseProgram {
   Shape4 image_shape_;
   WeightArena weights_;
   std::vector<std::unique_ptr<Layer>> arm_, head_;
-  std::vector<Shape4> arm_shapes_, head_shapes_;  // inputs of each layer, then the output (pair recording)
-  std::vector<uint64_t> arm_offsets_, head_offsets_;  // of those tensors in the activation buffer
+  std::vector<Shape4> arm_shapes_, head_shapes_;           // inputs of each layer, then the output (pair recording)
+  std::vector<uint64_t> arm_offsets_, head_offsets_;       // of those tensors in the activation buffer
   std::vector<std::pair<uint64_t, uint64_t>> workspaces_;  // offset and bytes per layer, arm then head
-  uint64_t feature_count_ = 0, feature_bytes_ = 0;  // one image's features
+  uint64_t feature_count_ = 0, feature_bytes_ = 0;         // one image's features
   std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;

@@ -7,8 +7,8 @@
 // Far from the goal the loop takes `gain` of each estimated step. Once the estimated
 // step is within the fine radius it takes `fine_gain` of it: each new image then averages
 // into the pose (a first-order filter), so the final error is well below the error of
-// one estimate. Every move is capped at max_step_mm / max_step_deg. It stops (converged) when, after at least `min_fine_iterations` fine
-// steps, the estimated step is below the stop thresholds.
+// one estimate. Every move is capped at max_step_mm / max_step_deg. It stops (converged) when, after at least
+// `min_fine_iterations` fine steps, the estimated step is below the stop thresholds.
 #include <functional>
 #include <optional>
 #include <string>
@@ -49,9 +49,9 @@ std::string status_name(ServoStatus status);
 
 struct ServoIteration {
   int index = 0;
-  Pose pose;      // where the robot was when the image was taken
-  Pose estimate;  // the estimated delta to the reference
-  Pose command;   // where the robot was sent
+  Pose pose;                         // where the robot was when the image was taken
+  Pose estimate;                     // the estimated delta to the reference
+  Pose command;                      // where the robot was sent
   double step_mm = 0, step_deg = 0;  // size of the estimated delta
   bool fine = false;
   std::optional<AxisErrors> error;  // of `pose` against the true reference, when known

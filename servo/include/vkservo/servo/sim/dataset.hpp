@@ -96,8 +96,7 @@ std::string split_of(int index, int count);
 // directory appears only once complete (written into staging_directory() and renamed),
 // so an interrupted run leaves it absent. `progress` is called after each sample with
 // (done, count).
-std::vector<Sample> write_dataset(const DatasetOptions& options,
-                                  const std::function<void(int, int)>& progress = {});
+std::vector<Sample> write_dataset(const DatasetOptions& options, const std::function<void(int, int)>& progress = {});
 
 // Reads labels.csv back; InputError naming the file and line when it is malformed.
 std::vector<Sample> read_labels(const std::filesystem::path& directory);
