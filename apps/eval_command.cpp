@@ -3,7 +3,9 @@
 // to --out for tools/plot_eval.py.
 #include <cstdio>
 #include <iostream>
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "model_check.hpp"
@@ -11,6 +13,7 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/estimator/evaluation.hpp"
+#include "vkservo/estimator/robustness.hpp"
 
 namespace vkservo::apps {
 namespace {
@@ -20,6 +23,7 @@ struct EvalCommandOptions {
   eval::EvalOptions eval;
   std::string out;  // no --out: tables only
   bool one_order = false;
+  int robustness_pairs = 0;  // per condition; 0: no robustness table
 };
 
 void print_trials(const std::string& name, const eval::TrialCounts& t, bool with_tilt, const char* note = "") {
@@ -153,6 +157,11 @@ void add_eval_command(CLI::App& app) {
       ->add_option("--wide-model", o->estimator.wide_model,
                    "a model for far starts in the known-tilt trials and the hard cases (servo --wide-model)")
       ->transform(model_file());
+  command
+      ->add_option("--robustness", o->robustness_pairs,
+                   "one-shot pairs per condition of the robustness table (light, occlusion, blur, noise, the "
+                   "connector moved, the held-out one; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
   command->callback([o] {
     if ((!o->estimator.fine_model.empty() || !o->estimator.wide_model.empty()) && !o->eval.known_tilt)
@@ -166,10 +175,18 @@ void add_eval_command(CLI::App& app) {
     Estimator estimator(o->estimator);
     const eval::EvalReport report = eval::evaluate(estimator, o->eval);
     print_report(report, *o, estimator);
+    std::optional<eval::RobustnessReport> robustness;
+    if (o->robustness_pairs > 0) {
+      robustness = eval::evaluate_robustness(estimator, o->eval, o->robustness_pairs);
+      std::cout << "\n"
+                << eval::robustness_table(robustness->rows) << "(estimates from "
+                << (o->one_order ? "one order" : "both orders") << ")\n";
+    }
     if (!o->out.empty()) {
       report.write_csv(o->out);
+      if (robustness) write_file_atomically(std::filesystem::path(o->out) / "robustness.csv", robustness->csv);
       std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (report.hard ? ", hard_cases.csv" : "")
-                << " (plots: tools/plot_eval.py " << o->out << ")\n";
+                << (robustness ? ", robustness.csv" : "") << " (plots: tools/plot_eval.py " << o->out << ")\n";
     }
   });
 }

@@ -9,9 +9,12 @@
 
 #include "vkservo/core/error.hpp"
 #include "vkservo/estimator/evaluation.hpp"
+#include "vkservo/estimator/robustness.hpp"
 #include "vkservo/network/preprocess.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 #include "vkservo/servo/sim/dataset.hpp"
+#include "vkservo/servo/sim/renderer.hpp"
+#include "vkservo/servo/sim/scene.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace vkservo {
@@ -173,6 +176,54 @@ TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
   EXPECT_TRUE(report.hard->has_dataset);
   EXPECT_EQ(report.hard->runs.size(), 3u);  // 100%, 50%, 30% visible
   EXPECT_EQ(csv_rows(report.hard_cases_csv).size(), 3u);
+}
+
+// The robustness table's even-light rows against the other path: both images rendered
+// plainly, one estimate per pair; the insertion verdict against the insertion rule after
+// the whole estimated move.
+TEST_F(EvaluationTest, RobustnessRowsMatchPairByPairEstimates) {
+  Estimator estimator(context(), options(false));
+  const eval::RobustnessReport report = eval::evaluate_robustness(estimator, eval_options(), 4);
+  ASSERT_EQ(report.rows.size(), 8u);  // 10 conditions, less the two of the held-out connector (no dataset)
+  for (const auto& row : report.rows) EXPECT_EQ(row.pairs, 4) << row.condition;
+  const auto rows = csv_rows(report.csv);
+  ASSERT_EQ(rows.size(), 32u);
+
+  std::vector<servo::sim::Sample> test;
+  for (const auto& s : servo::sim::read_labels(kData / "B1"))
+    if (s.split == "test") test.push_back(s);
+  const servo::sim::Renderer renderer(servo::sim::connector_scene(servo::sim::ConnectorSpec::parse("B1")),
+                                      servo::sim::read_dataset_camera(kData / "B1"));
+  Estimator pairwise(context(), options(false));
+  const LabelConvention convention = pairwise.model().convention;
+  constexpr double kTolerance = 2e-3;  // 4 decimals in the CSV, fp32 rounding between paths
+  double sum_x = 0;
+  int checked = 0, inserted = 0;
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 11u);
+    if (row[0] != "even light") continue;
+    const int i = std::stoi(row[2]), j = std::stoi(row[3]);
+    ASSERT_NE(i, j);
+    const Pose reference = test.at(i).t_d2e, start = test.at(j).t_d2e;
+    const Pose delta = pairwise.estimate_pair(renderer.render(reference), renderer.render(start)).delta;
+    const AxisErrors want = axis_errors(delta, pair_label(reference, start, convention));
+    const AxisErrors got = errors_from(row, 4);
+    EXPECT_NEAR(got.x_mm, want.x_mm, kTolerance) << i << "," << j;
+    EXPECT_NEAR(got.yaw_deg, want.yaw_deg, kTolerance) << i << "," << j;
+    const bool in = servo::insertion_succeeds(axis_errors(reference_from_label(delta, start, convention), reference));
+    EXPECT_EQ(row[10] == "1", in) << i << "," << j;
+    sum_x += want.x_mm, inserted += in, ++checked;
+  }
+  ASSERT_EQ(checked, 4);
+  EXPECT_EQ(report.rows[0].condition, "even light");
+  EXPECT_NEAR(report.rows[0].single_shot[0], sum_x / 4, kTolerance);
+  EXPECT_EQ(report.rows[0].inserted, inserted);
+  EXPECT_NE(eval::robustness_table(report.rows).find("occlusion 30% (current image)"), std::string::npos);
+
+  eval::EvalOptions o = eval_options();
+  o.connectors = {"A1"};  // 5 images: no test samples
+  EXPECT_THROW(eval::evaluate_robustness(estimator, o, 4), InputError);
+  EXPECT_THROW(eval::evaluate_robustness(estimator, eval_options(), 0), InputError);
 }
 
 TEST_F(EvaluationTest, RefusesBadDataBeforeAnyWork) {

@@ -89,9 +89,8 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
     {  // one shot: one estimate from a random test pose, one full move
       servo::sim::SimulatedRobot robot(test[pick(rng)].t_d2e);
       servo::sim::SimulatedCamera camera(renderer, robot, look);
-      servo::ServoRun run;
+      servo::ServoRun run = one_shot_run();
       run.true_reference = reference;
-      run.options.max_iterations = 1;
       servo::ServoResult r = servo::run_servo(reference_image, estimator.coarse(), camera, robot, run);
       r.status = servo::ServoStatus::converged;  // one shot is judged by where it ends
       t.one_shot += record("one_shot", r);
@@ -185,6 +184,15 @@ void TrialCounts::add(const TrialCounts& t) {
   one_shot += t.one_shot, iterative += t.iterative, tilt += t.tilt, count += t.count;
   images.insert(images.end(), t.images.begin(), t.images.end());
   tilt_images.insert(tilt_images.end(), t.tilt_images.begin(), t.tilt_images.end());
+}
+
+servo::ServoRun one_shot_run() {
+  servo::ServoRun run;
+  run.options.fine_gain = 1.0;
+  run.options.max_step_mm = 1e3;
+  run.options.max_step_deg = 180;
+  run.options.max_iterations = 1;
+  return run;
 }
 
 std::string median_text(std::vector<int> values) {

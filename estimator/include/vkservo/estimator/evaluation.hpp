@@ -100,6 +100,10 @@ struct EvalReport {
 // cases run the whole cascade (the coarse network alone when no other model is given).
 EvalReport evaluate(Estimator& estimator, const EvalOptions& options);
 
+// The paper's one shot: one image, one estimate, the whole estimated move (no trust
+// region, no fine gain, which are the iterative loop's).
+servo::ServoRun one_shot_run();
+
 // The middle value, "-" for none (images per converged run in the tables).
 std::string median_text(std::vector<int> values);
 

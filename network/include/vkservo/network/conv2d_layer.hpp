@@ -3,7 +3,7 @@
 
 #include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
-#include "vkservo/network/op_params.hpp"
+#include "vkservo/network/op_case.hpp"
 #include "vkservo/network/weight_arena.hpp"
 #include "vkservo/network/window_size.hpp"
 
@@ -22,7 +22,7 @@ class Conv2dLayer : public Layer {
   Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
               std::vector<float> weight, std::vector<float> bias, ConvKernel kernel = ConvKernel::automatic,
               const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
-  std::string kind() const override { return "Conv2d"; }
+  std::string kind() const override { return op_kind(OpParams{params_}); }  // op_case.hpp: one name per op
   const Conv2dParams& params() const { return params_; }
   ConvKernel kernel() const { return kernel_; }
   // Whether `kernel` computes layers of these parameters on any device (winograd takes 3x3

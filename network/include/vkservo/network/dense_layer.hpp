@@ -3,7 +3,7 @@
 
 #include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
-#include "vkservo/network/op_params.hpp"
+#include "vkservo/network/op_case.hpp"
 #include "vkservo/network/weight_arena.hpp"
 
 namespace vkservo::runtime {
@@ -25,7 +25,7 @@ class DenseLayer : public Layer {
   DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
              std::vector<float> weight, std::vector<float> bias, DenseKernel kernel = DenseKernel::automatic,
              const Shape4& largest_input = {0, 0, 0, 0}, Precision precision = Precision::fp32);
-  std::string kind() const override { return "Dense"; }
+  std::string kind() const override { return op_kind(OpParams{params_}); }  // op_case.hpp: one name per op
   const DenseParams& params() const { return params_; }
   uint32_t in_features() const { return in_features_; }
   size_t chunk_count() const { return chunks_.size(); }

@@ -1,7 +1,7 @@
 #pragma once
 #include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
-#include "vkservo/network/op_params.hpp"
+#include "vkservo/network/op_case.hpp"
 
 namespace vkservo::network {
 
@@ -11,7 +11,7 @@ class LrnLayer : public Layer {
   LrnLayer(runtime::Context& context, std::string name, const LrnParams& params,
            WindowKernel kernel = WindowKernel::automatic, const Shape4& largest_input = {0, 0, 0, 0},
            Precision precision = Precision::fp32);
-  std::string kind() const override { return "LRN"; }
+  std::string kind() const override { return op_kind(OpParams{params_}); }  // op_case.hpp: one name per op
   const LrnParams& params() const { return params_; }
   // What one invocation computes (both variants), for the tuner's table.
   static std::string tile();

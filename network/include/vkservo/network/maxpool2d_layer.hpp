@@ -1,7 +1,7 @@
 #pragma once
 #include "vkservo/network/kernel_policy.hpp"
 #include "vkservo/network/layer.hpp"
-#include "vkservo/network/op_params.hpp"
+#include "vkservo/network/op_case.hpp"
 
 namespace vkservo::network {
 
@@ -12,7 +12,7 @@ class MaxPool2dLayer : public Layer {
   MaxPool2dLayer(runtime::Context& context, std::string name, const MaxPool2dParams& params,
                  WindowKernel kernel = WindowKernel::automatic, const Shape4& largest_input = {0, 0, 0, 0},
                  Precision precision = Precision::fp32);
-  std::string kind() const override { return "MaxPool2d"; }
+  std::string kind() const override { return op_kind(OpParams{params_}); }  // op_case.hpp: one name per op
   const MaxPool2dParams& params() const { return params_; }
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
