@@ -88,6 +88,11 @@ void print_single_shot(const eval::EvalReport& report, const EvalCommandOptions&
 
 void print_trials_and_cases(const eval::EvalReport& report, const EvalCommandOptions& o) {
   const bool tilt = o.eval.known_tilt;
+  if (o.eval.trials == 0) {
+    std::cout << "\ninsertion trials: not run (--trials 0)\n";
+    if (report.hard) print_hard_cases(*report.hard, tilt);
+    return;
+  }
   std::cout << "\ninsertion trials (paper's tolerance table), estimates from "
             << (o.one_order ? "one order" : "both orders")
             << ": one shot from a random test pose; iterative from up to " << o.eval.offset_mm << " mm / "
