@@ -7,8 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build_dir=${SANITIZE_BUILD_DIR:-build-asan}
+# VKSERVO_WERROR=1 (CI): any clang warning fails the build, as any gcc one does.
+werror=OFF
+[ "${VKSERVO_WERROR:-0}" = 1 ] && werror=ON
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DVKSERVO_FUZZ=ON -DVKSERVO_BUILD_BENCH=OFF
+  -DVKSERVO_FUZZ=ON -DVKSERVO_BUILD_BENCH=OFF -DVKSERVO_WERROR=$werror
 cmake --build "$build_dir" -j "$(nproc)"
 source scripts/sanitizer_env.sh
 # The Vulkan loader unloads the driver and the validation layer when an instance goes:
