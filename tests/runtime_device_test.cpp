@@ -120,6 +120,19 @@ TEST(NoVulkanDevice, ContextSaysHowToInstallLavapipe) {
   EXPECT_THROW(runtime::list_devices(), DeviceError);
 }
 
+// VKSERVO_SUBGROUP_KERNELS=0 is the device limit subgroup=none, beside the others asked for.
+TEST(ContextOptions, SubgroupKernelsOffIsTheLimitSubgroupNone) {
+  ScopedEnv limits("VKSERVO_LIMITS", "max_invocations=128");
+  {
+    ScopedEnv off("VKSERVO_SUBGROUP_KERNELS", "0");
+    const runtime::ContextOptions options = runtime::ContextOptions::from_environment();
+    EXPECT_EQ(options.limits.subgroup_size, std::optional<uint32_t>(0));
+    EXPECT_EQ(options.limits.max_workgroup_invocations, std::optional<uint32_t>(128));
+  }
+  ScopedEnv on("VKSERVO_SUBGROUP_KERNELS", "1");
+  EXPECT_FALSE(runtime::ContextOptions::from_environment().limits.subgroup_size.has_value());
+}
+
 TEST(DeviceSelection, UnknownVkservoDeviceIsAClearError) {
   runtime::ContextOptions options;
   options.device = "no-such-gpu-anywhere";
