@@ -160,7 +160,13 @@ TEST_F(FilesTest, ImageHeadersGiveTheEncodedSize) {
 TEST_F(FilesTest, OtherImageFormatsAreRefusedBeforeDecoding) {
   std::string dicom(128, '\xd9');  // a DICOM preamble, then its magic
   dicom += "DICM\x01\x01\x01\x02SV\x95\x95";
+  // fuzz_image: a WebP header libwebp declines, then DICOM's mark (OpenCV fell through to
+  // its DICOM decoder, which aborted).
+  std::string webp_then_dicom = std::string("RIFF\xf4\x01\0\0WEBPVP8L\xe7\0\0\x01/BM", 23) + std::string(105, '\xff');
+  webp_then_dicom += "DICM";
+  webp_then_dicom += std::string(16, '\0');
   std::vector<std::string> others = {dicom,
+                                     webp_then_dicom,
                                      "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n",
                                      std::string("\x59\xA6\x6A\x95", 4) + std::string(28, '\0'),  // Sun raster
                                      std::string("\x76\x2f\x31\x01", 4) + std::string(28, '\0'),  // OpenEXR

@@ -141,8 +141,12 @@ std::optional<ImageExtent> tiff_extent(std::string_view bytes) {
 }  // namespace
 
 std::optional<ImageFormat> image_format_from_signature(std::string_view bytes) {
-  // Each signature at least as strict as the one OpenCV's decoder tests, so the decoder
-  // cv::imdecode picks for bytes that pass is the one named here.
+  // cv::imdecode asks its decoders in turn; where the one for these first bytes declines
+  // them (OpenCV's WebP check runs libwebp over the header), it goes on to the others.
+  // Those look at the first bytes too, which no other format's magic matches, but for
+  // DICOM's, which looks for "DICM" at byte 128 and aborts the process on a damaged file
+  // (fuzz_image, twice): bytes carrying that mark are not taken.
+  if (bytes.size() >= 132 && bytes.substr(128, 4) == "DICM") return std::nullopt;
   if (starts_with(bytes, "\x89PNG\r\n\x1a\n")) return ImageFormat::png;
   if (starts_with(bytes, "\xFF\xD8\xFF")) return ImageFormat::jpeg;
   if (starts_with(bytes, "BM") && bytes.size() >= 18) return ImageFormat::bmp;
