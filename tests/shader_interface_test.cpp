@@ -140,11 +140,12 @@ TEST(ShaderInterface, DamagedSpirvIsAShaderErrorNotACrash) {
   std::vector<uint32_t> copy(words.begin(), words.end());
   copy[0] = 0xDEADBEEF;
   EXPECT_THROW(runtime::reflect_shader(copy, "magic"), ShaderError);
-  // Fresh random cuts and word changes: an interface or a ShaderError, never anything else.
+  // Fresh random cuts (past the 5-word header) and word changes: an interface or a
+  // ShaderError, never anything else.
   std::mt19937 rng(std::random_device{}());
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<uint32_t> damaged(words.begin(),
-                                  words.begin() + std::uniform_int_distribution<size_t>(5, words.size())(rng));
+                                  words.begin() + std::uniform_int_distribution<size_t>(6, words.size())(rng));
     for (int k = 0; k < 3; ++k)
       damaged[std::uniform_int_distribution<size_t>(5, damaged.size() - 1)(rng)] = static_cast<uint32_t>(rng());
     try {

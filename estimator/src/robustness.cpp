@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "vkservo/core/error.hpp"
 #include "vkservo/servo/insertion_model.hpp"
@@ -90,9 +91,10 @@ RobustnessReport evaluate_robustness(Estimator& estimator, const EvalOptions& o,
 
   servo::ServoRun run = one_shot_run();
 
-  std::map<std::pair<std::string, bool>, std::unique_ptr<servo::sim::Renderer>> renderers;
+  std::map<std::tuple<std::string, double, double>, std::unique_ptr<servo::sim::Renderer>>
+      renderers;  // by sheet offset
   auto renderer_for = [&](const ConnectorData& c, cv::Point2d offset) -> const servo::sim::Renderer& {
-    auto& slot = renderers[{c.name, offset != cv::Point2d(0, 0)}];
+    auto& slot = renderers[{c.name, offset.x, offset.y}];
     if (!slot)
       slot = std::make_unique<servo::sim::Renderer>(
           servo::sim::connector_scene(servo::sim::ConnectorSpec::parse(c.name), offset),
