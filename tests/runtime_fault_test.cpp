@@ -4,7 +4,9 @@
 // crashes, hangs, nor destroys an object the device still uses (validation is on).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <thread>
@@ -108,15 +110,28 @@ TEST_F(FaultTest, AnInjectedFaultLosesTheContextAndLaterWorkIsRefused) {
   }
 }
 
-// Work long enough to outlive a 1 ms timeout on any device (2 x 48 MB per copy).
+// Work long enough to outlive a 1 ms timeout on any device: copies of 2 x 48 MB, as many
+// as take ~100 ms here (timed on a short run first). A fixed count cannot serve both a
+// fast GPU (40 copies: ~1.3 ms on an H100) and lavapipe under ASan (~0.9 s a copy).
 constexpr uint32_t kLongFloats = 12u << 20;
-constexpr int kLongCopies = 40;
+
+int copies_lasting_100ms(const runtime::ContextOptions& options) {
+  constexpr int kProbeCopies = 2;
+  CopyWork probe(options, kLongFloats, kProbeCopies);
+  probe.sequence->run();  // the first run pays for first-touch of the buffers
+  const auto start = std::chrono::steady_clock::now();
+  probe.sequence->run();
+  const double seconds_each =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / kProbeCopies;
+  return std::clamp(static_cast<int>(std::ceil(0.1 / seconds_each)), kProbeCopies, 8192);
+}
 
 TEST_F(FaultTest, WorkOutlivingItsTimeoutIsDestroyedOnlyOnceItEnds) {
   auto opts = options();
   if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
+  const int copies = copies_lasting_100ms(opts);
   opts.fence_timeout = std::chrono::milliseconds(1);
-  auto work = std::make_unique<CopyWork>(opts, kLongFloats, kLongCopies);
+  auto work = std::make_unique<CopyWork>(opts, kLongFloats, copies);
   EXPECT_EQ(run_expecting_error(*work).result(), VK_TIMEOUT);
   ASSERT_TRUE(work->context.work_in_flight());
   // Buffers, descriptors and the sequence go while the device still copies: their
@@ -134,8 +149,9 @@ TEST_F(FaultTest, WorkOutlivingItsTimeoutIsDestroyedOnlyOnceItEnds) {
 TEST_F(FaultTest, AContextDestroyedWhileItsWorkRunsLeaksInsteadOfCrashing) {
   auto opts = options();
   if (!skip_.empty()) VKSERVO_SKIP_WITHOUT_DEVICE(skip_);
+  const int copies = copies_lasting_100ms(opts);
   opts.fence_timeout = std::chrono::milliseconds(1);
-  auto work = std::make_unique<CopyWork>(opts, kLongFloats, kLongCopies);
+  auto work = std::make_unique<CopyWork>(opts, kLongFloats, copies);
   EXPECT_EQ(run_expecting_error(*work).result(), VK_TIMEOUT);
   ASSERT_TRUE(work->context.work_in_flight());
   ::testing::internal::CaptureStderr();
