@@ -33,8 +33,10 @@ struct ModelOptions {
 
   network::NetworkDesc load() const {
     network::NetworkDesc desc = network::import_onnx(model);
+    const auto crop = desc.preprocess.crop;  // the model's window stays whatever the scale
     if (scale == "caffe_mean") desc.preprocess = network::PreprocessSpec::caffe_mean_bgr();
     if (scale == "unit") desc.preprocess = network::PreprocessSpec::unit_scale(desc.preprocess.rgb);
+    desc.preprocess.crop = crop;
     if (!channel_order.empty()) desc.preprocess = desc.preprocess.with_channel_order(channel_order == "rgb");
     if (!convention.empty()) desc.convention = convention == "code" ? LabelConvention::code : LabelConvention::paper;
     return desc;

@@ -15,6 +15,7 @@ add_library(vkservo_network
   src/op_case.cpp
   src/window_size.cpp
   src/network_desc.cpp
+  src/preprocess_spec.cpp
   src/layer_factory.cpp
   src/activation_plan.cpp
   src/siamese_program.cpp

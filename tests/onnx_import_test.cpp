@@ -157,6 +157,26 @@ TEST(OnnxErrors, MissingEmptyTruncatedAndCorruptFiles) {
   expect_model_error(std::string(5000, 'x'), "test.onnx");
 }
 
+TEST(OnnxImport, ACropWindowInTheMetadataIsReadAndABadOneNamed) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  auto* entry = model.add_metadata_props();
+  entry->set_key("vkservo.crop");
+  entry->set_value("0.109375,0.1,0.5,0.75");
+  const NetworkDesc desc = network::import_onnx_bytes(model.SerializeAsString(), "test.onnx");
+  ASSERT_TRUE(desc.preprocess.crop.has_value());
+  EXPECT_EQ(desc.preprocess.crop->x, 0.109375);
+  EXPECT_EQ(desc.preprocess.crop->y, 0.1);
+  EXPECT_EQ(desc.preprocess.crop->width, 0.5);
+  EXPECT_EQ(desc.preprocess.crop->height, 0.75);
+  EXPECT_EQ(desc.preprocess.scale, network::PreprocessSpec::Scale::caffe_mean);  // the rest kept
+  EXPECT_FALSE(network::import_onnx(fixture("paper_small.onnx")).preprocess.crop.has_value());
+  for (const char* bad : {"0.5,0.5,0.6,0.1", "0,0,1", "0,0,1,1,1", "a,b,c,d", "nan,0,1,1", "0,0,0,1"}) {
+    entry->set_value(bad);
+    const std::string said = expect_model_error(model.SerializeAsString(), "vkservo.crop");
+    EXPECT_NE(said.find(bad), std::string::npos) << said;
+  }
+}
+
 TEST(OnnxErrors, ArmsWithDifferentAttributesNameTheFirstDifference) {
   onnx::ModelProto model = load_fixture("paper_small.onnx");
   // The second Conv node of the graph belongs to the first arm; find the second arm's

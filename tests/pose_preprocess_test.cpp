@@ -95,6 +95,68 @@ TEST(Preprocess, ResizesToTheNetworkInput) {
   EXPECT_FLOAT_EQ(x[100 * 227 + 50], expected.at<cv::Vec3b>(100, 50)[0] / 255.0f);
 }
 
+// The window is cut first, then resized: compared with OpenCV's resize of the same
+// pixels, picked here by hand (a quarter of 640 is 160, an eighth of 480 is 60).
+TEST(Preprocess, ACropWindowIsCutBeforeTheResize) {
+  const cv::Mat image = random_image(480, 640, CV_8UC3, 5);
+  PreprocessSpec spec = PreprocessSpec::caffe_mean_bgr();
+  spec.crop = PreprocessSpec::Crop{0.25, 0.125, 0.5, 0.75};
+  const std::vector<float> x = preprocess(image, spec, 3, 227, 227);
+  cv::Mat expected;
+  cv::resize(image(cv::Rect(160, 60, 320, 360)), expected, cv::Size(227, 227), 0, 0, cv::INTER_AREA);
+  for (int y = 0; y < 227; ++y)
+    for (int c = 0; c < 227; ++c)
+      for (int ch = 0; ch < 3; ++ch)
+        ASSERT_EQ(x[(ch * 227 + y) * 227 + c], expected.at<cv::Vec3b>(y, c)[ch] - kCaffeMeanBgr[ch]) << y << "," << c;
+  // A window the size of the input is taken as it is (no resize).
+  spec.crop = PreprocessSpec::Crop{0.25, 0.125, 227.0 / 640, 227.0 / 480};
+  const std::vector<float> same = preprocess(image, spec, 3, 227, 227);
+  EXPECT_EQ(same[5 * 227 + 7], image.at<cv::Vec3b>(60 + 5, 160 + 7)[0] - kCaffeMeanBgr[0]);
+}
+
+TEST(Preprocess, CropEdgesGoToTheNearestPixelBoundaryHalfUp) {
+  // 0.15 x 277 = 41.55 -> 42, 0.85 x 277 = 235.45 -> 235; 0.25 x 10 = 2.5 -> 3, 7.5 -> 8.
+  EXPECT_EQ(crop_pixels({0.1, 0.15, 0.75, 0.7}, cv::Size(320, 277)), cv::Rect(32, 42, 240, 193));
+  EXPECT_EQ(crop_pixels({0.25, 0.25, 0.5, 0.5}, cv::Size(10, 10)), cv::Rect(3, 3, 5, 5));
+  EXPECT_EQ(crop_pixels({0, 0, 1, 1}, cv::Size(7, 5)), cv::Rect(0, 0, 7, 5));
+}
+
+TEST(Preprocess, CropWindowsOutsideTheFrameOrMalformedAreRefused) {
+  for (const char* bad : {"0.5,0.5,0.6,0.1", "0,0,1", "0,0,1,1,1", "0,0,1,1,", "a,b,c,d", "nan,0,1,1", "0,0,-1,1",
+                          "-0.1,0,0.5,0.5", "", "0 0 1 1"}) {
+    try {
+      PreprocessSpec::Crop::parse(bad);
+      ADD_FAILURE() << "'" << bad << "' was read as a crop window";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(std::string("'") + bad + "'"), std::string::npos) << error.what();
+    }
+  }
+  // A window too small for the frame it is given leaves no pixel.
+  PreprocessSpec spec;
+  spec.crop = PreprocessSpec::Crop{0, 0, 0.2, 0.2};
+  try {
+    preprocess(random_image(2, 2, CV_8UC3, 6), spec, 3, 4, 4, "frame 9");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("frame 9 (2x2) leaves no pixels in the model's crop window 0,0,0.2,0.2"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(Preprocess, CropWindowTextReadsBackExactly) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> fraction(0, 0.5);
+  for (int i = 0; i < 200; ++i) {
+    const PreprocessSpec::Crop crop{fraction(rng), fraction(rng), fraction(rng) + 1e-3, fraction(rng) + 1e-3};
+    const PreprocessSpec::Crop back = PreprocessSpec::Crop::parse(crop.str());
+    ASSERT_EQ(back.x, crop.x);
+    ASSERT_EQ(back.y, crop.y);
+    ASSERT_EQ(back.width, crop.width);
+    ASSERT_EQ(back.height, crop.height);
+  }
+}
+
 TEST(Preprocess, BadImagesAreRefused) {
   const PreprocessSpec spec;
   EXPECT_THROW(preprocess(cv::Mat(), spec, 3, 4, 4), InputError);

@@ -27,8 +27,13 @@ def build(arch: str, width: float, size: tuple[int, int], seed: int) -> vkservo_
     return vkservo_models.ARCHITECTURES[arch](width, size).eval()
 
 
+def crop_metadata(crop: tuple[float, float, float, float]) -> str:
+    """vkservo.crop's value: x,y,width,height, each float in its shortest exact form."""
+    return ",".join(repr(float(v)) for v in crop)
+
+
 def export(net: vkservo_models.Siamese, arch: str, path: Path, label_convention: str = "paper",
-           opset: int = 13) -> None:
+           opset: int = 13, crop: tuple[float, float, float, float] | None = None) -> None:
     h, w = net.input_size
     a, b = torch.zeros(1, 3, h, w), torch.zeros(1, 3, h, w)
     torch.onnx.export(net, (a, b), str(path), input_names=["image_a", "image_b"], output_names=["pose"],
@@ -37,6 +42,8 @@ def export(net: vkservo_models.Siamese, arch: str, path: Path, label_convention:
     meta = dict(vkservo_models.PREPROCESS[arch])
     meta.update({"vkservo.architecture": arch, "vkservo.label_convention": label_convention,
                  "vkservo.quaternion_order": "wxyz", "vkservo.input_height": str(h), "vkservo.input_width": str(w)})
+    if crop is not None:
+        meta["vkservo.crop"] = crop_metadata(crop)
     for key, value in meta.items():
         entry = model.metadata_props.add()
         entry.key, entry.value = key, value

@@ -25,7 +25,9 @@ import torch.nn as nn
 from onnx import numpy_helper
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import export_onnx  # noqa: E402
 import make_fixtures  # noqa: E402
+import train  # noqa: E402
 import vkservo_models  # noqa: E402
 
 FIXTURES = Path(__file__).resolve().parent.parent / "tests" / "fixtures"
@@ -122,10 +124,30 @@ def write_golden(net: nn.Module, path: Path) -> None:
             f.write(a.tobytes() + b.tobytes() + pose.tobytes())
 
 
-def add_metadata(path: Path) -> None:
+def write_cropped_golden(net: nn.Module, path: Path) -> None:
+    """As write_golden, but the images are the whole frames and PyTorch sees them cut to
+    CROP and resized by tools/train.py's prepare, as training does."""
+    left, right = (cv2.imread(str(FIXTURES / f"aloe_{side}.jpg")) for side in ("left", "right"))
+    pairs = [(left, right), (right, left)]
+    with open(path, "wb") as f:
+        f.write(b"VKSG" + np.array([1, len(pairs), *left.shape[:2]], "<u4").tobytes())
+        for a, b in pairs:
+            with torch.no_grad():
+                raw = net(*(torch.from_numpy(train.prepare(x, "vsnet", SIZE, CROP))[None] for x in (a, b)))[0]
+            pose = torch.cat([raw[:3], raw[3:] / raw[3:].norm()]).numpy().astype("<f4")
+            f.write(a.tobytes() + b.tobytes() + pose.tobytes())
+
+
+# The crop variant's window: edges at 32 and 272 of 320 columns, 41.55 -> 42 and 235.45 ->
+# 235 of 277 rows (rounding both ways), then shrunk to SIZE.
+CROP = (0.1, 0.15, 0.75, 0.7)
+
+
+def add_metadata(path: Path, crop: tuple[float, float, float, float] | None = None) -> None:
     model = onnx.load(str(path))
+    extra = {"vkservo.crop": export_onnx.crop_metadata(crop)} if crop else {}
     for key, value in {**vkservo_models.PREPROCESS["vsnet"], "vkservo.architecture": "vsnet",
-                       "vkservo.label_convention": "paper"}.items():
+                       "vkservo.label_convention": "paper", **extra}.items():
         entry = model.metadata_props.add()
         entry.key, entry.value = key, value
     onnx.save(model, str(path))
@@ -216,6 +238,9 @@ VARIANTS = {
     "torchvision_alexnet": ("the published class layout on `torchvision.models.alexnet()`: its `features`, "
                             "avgpool unused",
                             TorchvisionVSNet, {}, None),
+    "crop_window": ("a crop window in the metadata (`vkservo.crop`, `tools/train.py --crop`): each frame cut "
+                    "before the resize; PyTorch fed by train.py's own preprocessing",
+                    lambda: PublishedVSNet("view_size0_k"), {}, None),
 }
 for opset in range(9, 18):
     if opset != 13:  # 13 is every other variant's
@@ -234,9 +259,10 @@ def export(name: str, out: Path) -> str:
     net.eval()  # a training-mode export leaves the module in training mode
     if rewrite:
         rewrite(path)
-    add_metadata(path)
+    crop = CROP if name == "crop_window" else None
+    add_metadata(path, crop)
     onnx.checker.check_model(onnx.load(str(path)))
-    write_golden(net, out / f"{name}.golden")
+    (write_cropped_golden if crop else write_golden)(net, out / f"{name}.golden")
     return what
 
 

@@ -15,7 +15,8 @@ epoch) is written; --resume continues from the last one. The validation split gi
 mean per-axis error in mm and degrees. At the end (or when --minutes runs out) the best
 model by validation error is exported to ONNX for vkservo (out/model.onnx).
 
-Images are prepared exactly as vkservo prepares them (network/preprocess.hpp): resized
+Images are prepared exactly as vkservo prepares them (network/preprocess.hpp): cut to
+the --crop window when one is given (recorded in the model as vkservo.crop), resized
 with area interpolation to the input size, then BGR minus the Caffe mean (paper) or RGB
 / 255 (vsnet).
 """
@@ -43,8 +44,34 @@ CAFFE_MEAN_BGR = np.array([104.0, 117.0, 123.0], dtype=np.float32)
 W_TRANSLATION = 0.99
 
 
-def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int]) -> np.ndarray:
+def crop_pixels(crop: tuple[float, float, float, float], rows: int, cols: int) -> tuple[int, int, int, int]:
+    """A crop window (fractions x, y, width, height) as pixel edges left, top, right, bottom:
+    each at the nearest pixel boundary, half up (network/preprocess.hpp's crop_pixels)."""
+    x, y, w, h = crop
+    edge = lambda fraction, pixels: math.floor(fraction * pixels + 0.5)  # noqa: E731
+    left, right, top, bottom = edge(x, cols), edge(x + w, cols), edge(y, rows), edge(y + h, rows)
+    if left < 0 or top < 0 or right > cols or bottom > rows or right <= left or bottom <= top:
+        raise SystemExit(f"crop window {crop} leaves no pixels of a {cols}x{rows} frame")
+    return left, top, right, bottom
+
+
+def parse_crop(text: str) -> tuple[float, float, float, float]:
+    """--crop x,y,width,height in fractions of the frame (vkservo's PreprocessSpec::Crop)."""
+    try:
+        x, y, w, h = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': expected x,y,width,height as fractions of the frame")
+    if x < 0 or y < 0 or w <= 0 or h <= 0 or x + w > 1 + 1e-9 or y + h > 1 + 1e-9:
+        raise argparse.ArgumentTypeError(f"'{text}' is not inside the frame")
+    return x, y, w, h
+
+
+def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int],
+            crop: tuple[float, float, float, float] | None = None) -> np.ndarray:
     h, w = size
+    if crop is not None:
+        left, top, right, bottom = crop_pixels(crop, *image_bgr.shape[:2])
+        image_bgr = image_bgr[top:bottom, left:right]
     if image_bgr.shape[0] != h or image_bgr.shape[1] != w:
         shrinking = image_bgr.shape[0] > h or image_bgr.shape[1] > w
         image_bgr = cv2.resize(image_bgr, (w, h), interpolation=cv2.INTER_AREA if shrinking else cv2.INTER_LINEAR)
@@ -94,7 +121,8 @@ def label(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 class Dataset:
     """The samples of one split of several dataset directories, images preprocessed once."""
 
-    def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int]):
+    def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int],
+                 crop: tuple[float, float, float, float] | None = None):
         self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector (or sample group): images, poses
         for directory in directories:
             images, poses = [], []
@@ -110,7 +138,7 @@ class Dataset:
                 image = cv2.imread(str(directory / row[0]), cv2.IMREAD_COLOR)
                 if image is None:
                     raise SystemExit(f"{directory / row[0]}: cannot read")
-                images.append(prepare(image, arch, size))
+                images.append(prepare(image, arch, size, crop))
                 values = np.array([float(v) for v in row[2:9]])
                 poses.append(pose_matrix(values[:3], values[3:]))
             step = group or len(images)
@@ -187,6 +215,8 @@ def main() -> None:
     p.add_argument("--width", type=float, default=0.25)
     p.add_argument("--height", type=int, default=227)
     p.add_argument("--width-px", type=int, default=227)
+    p.add_argument("--crop", type=parse_crop, help="x,y,width,height: the part of the frame the network sees, in "
+                   "fractions of its width and height (cut before the resize; recorded in the model)")
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--pairs-per-epoch", type=int, default=20000)
@@ -210,8 +240,8 @@ def main() -> None:
     size = (args.height, args.width_px)
     args.out.mkdir(parents=True, exist_ok=True)
 
-    train = Dataset(args.data, "train", args.arch, size)
-    val = Dataset(args.data, "val", args.arch, size)
+    train = Dataset(args.data, "train", args.arch, size, args.crop)
+    val = Dataset(args.data, "val", args.arch, size, args.crop)
     val_pairs = val.all_pairs(args.val_pairs, np.random.default_rng(0))
     print(f"train: {sum(len(g[0]) for g in train.groups)} samples ({train.pair_count()} pairs), "
           f"val: {len(val_pairs)} pairs", flush=True)
@@ -273,7 +303,7 @@ def main() -> None:
             break
 
     net.load_state_dict(torch.load(args.out / "best.pt"))
-    export_onnx.export(net.eval(), args.arch, args.out / "model.onnx")
+    export_onnx.export(net.eval(), args.arch, args.out / "model.onnx", crop=args.crop)
     print(f"wrote {args.out / 'model.onnx'} (best validation score {best:.3f} mm+deg)", flush=True)
 
 

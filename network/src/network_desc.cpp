@@ -113,12 +113,4 @@ NetworkDesc vsnet_network(float width, uint32_t height, uint32_t image_width, ui
   return desc;
 }
 
-std::string PreprocessSpec::str() const {
-  std::string text = scale == Scale::caffe_mean ? "0-255 minus mean (" : "scaled to [0, 1]";
-  if (scale == Scale::caffe_mean)
-    text += std::to_string(mean[0]).substr(0, 5) + ", " + std::to_string(mean[1]).substr(0, 5) + ", " +
-            std::to_string(mean[2]).substr(0, 5) + ")";
-  return text + (rgb ? ", RGB" : ", BGR");
-}
-
 }  // namespace vkservo::network

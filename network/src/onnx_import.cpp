@@ -444,27 +444,34 @@ void check_tail(GraphIndex& g) {
   }
 }
 
-void read_metadata(const onnx::ModelProto& model, NetworkDesc& desc) {
+void read_metadata(const GraphIndex& g, const onnx::ModelProto& model, NetworkDesc& desc) {
   for (const auto& entry : model.metadata_props()) {
     const std::string& key = entry.key();
     const std::string& value = entry.value();
     if (key == "vkservo.preprocess") {
       if (value == "caffe_mean") desc.preprocess = PreprocessSpec::caffe_mean_bgr();
       else if (value == "unit_scale") desc.preprocess.scale = PreprocessSpec::Scale::unit;
-      else throw ModelError("metadata vkservo.preprocess=" + value + " is not caffe_mean or unit_scale");
+      else g.fail("metadata vkservo.preprocess=" + value + " is not caffe_mean or unit_scale");
     } else if (key == "vkservo.label_convention") {
       if (value == "paper") desc.convention = LabelConvention::paper;
       else if (value == "code") desc.convention = LabelConvention::code;
-      else throw ModelError("metadata vkservo.label_convention=" + value + " is not paper or code");
+      else g.fail("metadata vkservo.label_convention=" + value + " is not paper or code");
     } else if (key == "vkservo.architecture") {
       desc.architecture = value;
     }
   }
+  // After vkservo.preprocess, which sets the whole spec.
   for (const auto& entry : model.metadata_props())
     if (entry.key() == "vkservo.channel_order") {
       if (entry.value() != "rgb" && entry.value() != "bgr")
-        throw ModelError("metadata vkservo.channel_order=" + entry.value() + " is not rgb or bgr");
+        g.fail("metadata vkservo.channel_order=" + entry.value() + " is not rgb or bgr");
       desc.preprocess = desc.preprocess.with_channel_order(entry.value() == "rgb");
+    } else if (entry.key() == "vkservo.crop") {
+      try {
+        desc.preprocess.crop = PreprocessSpec::Crop::parse(entry.value());
+      } catch (const InputError& error) {
+        g.fail(std::string("metadata vkservo.crop: ") + error.what());
+      }
     }
 }
 
@@ -537,7 +544,7 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
     g.fail("the last dense layer '" + desc.head.back().name + "' has " + std::to_string(last ? last->out_features : 0) +
            " outputs; a pose needs 7 (translation, quaternion)");
   check_tail(g);
-  read_metadata(model, desc);
+  read_metadata(g, model, desc);
   return desc;
 }
 

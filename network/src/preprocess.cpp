@@ -3,11 +3,25 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/core/image_file.hpp"
 
 namespace vkservo::network {
+
+cv::Rect crop_pixels(const PreprocessSpec::Crop& crop, cv::Size frame, const std::string& what) {
+  const auto edge = [](double fraction, int pixels) {
+    return static_cast<int>(std::floor(fraction * pixels + 0.5));
+  };
+  const int left = edge(crop.x, frame.width), right = edge(crop.x + crop.width, frame.width);
+  const int top = edge(crop.y, frame.height), bottom = edge(crop.y + crop.height, frame.height);
+  if (left < 0 || top < 0 || right > frame.width || bottom > frame.height || right <= left || bottom <= top)
+    throw InputError(what + " (" + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                     ") leaves no pixels in the model's crop window " + crop.str());
+  return {left, top, right - left, bottom - top};
+}
 
 std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, uint32_t channels, uint32_t height,
                               uint32_t width, const std::string& what) {
@@ -32,6 +46,7 @@ std::vector<float> preprocess(const cv::Mat& image, const PreprocessSpec& spec, 
   else converted = bgr;
   if (channels == 3 && spec.rgb) cv::cvtColor(converted, converted, cv::COLOR_BGR2RGB);
 
+  if (spec.crop) converted = converted(crop_pixels(*spec.crop, converted.size(), what));
   cv::Mat sized = converted;
   if (converted.rows != static_cast<int>(height) || converted.cols != static_cast<int>(width)) {
     const bool shrinking = converted.rows > static_cast<int>(height) || converted.cols > static_cast<int>(width);
