@@ -165,7 +165,7 @@ void add_eval_command(CLI::App& app) {
   command
       ->add_option("--robustness", o->robustness_pairs,
                    "one-shot pairs per condition of the robustness table (light, occlusion, blur, noise, the "
-                   "connector moved, the held-out one; 0: none)")
+                   "connector off its place in the frame, the held-out one; 0: none)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
   command->callback([o] {

@@ -279,7 +279,7 @@ if(TARGET vkservo_cli)
   set(eval_robust_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-robustness-cli)
   add_test(NAME cli.eval_robustness COMMAND sh -c "rm -rf '${eval_robust_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_robust_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_robust_dir}/data' --connectors B1 --pairs 0 --trials 0 --hard-tests 0 --robustness 2 --out '${eval_robust_dir}/out' && wc -l < '${eval_robust_dir}/out/robustness.csv'")
   set_tests_properties(cli.eval_robustness PROPERTIES ENVIRONMENT "VKSERVO_CACHE_DIR=none;VKSERVO_TUNE=off"
-    PASS_REGULAR_EXPRESSION "insertion trials: not run.*robustness .*even light .* 2\n.*occlusion 30% .*connector moved 20 mm.*robustness.csv.*\n17\n")
+    PASS_REGULAR_EXPRESSION "insertion trials: not run.*robustness .*even light .* 2\n.*occlusion 30% .*connector 22 mm off its place.*robustness.csv.*\n17\n")
   add_test(NAME cli.eval_wide_model_needs_known_tilt COMMAND vkservo_cli eval --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx
     --wide-model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx --data ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   set_tests_properties(cli.eval_wide_model_needs_known_tilt PROPERTIES PASS_REGULAR_EXPRESSION "take part in the known-tilt trials: add --known-tilt")

@@ -118,6 +118,22 @@ def label(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.concatenate([d[:3, 3], q]).astype(np.float32)
 
 
+def onnx_weights(path: Path, net: torch.nn.Module) -> dict:
+    """A model's weights from an ONNX file this tool exported (a shipped model): its
+    initializers carry the parameters' names."""
+    import onnx
+    from onnx import numpy_helper
+    stored = {t.name: numpy_helper.to_array(t) for t in onnx.load(str(path)).graph.initializer}
+    state = {}
+    for name, tensor in net.state_dict().items():
+        if name not in stored or stored[name].shape != tuple(tensor.shape):
+            found = stored[name].shape if name in stored else "nothing"
+            raise SystemExit(f"{path}: weight {name} {tuple(tensor.shape)} not found (got {found}); "
+                             "is it this --arch and --width?")
+        state[name] = torch.from_numpy(stored[name].copy())
+    return state
+
+
 class Dataset:
     """The samples of one split of several dataset directories, images preprocessed once."""
 
@@ -230,8 +246,9 @@ def main() -> None:
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
-    p.add_argument("--init", type=Path, help="start from these weights (a best.pt, or a checkpoint.pt) with a fresh "
-                   "optimiser and schedule: fine-tuning, e.g. the shipped model's on your own images")
+    p.add_argument("--init", type=Path, help="start from these weights (a best.pt, a checkpoint.pt, or an ONNX file "
+                   "this tool exported, e.g. models/paper-w025.onnx) with a fresh optimiser and schedule: "
+                   "fine-tuning, e.g. the shipped model's on your own images")
     args = p.parse_args()
     import os
     torch.set_num_threads(args.threads or os.cpu_count() or 1)
@@ -253,7 +270,7 @@ def main() -> None:
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimiser, milestones=milestones, gamma=0.5)
     start_epoch, best, history = 0, math.inf, []
     if args.init:
-        state = torch.load(args.init)
+        state = onnx_weights(args.init, net) if args.init.suffix == ".onnx" else torch.load(args.init)
         net.load_state_dict(state.get("model", state))
         print(f"weights from {args.init}", flush=True)
     checkpoint = args.out / "checkpoint.pt"

@@ -25,7 +25,9 @@ using servo::sim::RenderOptions;
 struct Condition {
   std::string name;
   bool held_out = false;              // A2's row: the connector no model was trained on
-  cv::Point2d sheet_offset_mm{0, 0};  // the connector (and base) moved on the sheet
+  // The connector (and base) moved on the sheet while the poses stay: both images show it
+  // that far from where every training image had it (the view around it is plain paper).
+  cv::Point2d sheet_offset_mm{0, 0};
   std::function<std::pair<RenderOptions, RenderOptions>(std::mt19937&)> looks;
 };
 
@@ -54,7 +56,7 @@ std::vector<Condition> conditions() {
       {"occlusion 30% (current image)", false, {0, 0}, occluded(0.3)},
       {"blur sigma 2 px", false, {0, 0}, [blur](std::mt19937&) { return same(blur); }},
       {"sensor noise sigma 8", false, {0, 0}, [noise](std::mt19937&) { return same(noise); }},
-      {"connector moved 20 mm on the sheet", false, {20, -10}, plain},
+      {"connector 22 mm off its place in the frame", false, {20, -10}, plain},
       {"unseen connector (held out): even light", true, {0, 0}, plain},
       {"unseen connector (held out): random lighting",
        true,

@@ -2,7 +2,7 @@
 // Where the network breaks: the paper's one-shot experiment (reference image at a test
 // pose, current image at another, one estimate, one move) under one condition at a time
 // (even light, the training mix of lighting, occlusion, blur, sensor noise, the connector
-// moved on the sheet, the connector held out of training). Per condition: the single-shot
+// off its place in the frame, the connector held out of training). Per condition: the single-shot
 // error of the estimate (per axis, mean absolute) and the share of one-shot insertions by
 // the paper's tolerance table.
 #include <cstdint>
