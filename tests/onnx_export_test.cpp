@@ -1,8 +1,9 @@
 // Models as people export them from PyTorch 1.13 (tools/make_export_fixtures.py, run by
 // ctest into the build tree: the published VSNet forward, every flatten form, dynamic
 // batch, no constant folding, opsets 9-17, training-mode Dropout, weights as inputs or
-// Constant nodes, torchvision's AlexNet layout): each loads and matches PyTorch's output
-// on real images; the exports it must refuse name the node and the problem.
+// Constant nodes, torchvision's AlexNet layout, a crop window in the metadata): each loads
+// and matches PyTorch's output on real images (the crop variant's through train.py's own
+// preprocessing of the whole frames); the exports it must refuse name the node and the problem.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -35,7 +36,7 @@ class OnnxExports : public VulkanTest {};
 
 TEST_F(OnnxExports, EveryExportLoadsAndMatchesPyTorch) {
   const auto variants = read_list("manifest.txt");
-  ASSERT_GE(variants.size(), 22u) << "no manifest in " << kExports << " (ctest's onnx_exports.generate writes it)";
+  ASSERT_GE(variants.size(), 23u) << "no manifest in " << kExports << " (ctest's onnx_exports.generate writes it)";
   for (const auto& [name, what] : variants) {
     SCOPED_TRACE(name + ": " + what);
     network::NetworkDesc desc;

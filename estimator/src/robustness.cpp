@@ -24,7 +24,7 @@ using servo::sim::RenderOptions;
 // reference and the current image (the current one drawn anew by the camera for its frame).
 struct Condition {
   std::string name;
-  bool held_out = false;              // A2's row: the connector no model was trained on
+  bool held_out = false;  // A2's row: the connector no model was trained on
   // The connector (and base) moved on the sheet while the poses stay: both images show it
   // that far from where every training image had it (the view around it is plain paper).
   cv::Point2d sheet_offset_mm{0, 0};

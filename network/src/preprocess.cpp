@@ -12,9 +12,7 @@
 namespace vkservo::network {
 
 cv::Rect crop_pixels(const PreprocessSpec::Crop& crop, cv::Size frame, const std::string& what) {
-  const auto edge = [](double fraction, int pixels) {
-    return static_cast<int>(std::floor(fraction * pixels + 0.5));
-  };
+  const auto edge = [](double fraction, int pixels) { return static_cast<int>(std::floor(fraction * pixels + 0.5)); };
   const int left = edge(crop.x, frame.width), right = edge(crop.x + crop.width, frame.width);
   const int top = edge(crop.y, frame.height), bottom = edge(crop.y + crop.height, frame.height);
   if (left < 0 || top < 0 || right > frame.width || bottom > frame.height || right <= left || bottom <= top)

@@ -1,7 +1,8 @@
 #pragma once
 // Images (OpenCV, any size, 8-bit BGR, BGRA or gray) to network input tensors (C x H x W
-// floats): cut to the spec's crop window when it has one, resized to the network's input (area interpolation when shrinking, linear
-// when enlarging), channels reordered, scaled as the model's PreprocessSpec says:
+// floats): cut to the spec's crop window when it has one, resized to the network's input
+// (area interpolation when shrinking, linear when enlarging), channels reordered, scaled as
+// the model's PreprocessSpec says:
 //   caffe_mean: 0-255 values minus the per-channel mean (the paper's CaffeNet arms)
 //   unit:       values / 255 in [0, 1] (VSNet)
 // An empty image, another depth or channel count is an InputError naming it.
