@@ -131,6 +131,13 @@ TEST(Preprocess, CropWindowsOutsideTheFrameOrMalformedAreRefused) {
       EXPECT_NE(std::string(error.what()).find(std::string("'") + bad + "'"), std::string::npos) << error.what();
     }
   }
+  // A model's metadata may hold anything: the message quotes the start of it only.
+  try {
+    PreprocessSpec::Crop::parse(std::string(100000, '7'));
+    ADD_FAILURE() << "a 100000-digit number was read as a crop window";
+  } catch (const InputError& error) {
+    EXPECT_LT(std::string(error.what()).size(), 300u);
+  }
   // A window too small for the frame it is given leaves no pixel.
   PreprocessSpec spec;
   spec.crop = PreprocessSpec::Crop{0, 0, 0.2, 0.2};

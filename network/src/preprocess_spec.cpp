@@ -27,7 +27,9 @@ std::string PreprocessSpec::Crop::str() const {
 }
 
 PreprocessSpec::Crop PreprocessSpec::Crop::parse(const std::string& text) {
-  const std::string expected = "crop window '" + text + "': expected x,y,width,height as fractions of the frame";
+  // Quoted as given, cut short: the text comes from a model file, and may be anything.
+  const std::string quoted = "crop window '" + (text.size() > 80 ? text.substr(0, 80) + "..." : text) + "'";
+  const std::string expected = quoted + ": expected x,y,width,height as fractions of the frame";
   double v[4];
   const char* at = text.data();
   const char* const end = text.data() + text.size();
@@ -40,7 +42,7 @@ PreprocessSpec::Crop PreprocessSpec::Crop::parse(const std::string& text) {
   if (at != end) throw InputError(expected);
   constexpr double kSlack = 1e-9;  // x + width written as decimals may sum a hair past 1
   if (v[0] < 0 || v[1] < 0 || v[2] <= 0 || v[3] <= 0 || v[0] + v[2] > 1 + kSlack || v[1] + v[3] > 1 + kSlack)
-    throw InputError("crop window '" + text + "' is not inside the frame (x, y >= 0; width, height > 0; x + width " +
+    throw InputError(quoted + " is not inside the frame (x, y >= 0; width, height > 0; x + width " +
                      "and y + height at most 1)");
   return {v[0], v[1], v[2], v[3]};
 }
