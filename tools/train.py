@@ -134,6 +134,15 @@ def onnx_weights(path: Path, net: torch.nn.Module) -> dict:
     return state
 
 
+def onnx_crop(path: Path) -> tuple[float, float, float, float] | None:
+    """The crop window an ONNX model records (vkservo.crop), if any."""
+    import onnx
+    for entry in onnx.load(str(path), load_external_data=False).metadata_props:
+        if entry.key == "vkservo.crop":
+            return parse_crop(entry.value)
+    return None
+
+
 class Dataset:
     """The samples of one split of several dataset directories, images preprocessed once."""
 
@@ -256,6 +265,10 @@ def main() -> None:
     rng = np.random.default_rng(args.seed)
     size = (args.height, args.width_px)
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.init and args.init.suffix == ".onnx" and args.crop is None:
+        args.crop = onnx_crop(args.init)  # fine-tuning a crop model keeps its window
+        if args.crop is not None:
+            print(f"crop window {export_onnx.crop_metadata(args.crop)} from {args.init}", flush=True)
 
     train = Dataset(args.data, "train", args.arch, size, args.crop)
     val = Dataset(args.data, "val", args.arch, size, args.crop)
