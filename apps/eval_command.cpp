@@ -13,6 +13,7 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/estimator/evaluation.hpp"
+#include "vkservo/estimator/one_shot_forecast.hpp"
 #include "vkservo/estimator/robustness.hpp"
 
 namespace vkservo::apps {
@@ -84,6 +85,8 @@ void print_single_shot(const eval::EvalReport& report, const EvalCommandOptions&
   print_totals(report, eval::both_orders);
   std::cout << "both orders, and the reference's tilt known (roll and pitch from the kinematics, known_tilt.hpp):\n";
   print_totals(report, eval::known_tilt);
+  if (!report.training_pairs.empty() || !report.held_pairs.empty())
+    std::cout << "\n" << eval::one_shot_forecast_table(eval::one_shot_forecast(report.training_pairs, report.held_pairs));
 }
 
 void print_trials_and_cases(const eval::EvalReport& report, const EvalCommandOptions& o) {

@@ -3,7 +3,7 @@
 # paper's evaluation on the simulator's data.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(vkservo_estimator src/network_estimator.cpp src/estimator.cpp src/evaluation.cpp src/robustness.cpp
-  src/model_files.cpp)
+  src/one_shot_forecast.cpp src/model_files.cpp)
 add_library(vkservo::estimator ALIAS vkservo_estimator)
 set_target_properties(vkservo_estimator PROPERTIES EXPORT_NAME estimator)
 target_include_directories(vkservo_estimator PUBLIC

@@ -38,7 +38,7 @@ add_test(NAME readme.importer_table COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOU
 python3 '${CMAKE_CURRENT_SOURCE_DIR}/readme_importer_table.py' '${CMAKE_SOURCE_DIR}/docs/reference.md' '${CMAKE_CURRENT_BINARY_DIR}/export-list.txt'")
 vkservo_test(pose_tests pose_preprocess_test.cpp device_limits_test.cpp)
 vkservo_test(shipped_model_tests shipped_model_test.cpp)
-vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp track_video_test.cpp)
+vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp one_shot_forecast_test.cpp track_video_test.cpp)
 target_link_libraries(estimator_tests PRIVATE vkservo_estimator)
 target_compile_definitions(estimator_tests PRIVATE VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   VKSERVO_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -269,7 +269,7 @@ if(TARGET vkservo_cli)
   set(eval_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli)
   add_test(NAME cli.eval COMMAND sh -c "rm -rf '${eval_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_dir}/data' --connectors B1 --pairs 4 --trials 1 --known-tilt --wide-model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --hard-connector B1 --hard-tests 1 --out '${eval_dir}/out'")
   set_tests_properties(cli.eval PROPERTIES ENVIRONMENT "VKSERVO_VALIDATION=1;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*insertion trials.*the wide model .*paper_small.onnx for far starts.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    PASS_REGULAR_EXPRESSION "B1 .* 4\n.*both orders of each pair.*tilt known [(]roll.*one-shot forecast .*training +today .*training +x [0-9.]+ +50.0%.*insertion trials.*the wide model .*paper_small.onnx for far starts.*known tilt.*hard cases [(]B1.* 30% .*hard_cases.csv" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   # --pairs 0: no single shot, said so (a table of n = 1 would be one identical pair).
   set(eval_pairs0_dir ${CMAKE_CURRENT_BINARY_DIR}/eval-cli-pairs0)
   add_test(NAME cli.eval_pairs_0_runs_no_single_shot COMMAND sh -c "rm -rf '${eval_pairs0_dir}' && '$<TARGET_FILE:vkservo_cli>' dataset --out '${eval_pairs0_dir}/data/B1' --connector B1 --count 20 --seed 3 > /dev/null 2>&1 && '$<TARGET_FILE:vkservo_cli>' eval --model '${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx' --data '${eval_pairs0_dir}/data' --connectors B1 --pairs 0 --trials 0 --hard-tests 0")

@@ -143,6 +143,24 @@ TEST_F(EvaluationTest, SingleShotMatchesPairByPairEstimates) {
   EXPECT_NEAR(b1.single_shot[eval::one_order][0], sum_x / 9, kTolerance);
   EXPECT_NEAR(report.training[eval::one_order][0], sum_x / 9, kTolerance);
   EXPECT_EQ(report.held[eval::one_order].count, 0);
+
+  // The pairs the one-shot forecast reads: reference != current, the estimate's error and
+  // the end error of the one shot that moves by it.
+  ASSERT_EQ(b1.pairs.size(), 6u);
+  ASSERT_EQ(report.training_pairs.size(), 6u);
+  EXPECT_TRUE(report.held_pairs.empty());
+  size_t k = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) continue;
+      const eval::PairOutcome& got = b1.pairs[k++];
+      const AxisErrors single = axis_errors(delta[i][j], pair_label(test[i].t_d2e, test[j].t_d2e, convention));
+      const AxisErrors end = axis_errors(reference_from_label(delta[i][j], test[j].t_d2e, convention), test[i].t_d2e);
+      EXPECT_NEAR(got.single_shot.x_mm, single.x_mm, kTolerance) << i << "," << j;
+      EXPECT_NEAR(got.single_shot.yaw_deg, single.yaw_deg, kTolerance) << i << "," << j;
+      EXPECT_NEAR(got.one_shot_end.max_translation_mm(), end.max_translation_mm(), kTolerance) << i << "," << j;
+      EXPECT_NEAR(got.one_shot_end.max_rotation_deg(), end.max_rotation_deg(), kTolerance) << i << "," << j;
+    }
 }
 
 TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {

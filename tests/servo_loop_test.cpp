@@ -1,6 +1,7 @@
 // The servo loop with oracle estimators (no device, no network), and the insertion model.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "vkservo/core/angles.hpp"
@@ -45,6 +46,41 @@ TEST(InsertionModel, TheIssuesExamplesAndBeyondTheTable) {
   EXPECT_TRUE(insertion_succeeds(e));  // judged by its largest components: (0.55, 0.2) -> cell (0.6, 0.25)
   e.pitch_deg = 0.3;
   EXPECT_FALSE(insertion_succeeds(e));  // (0.55, 0.3) -> cell (0.6, 0.5)
+}
+
+AxisErrors scaled(const AxisErrors& e, double s) {
+  return {s * e.x_mm, s * e.y_mm, s * e.z_mm, s * e.roll_deg, s * e.pitch_deg, s * e.yaw_deg};
+}
+
+TEST(InsertionModel, LargestInsertingScaleWorkedByHand) {
+  AxisErrors e;
+  e.y_mm = 0.3;
+  EXPECT_DOUBLE_EQ(largest_inserting_scale(e), 2.0);  // 0.6 mm at no rotation
+  e.pitch_deg = 0.5;
+  // Cells (0.6 mm, 0.25 deg) 0.5x, (0.4, 0.5) 1x, (0.3, 0.75) 1x, (0.2, 1.25) 0.67x: 1x.
+  EXPECT_DOUBLE_EQ(largest_inserting_scale(e), 1.0);
+  e.y_mm = 0;
+  EXPECT_DOUBLE_EQ(largest_inserting_scale(e), 4.0);  // 2.0 deg at no translation
+  EXPECT_EQ(largest_inserting_scale(AxisErrors{}), std::numeric_limits<double>::infinity());
+  e.roll_deg = NAN;
+  EXPECT_EQ(largest_inserting_scale(e), 0.0);
+  e.roll_deg = 0, e.z_mm = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(largest_inserting_scale(e), 0.0);
+}
+
+TEST(InsertionModel, LargestInsertingScaleIsWhereTheTableFlips) {
+  // Against the table lookup itself on fresh random errors: inserted just below the
+  // scale, not just above it (the lookup's grid rounding is the independent path).
+  const unsigned seed = std::random_device{}();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> mm(0, 1.0), deg(0, 3.0);
+  for (int k = 0; k < 2000; ++k) {
+    const AxisErrors e{mm(rng), mm(rng), mm(rng), deg(rng), deg(rng), deg(rng)};
+    const double s = largest_inserting_scale(e);
+    ASSERT_GT(s, 0) << "seed " << seed;
+    EXPECT_TRUE(insertion_succeeds(scaled(e, s * (1 - 1e-6)))) << "seed " << seed << " pair " << k;
+    EXPECT_FALSE(insertion_succeeds(scaled(e, s * (1 + 1e-6)))) << "seed " << seed << " pair " << k;
+  }
 }
 
 // The oracle ignores images: the loop's logic alone, fast.

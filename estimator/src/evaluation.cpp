@@ -56,6 +56,10 @@ void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, cons
       const Pose target = servo::with_known_tilt(reference_from_label(estimate[both_orders], current, convention),
                                                  servo::KnownTilt::of_reference(test[i].t_d2e, renderer.camera()));
       estimate[known_tilt] = pair_label(target, current, convention);
+      if (i != j)
+        result.pairs.push_back({axis_errors(estimate[one_order], truth),
+                                axis_errors(reference_from_label(estimate[one_order], current, convention),
+                                            test[i].t_d2e)});
       for (int m = 0; m < method_count; ++m) {
         const AxisErrors e = axis_errors(estimate[m], truth);
         result.single_shot[m].add(e);
@@ -243,6 +247,8 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
     for (int m = 0; m < method_count; ++m)
       (result.held_out ? report.held : report.training)[m].add(result.single_shot[m]);
     (result.held_out ? report.held_trials : report.training_trials).add(result.trials);
+    std::vector<PairOutcome>& pairs = result.held_out ? report.held_pairs : report.training_pairs;
+    pairs.insert(pairs.end(), result.pairs.begin(), result.pairs.end());
   }
   report.single_shot_csv = pairs_csv.str();
   report.insertion_csv = trials_csv.str();

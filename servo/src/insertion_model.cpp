@@ -1,6 +1,8 @@
 #include "vkservo/servo/insertion_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vkservo::servo {
 namespace {
@@ -38,6 +40,24 @@ bool insertion_succeeds(double max_translation_mm, double max_rotation_deg) {
 
 bool insertion_succeeds(const AxisErrors& e) {
   return insertion_succeeds(e.max_translation_mm(), e.max_rotation_deg());
+}
+
+double largest_inserting_scale(const AxisErrors& e) {
+  for (const double v : {e.x_mm, e.y_mm, e.z_mm, e.roll_deg, e.pitch_deg, e.yaw_deg})
+    if (!std::isfinite(v)) return 0;
+  const double t = std::abs(e.max_translation_mm()), r = std::abs(e.max_rotation_deg());
+  constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+  // A scale inserts when the scaled error lies inside some successful cell (the table's
+  // successes are closed downwards), so the answer is the best cell's limit.
+  double best = 0;
+  for (int ri = 0; ri < 10; ++ri)
+    for (int ti = 0; ti < 8; ++ti) {
+      if (!tolerance_table(ti, ri)) continue;
+      const double by_translation = t > 0 ? ti * kToleranceStepMm / t : kNoLimit;
+      const double by_rotation = r > 0 ? ri * kToleranceStepDeg / r : kNoLimit;
+      best = std::max(best, std::min(by_translation, by_rotation));
+    }
+  return best;
 }
 
 }  // namespace vkservo::servo

@@ -59,11 +59,18 @@ struct TrialCounts {
   void add(const TrialCounts& other);
 };
 
+// One test pair as the paper runs the network (one order): the single-shot error of the
+// estimate, and the end pose error of the one shot that moves by it from the current pose.
+struct PairOutcome {
+  AxisErrors single_shot, one_shot_end;
+};
+
 struct ConnectorResult {
   std::string name;
   bool held_out = false;
   bool has_dataset = false;  // false: no labels.csv under data/name (nothing else is filled)
   AxisMeans single_shot[method_count];
+  std::vector<PairOutcome> pairs;  // of reference != current (one_shot_forecast.hpp)
   TrialCounts trials;
 };
 
@@ -85,6 +92,7 @@ struct HardCases {
 struct EvalReport {
   std::vector<ConnectorResult> connectors;  // in the order asked for
   AxisMeans training[method_count], held[method_count];
+  std::vector<PairOutcome> training_pairs, held_pairs;
   TrialCounts training_trials, held_trials;
   std::optional<HardCases> hard;  // when hard_tests > 0
   // single_shot.csv, insertion.csv and hard_cases.csv (empty without hard cases).

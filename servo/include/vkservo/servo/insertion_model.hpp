@@ -18,4 +18,9 @@ bool tolerance_table(int translation_index, int rotation_index);
 bool insertion_succeeds(double max_translation_mm, double max_rotation_deg);
 bool insertion_succeeds(const AxisErrors& final_error);
 
+// The largest factor the error can be multiplied by and still insert: where a pose error
+// falls out of the table as it grows (or back in as an estimator improves with the
+// error's shape kept). Infinity for no error, 0 for one that is not finite.
+double largest_inserting_scale(const AxisErrors& error);
+
 }  // namespace vkservo::servo

@@ -1,0 +1,87 @@
+#include "vkservo/estimator/one_shot_forecast.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <sstream>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+
+namespace vkservo::eval {
+namespace {
+
+void check_errors(const std::vector<AxisErrors>& errors) {
+  if (errors.empty()) throw InputError("one-shot forecast: no pair errors (single shot not run, or one sample)");
+}
+
+AxisMeans scaled_single_shot(const std::vector<PairOutcome>& pairs, double scale) {
+  AxisMeans means;
+  for (const PairOutcome& pair : pairs) {
+    const AxisErrors& e = pair.single_shot;
+    means.add(AxisErrors{scale * e.x_mm, scale * e.y_mm, scale * e.z_mm, scale * e.roll_deg, scale * e.pitch_deg,
+               scale * e.yaw_deg});
+  }
+  return means;
+}
+
+}  // namespace
+
+double inserted_share(const std::vector<AxisErrors>& errors, double scale) {
+  check_errors(errors);
+  if (!std::isfinite(scale) || scale < 0)
+    throw InputError("one-shot forecast: the scale must be finite and not negative (got " + std::to_string(scale) +
+                     ")");
+  // The table lookup's own slack (a hair, so that 0.3 mm is the 0.3 mm cell) kept here.
+  const auto inserts = [scale](const AxisErrors& e) { return servo::largest_inserting_scale(e) >= scale * (1 - 1e-9); };
+  return double(std::count_if(errors.begin(), errors.end(), inserts)) / errors.size();
+}
+
+double scale_for_share(const std::vector<AxisErrors>& errors, double share) {
+  check_errors(errors);
+  if (!(share > 0 && share <= 1))
+    throw InputError("one-shot forecast: the share must be in (0, 1] (got " + std::to_string(share) + ")");
+  // The k-th largest of the pairs' own limits, k the fewest pairs that make the share.
+  std::vector<double> limits;
+  for (const AxisErrors& e : errors) limits.push_back(servo::largest_inserting_scale(e));
+  const size_t k = std::min(errors.size(), size_t(std::ceil(share * errors.size() - 1e-9)));
+  std::nth_element(limits.begin(), limits.begin() + (k - 1), limits.end(), std::greater<>());
+  return limits[k - 1];
+}
+
+std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& training,
+                                           const std::vector<PairOutcome>& held, const std::vector<double>& shares) {
+  std::vector<ForecastRow> rows;
+  for (const auto& [set, pairs] : {std::pair{"training", &training}, std::pair{"held out", &held}}) {
+    if (pairs->empty()) continue;
+    std::vector<AxisErrors> ends;
+    for (const PairOutcome& pair : *pairs) ends.push_back(pair.one_shot_end);
+    rows.push_back({set, inserted_share(ends), 1, true, scaled_single_shot(*pairs, 1)});
+    for (const double share : shares) {
+      const double scale = scale_for_share(ends, share);
+      rows.push_back({set, inserted_share(ends, scale), scale, false, scaled_single_shot(*pairs, scale)});
+    }
+  }
+  return rows;
+}
+
+std::string one_shot_forecast_table(const std::vector<ForecastRow>& rows) {
+  std::ostringstream out;
+  out << "one-shot forecast (one order; every test pair's one shot, its errors times one factor; single-shot "
+         "error per axis there):\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s %7s %9s %6s %6s %6s %7s %7s %7s %7s\n", "set", "errors", "inserted",
+                "x mm", "y mm", "z mm", "roll", "pitch", "yaw", "pairs");
+  out << line;
+  for (const ForecastRow& r : rows) {
+    const AxisMeans& m = r.single_shot;
+    const std::string factor = r.today ? "today" : "x " + std::to_string(r.scale).substr(0, 5);
+    std::snprintf(line, sizeof line, "%-10s %7s %8.1f%% %6.2f %6.2f %6.2f %7.2f %7.2f %7.2f %7ld\n", r.set.c_str(),
+                  factor.c_str(), 100 * r.share, m[0], m[1], m[2], m[3], m[4], m[5], m.count);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace vkservo::eval

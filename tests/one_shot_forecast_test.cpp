@@ -1,0 +1,100 @@
+// The one-shot forecast (estimator/one_shot_forecast.hpp): shares and scales worked out by
+// hand on error sets whose answer is exact, against the tolerance table's own lookup on
+// fresh random errors, and its refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/estimator/one_shot_forecast.hpp"
+#include "vkservo/servo/insertion_model.hpp"
+
+namespace vkservo::eval {
+namespace {
+
+AxisErrors scaled(const AxisErrors& e, double s) {
+  return {s * e.x_mm, s * e.y_mm, s * e.z_mm, s * e.roll_deg, s * e.pitch_deg, s * e.yaw_deg};
+}
+
+// Translation only, k / n mm for k = 1..n: the one shot inserts at scale s when
+// s k / n <= 0.6, so the share is floor(0.6 n / s) / n.
+std::vector<AxisErrors> translation_ramp(int n) {
+  std::vector<AxisErrors> errors;
+  for (int k = 1; k <= n; ++k) errors.push_back({0, double(k) / n, 0, 0, 0, 0});
+  return errors;
+}
+
+TEST(OneShotForecast, ARampOfTranslationErrorsWorkedByHand) {
+  const std::vector<AxisErrors> ramp = translation_ramp(1000);
+  EXPECT_DOUBLE_EQ(inserted_share(ramp), 0.6);
+  EXPECT_DOUBLE_EQ(inserted_share(ramp, 2.0), 0.3);
+  EXPECT_DOUBLE_EQ(inserted_share(ramp, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(inserted_share(ramp, 0), 1.0);
+  // Half the pairs (500 mm-thousandths and below) insert up to 0.6 / 0.5 = 1.2x.
+  EXPECT_NEAR(scale_for_share(ramp, 0.5), 1.2, 1e-12);
+  EXPECT_NEAR(scale_for_share(ramp, 1.0), 0.6, 1e-12);
+  EXPECT_NEAR(scale_for_share(ramp, 0.001), 600.0, 1e-9);  // the smallest error alone
+}
+
+TEST(OneShotForecast, TheScaleForAShareIsWhereTheTableLookupFlips) {
+  const unsigned seed = std::random_device{}();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> mm(0, 1.5), deg(0, 0.8);
+  std::vector<AxisErrors> errors;
+  for (int k = 0; k < 3000; ++k) errors.push_back({mm(rng), mm(rng), mm(rng), deg(rng), deg(rng), deg(rng)});
+  const auto counted = [&](double s) {  // by insertion_succeeds' grid lookup, not by the scales
+    int n = 0;
+    for (const AxisErrors& e : errors) n += servo::insertion_succeeds(scaled(e, s));
+    return double(n) / errors.size();
+  };
+  for (const double share : {0.1, 0.5, 0.975, 1.0}) {
+    const double s = scale_for_share(errors, share);
+    EXPECT_GE(counted(s * (1 - 1e-6)), share) << "seed " << seed << ", share " << share;
+    EXPECT_LT(counted(s * (1 + 1e-6)), share) << "seed " << seed << ", share " << share;
+  }
+  for (const double s : {0.1, 0.3, 0.7, 1.0})
+    EXPECT_NEAR(inserted_share(errors, s), counted(s), 1.0 / errors.size()) << "seed " << seed;
+}
+
+TEST(OneShotForecast, RowsScaleTheSingleShotMeansAndKeepTheSetsApart) {
+  std::vector<PairOutcome> training, held;
+  for (const AxisErrors& e : translation_ramp(200)) training.push_back({scaled(e, 2), e});  // single shot 2x the end
+  held.push_back({{0.1, 0.2, 0.3, 0.01, 0.02, 0.03}, {0.1, 0.2, 0.3, 0.01, 0.02, 0.03}});
+  const std::vector<ForecastRow> rows = one_shot_forecast(training, held, {0.5});
+  ASSERT_EQ(rows.size(), 4u);  // today and 50%, each set
+  EXPECT_EQ(rows[0].set, "training");
+  EXPECT_DOUBLE_EQ(rows[0].scale, 1);
+  EXPECT_DOUBLE_EQ(rows[0].share, 0.6);
+  EXPECT_NEAR(rows[0].single_shot[1], 2 * 100.5 / 200, 1e-12);  // mean of 2 k / 200
+  EXPECT_NEAR(rows[1].scale, 1.2, 1e-12);
+  EXPECT_DOUBLE_EQ(rows[1].share, 0.5);
+  EXPECT_NEAR(rows[1].single_shot[1], 1.2 * 2 * 100.5 / 200, 1e-12);
+  EXPECT_EQ(rows[1].single_shot.count, 200);
+  EXPECT_EQ(rows[2].set, "held out");
+  EXPECT_DOUBLE_EQ(rows[2].share, 1.0);
+  EXPECT_NEAR(rows[3].scale, 2.0, 1e-12);  // 0.3 mm at 0.03 deg: up to 0.6 mm
+  const std::string table = one_shot_forecast_table(rows);
+  EXPECT_NE(table.find("training     today     60.0%"), std::string::npos) << table;
+  EXPECT_NE(table.find("training   x 1.200     50.0%"), std::string::npos) << table;
+  EXPECT_TRUE(one_shot_forecast(training, {}).size() == 3);  // no held-out set: no rows for it
+}
+
+TEST(OneShotForecast, RefusesNothingToForecastAndBadShares) {
+  const std::vector<AxisErrors> ramp = translation_ramp(10);
+  EXPECT_THROW(inserted_share({}), InputError);
+  EXPECT_THROW(scale_for_share({}, 0.5), InputError);
+  EXPECT_THROW(inserted_share(ramp, -1), InputError);
+  EXPECT_THROW(inserted_share(ramp, NAN), InputError);
+  for (const double bad : {0.0, -0.5, 1.5, double(NAN)}) {
+    try {
+      scale_for_share(ramp, bad);
+      ADD_FAILURE() << "share " << bad << " was taken";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("share must be in (0, 1]"), std::string::npos) << error.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vkservo::eval
