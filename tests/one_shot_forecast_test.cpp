@@ -61,23 +61,33 @@ TEST(OneShotForecast, RowsScaleTheSingleShotMeansAndKeepTheSetsApart) {
   std::vector<PairOutcome> training, held;
   for (const AxisErrors& e : translation_ramp(200)) training.push_back({scaled(e, 2), e});  // single shot 2x the end
   held.push_back({{0.1, 0.2, 0.3, 0.01, 0.02, 0.03}, {0.1, 0.2, 0.3, 0.01, 0.02, 0.03}});
-  const std::vector<ForecastRow> rows = one_shot_forecast(training, held, {0.5});
-  ASSERT_EQ(rows.size(), 4u);  // today and 50%, each set
+  const std::vector<ForecastRow> rows = one_shot_forecast(training, held, {0.5}, {{2.0, 1.0}});
+  ASSERT_EQ(rows.size(), 6u);  // today, 50% and the bar, each set
   EXPECT_EQ(rows[0].set, "training");
+  EXPECT_EQ(rows[0].what, "today");
   EXPECT_DOUBLE_EQ(rows[0].scale, 1);
   EXPECT_DOUBLE_EQ(rows[0].share, 0.6);
-  EXPECT_NEAR(rows[0].single_shot[1], 2 * 100.5 / 200, 1e-12);  // mean of 2 k / 200
+  const double mean_y = 2 * 100.5 / 200;  // of 2 k / 200 mm
+  EXPECT_NEAR(rows[0].single_shot[1], mean_y, 1e-12);
+  EXPECT_EQ(rows[1].what, "for 50% inserted");
   EXPECT_NEAR(rows[1].scale, 1.2, 1e-12);
   EXPECT_DOUBLE_EQ(rows[1].share, 0.5);
-  EXPECT_NEAR(rows[1].single_shot[1], 1.2 * 2 * 100.5 / 200, 1e-12);
+  EXPECT_NEAR(rows[1].single_shot[1], 1.2 * mean_y, 1e-12);
   EXPECT_EQ(rows[1].single_shot.count, 200);
-  EXPECT_EQ(rows[2].set, "held out");
-  EXPECT_DOUBLE_EQ(rows[2].share, 1.0);
-  EXPECT_NEAR(rows[3].scale, 2.0, 1e-12);  // 0.3 mm at 0.03 deg: up to 0.6 mm
+  // The bar: y's mean at 2 mm (the axes without error do not bound it), so the end errors
+  // k / 200 mm times 2 / mean_y: k <= 60 insert.
+  EXPECT_EQ(rows[2].what, "single shot <= 2 mm, 1 deg");
+  EXPECT_NEAR(rows[2].scale, 2 / mean_y, 1e-12);
+  EXPECT_NEAR(rows[2].single_shot[1], 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(rows[2].share, 0.3);
+  EXPECT_EQ(rows[3].set, "held out");
+  EXPECT_DOUBLE_EQ(rows[3].share, 1.0);
+  EXPECT_NEAR(rows[4].scale, 2.0, 1e-12);  // 0.3 mm at 0.03 deg: up to 0.6 mm
+  EXPECT_NEAR(rows[5].scale, 2.0 / 0.3, 1e-9);  // the bar's 2 mm on z's 0.3 (1 deg on yaw's 0.03 allows more)
   const std::string table = one_shot_forecast_table(rows);
-  EXPECT_NE(table.find("training     today     60.0%"), std::string::npos) << table;
-  EXPECT_NE(table.find("training   x 1.200     50.0%"), std::string::npos) << table;
-  EXPECT_TRUE(one_shot_forecast(training, {}).size() == 3);  // no held-out set: no rows for it
+  EXPECT_NE(table.find("training   today                               1.000     60.0%"), std::string::npos) << table;
+  EXPECT_NE(table.find("training   for 50% inserted                    1.200     50.0%"), std::string::npos) << table;
+  EXPECT_EQ(one_shot_forecast(training, {}).size(), 5u);  // today, 2 shares, 2 bars; no held-out rows
 }
 
 TEST(OneShotForecast, RefusesNothingToForecastAndBadShares) {
@@ -86,6 +96,10 @@ TEST(OneShotForecast, RefusesNothingToForecastAndBadShares) {
   EXPECT_THROW(scale_for_share({}, 0.5), InputError);
   EXPECT_THROW(inserted_share(ramp, -1), InputError);
   EXPECT_THROW(inserted_share(ramp, NAN), InputError);
+  std::vector<PairOutcome> pairs;
+  for (const AxisErrors& e : ramp) pairs.push_back({e, e});
+  EXPECT_THROW(one_shot_forecast(pairs, {}, {0.5}, {{0.0, 0.25}}), InputError);
+  EXPECT_THROW(one_shot_forecast(pairs, {}, {2.0}, {}), InputError);
   for (const double bad : {0.0, -0.5, 1.5, double(NAN)}) {
     try {
       scale_for_share(ramp, bad);

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/number_text.hpp"
 #include "vkservo/servo/insertion_model.hpp"
 
 namespace vkservo::eval {
@@ -51,16 +53,27 @@ double scale_for_share(const std::vector<AxisErrors>& errors, double share) {
 }
 
 std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& training,
-                                           const std::vector<PairOutcome>& held, const std::vector<double>& shares) {
+                                           const std::vector<PairOutcome>& held, const std::vector<double>& shares,
+                                           const std::vector<AccuracyBar>& bars) {
   std::vector<ForecastRow> rows;
   for (const auto& [set, pairs] : {std::pair{"training", &training}, std::pair{"held out", &held}}) {
     if (pairs->empty()) continue;
     std::vector<AxisErrors> ends;
     for (const PairOutcome& pair : *pairs) ends.push_back(pair.one_shot_end);
-    rows.push_back({set, inserted_share(ends), 1, true, scaled_single_shot(*pairs, 1)});
-    for (const double share : shares) {
-      const double scale = scale_for_share(ends, share);
-      rows.push_back({set, inserted_share(ends, scale), scale, false, scaled_single_shot(*pairs, scale)});
+    const auto row = [&](const std::string& what, double scale) {
+      rows.push_back({set, what, scale, inserted_share(ends, scale), scaled_single_shot(*pairs, scale)});
+    };
+    row("today", 1);
+    for (const double share : shares) row("for " + shortest_text(100 * share) + "% inserted", scale_for_share(ends, share));
+    const AxisMeans today = scaled_single_shot(*pairs, 1);
+    for (const AccuracyBar& bar : bars) {
+      if (!(bar.mm > 0 && bar.deg > 0))
+        throw InputError("one-shot forecast: an accuracy bar must be above 0 mm and 0 deg (got " +
+                         shortest_text(bar.mm) + " mm, " + shortest_text(bar.deg) + " deg)");
+      double scale = std::numeric_limits<double>::infinity();
+      for (int axis = 0; axis < 6; ++axis)
+        if (today[axis] > 0) scale = std::min(scale, (axis < 3 ? bar.mm : bar.deg) / today[axis]);
+      row("single shot <= " + shortest_text(bar.mm) + " mm, " + shortest_text(bar.deg) + " deg", scale);
     }
   }
   return rows;
@@ -68,17 +81,16 @@ std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& train
 
 std::string one_shot_forecast_table(const std::vector<ForecastRow>& rows) {
   std::ostringstream out;
-  out << "one-shot forecast (one order; every test pair's one shot, its errors times one factor; single-shot "
-         "error per axis there):\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-10s %7s %9s %6s %6s %6s %7s %7s %7s %7s\n", "set", "errors", "inserted",
-                "x mm", "y mm", "z mm", "roll", "pitch", "yaw", "pairs");
+  out << "one-shot forecast (one order; every test pair's one shot with its errors times one factor, judged by the "
+         "tolerance table; single-shot error per axis there):\n";
+  char line[320];
+  std::snprintf(line, sizeof line, "%-10s %-34s %6s %9s %6s %6s %6s %7s %7s %7s %7s\n", "set", "errors", "scale",
+                "inserted", "x mm", "y mm", "z mm", "roll", "pitch", "yaw", "pairs");
   out << line;
   for (const ForecastRow& r : rows) {
     const AxisMeans& m = r.single_shot;
-    const std::string factor = r.today ? "today" : "x " + std::to_string(r.scale).substr(0, 5);
-    std::snprintf(line, sizeof line, "%-10s %7s %8.1f%% %6.2f %6.2f %6.2f %7.2f %7.2f %7.2f %7ld\n", r.set.c_str(),
-                  factor.c_str(), 100 * r.share, m[0], m[1], m[2], m[3], m[4], m[5], m.count);
+    std::snprintf(line, sizeof line, "%-10s %-34s %6.3f %8.1f%% %6.2f %6.2f %6.2f %7.2f %7.2f %7.2f %7ld\n",
+                  r.set.c_str(), r.what.c_str(), r.scale, 100 * r.share, m[0], m[1], m[2], m[3], m[4], m[5], m.count);
     out << line;
   }
   return out.str();

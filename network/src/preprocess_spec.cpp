@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/number_text.hpp"
 
 namespace vkservo::network {
 
@@ -18,11 +19,7 @@ std::string PreprocessSpec::str() const {
 
 std::string PreprocessSpec::Crop::str() const {
   std::string text;
-  for (const double value : {x, y, width, height}) {
-    char digits[32];
-    const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;  // shortest exact form
-    text += (text.empty() ? "" : ",") + std::string(digits, end);
-  }
+  for (const double value : {x, y, width, height}) text += (text.empty() ? "" : ",") + shortest_text(value);
   return text;
 }
 

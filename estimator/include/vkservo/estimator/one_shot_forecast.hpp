@@ -20,19 +20,28 @@ double inserted_share(const std::vector<AxisErrors>& errors, double scale = 1);
 // InputError for no errors or a share outside (0, 1].
 double scale_for_share(const std::vector<AxisErrors>& errors, double share);
 
+// A single-shot accuracy asked for: every axis's mean error within mm and deg.
+struct AccuracyBar {
+  double mm = 0, deg = 0;
+};
+
 struct ForecastRow {
-  std::string set;      // "training", "held out"
-  double share = 0;     // of the pairs whose one shot inserts at `scale`
-  double scale = 1;     // on today's errors
-  bool today = false;   // the errors as measured (scale 1), not a wanted share's row
+  std::string set;        // "training", "held out"
+  std::string what;       // "today", "for 50% inserted", "single shot <= 0.5 mm, 0.25 deg"
+  double scale = 1;       // on today's errors
+  double share = 0;       // of the pairs whose one shot inserts at `scale`
   AxisMeans single_shot;  // the per-axis mean single-shot errors there (today's times scale)
 };
 
-// Today's row and one per wanted share, for the training connectors' pairs and (when any)
-// the held-out ones.
+// Per set (the training connectors' pairs, then the held-out ones when any): today's row,
+// one per wanted share (the largest scale that reaches it), and one per accuracy bar (the
+// largest scale that puts every axis's mean within it: what one shot would insert if
+// the network reached that bar with its errors' shape kept). The defaults are issue 18's
+// shares (the paper's 97.5%) and bars (the first bar, the paper's).
 std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& training,
                                            const std::vector<PairOutcome>& held,
-                                           const std::vector<double>& shares = {0.5, 0.975});
+                                           const std::vector<double>& shares = {0.5, 0.975},
+                                           const std::vector<AccuracyBar>& bars = {{0.5, 0.25}, {0.3, 0.15}});
 
 // The table as `vkservo eval` prints it.
 std::string one_shot_forecast_table(const std::vector<ForecastRow>& rows);
