@@ -42,7 +42,7 @@ vkservo_test(estimator_tests estimator_test.cpp evaluation_test.cpp one_shot_for
 target_link_libraries(estimator_tests PRIVATE vkservo_estimator)
 target_compile_definitions(estimator_tests PRIVATE VKSERVO_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   VKSERVO_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(shipped_model_tests PRIVATE vkservo_servo)
+target_link_libraries(shipped_model_tests PRIVATE vkservo_estimator)
 target_compile_definitions(shipped_model_tests PRIVATE VKSERVO_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 
 # Without a device the device tests skip with a message, and under VKSERVO_REQUIRE_DEVICE=1

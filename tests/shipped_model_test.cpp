@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "vkservo/core/angles.hpp"
+#include "vkservo/estimator/one_shot_forecast.hpp"
 #include "vkservo/network/onnx_import.hpp"
 #include "vkservo/network/pose_output.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -24,6 +25,10 @@ namespace {
 // was shipped (0.63 mm, 0.32 deg, 0.27 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
 constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
+// The one-shot forecast's scale for half of these pairs, measured on the shipped model
+// (0.50; docs/evaluation.md, "One-shot forecast": 0.44 over 19 600 test pairs) less
+// 30%; predicting no motion would need ~0.1.
+constexpr double kOneShotHalfScaleBound = 0.35;
 constexpr double kFp16BoundMm = 0.15, kFp16BoundDeg = 0.1;  // twice the largest move over the test pairs, below
 
 struct Sums {
@@ -43,6 +48,7 @@ struct Scores {
   Sums model, identity;
   int pairs = 0;
   std::vector<Pose> estimates;  // per pair, in order
+  std::vector<AxisErrors> one_shot_ends;  // where the one shot (one estimate, the whole move) ends, per pair
 };
 using PairMaker = std::function<std::pair<Pose, Pose>(std::mt19937&, const servo::sim::Renderer&)>;
 
@@ -68,6 +74,7 @@ Scores score_on_fixed_pairs(runtime::Context& context, const std::string& model_
       scores.model.add(axis_errors(estimate, truth));
       scores.identity.add(axis_errors(Pose::Identity(), truth));
       scores.estimates.push_back(estimate);
+      scores.one_shot_ends.push_back(axis_errors(reference_from_label(estimate, b, desc.convention), a));
       ++scores.pairs;
     }
   }
@@ -90,6 +97,12 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   EXPECT_LT(s.model.mm / n, kBoundMm);
   EXPECT_LT(s.model.roll_pitch / n, kBoundRollPitchDeg);
   EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
+  // The one shot from the same estimates: the factor on its end errors at which half of
+  // the pairs would insert (estimator/one_shot_forecast.hpp), a continuous figure where
+  // the share inserted today, ~5%, is 0 or 1 of 12 pairs.
+  const double scale = eval::scale_for_share(s.one_shot_ends, 0.5);
+  std::cout << "one shot: half of these pairs insert at " << scale << "x their errors\n";
+  EXPECT_GT(scale, kOneShotHalfScaleBound);
 }
 
 // --precision fp16-weights and fp16 on the same pairs: what holding the weights (and the
