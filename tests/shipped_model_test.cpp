@@ -27,7 +27,7 @@ namespace {
 constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
 // (0.50; docs/evaluation.md, "One-shot forecast": 0.44 over 19 600 test pairs) less
-// 30%; predicting no motion would need ~0.1.
+// 30%.
 constexpr double kOneShotHalfScaleBound = 0.35;
 constexpr double kFp16BoundMm = 0.15, kFp16BoundDeg = 0.1;  // twice the largest move over the test pairs, below
 
