@@ -86,7 +86,8 @@ void print_single_shot(const eval::EvalReport& report, const EvalCommandOptions&
   std::cout << "both orders, and the reference's tilt known (roll and pitch from the kinematics, known_tilt.hpp):\n";
   print_totals(report, eval::known_tilt);
   if (!report.training_pairs.empty() || !report.held_pairs.empty())
-    std::cout << "\n" << eval::one_shot_forecast_table(eval::one_shot_forecast(report.training_pairs, report.held_pairs));
+    std::cout << "\n"
+              << eval::one_shot_forecast_table(eval::one_shot_forecast(report.training_pairs, report.held_pairs));
 }
 
 void print_trials_and_cases(const eval::EvalReport& report, const EvalCommandOptions& o) {

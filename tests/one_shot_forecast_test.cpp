@@ -82,7 +82,7 @@ TEST(OneShotForecast, RowsScaleTheSingleShotMeansAndKeepTheSetsApart) {
   EXPECT_DOUBLE_EQ(rows[2].share, 0.3);
   EXPECT_EQ(rows[3].set, "held out");
   EXPECT_DOUBLE_EQ(rows[3].share, 1.0);
-  EXPECT_NEAR(rows[4].scale, 2.0, 1e-12);  // 0.3 mm at 0.03 deg: up to 0.6 mm
+  EXPECT_NEAR(rows[4].scale, 2.0, 1e-12);       // 0.3 mm at 0.03 deg: up to 0.6 mm
   EXPECT_NEAR(rows[5].scale, 2.0 / 0.3, 1e-9);  // the bar's 2 mm on z's 0.3 (1 deg on yaw's 0.03 allows more)
   const std::string table = one_shot_forecast_table(rows);
   EXPECT_NE(table.find("training   today                               1.000     60.0%"), std::string::npos) << table;

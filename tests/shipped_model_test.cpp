@@ -47,7 +47,7 @@ struct Sums {
 struct Scores {
   Sums model, identity;
   int pairs = 0;
-  std::vector<Pose> estimates;  // per pair, in order
+  std::vector<Pose> estimates;            // per pair, in order
   std::vector<AxisErrors> one_shot_ends;  // where the one shot (one estimate, the whole move) ends, per pair
 };
 using PairMaker = std::function<std::pair<Pose, Pose>(std::mt19937&, const servo::sim::Renderer&)>;

@@ -57,9 +57,9 @@ void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, cons
                                                  servo::KnownTilt::of_reference(test[i].t_d2e, renderer.camera()));
       estimate[known_tilt] = pair_label(target, current, convention);
       if (i != j)
-        result.pairs.push_back({axis_errors(estimate[one_order], truth),
-                                axis_errors(reference_from_label(estimate[one_order], current, convention),
-                                            test[i].t_d2e)});
+        result.pairs.push_back(
+            {axis_errors(estimate[one_order], truth),
+             axis_errors(reference_from_label(estimate[one_order], current, convention), test[i].t_d2e)});
       for (int m = 0; m < method_count; ++m) {
         const AxisErrors e = axis_errors(estimate[m], truth);
         result.single_shot[m].add(e);

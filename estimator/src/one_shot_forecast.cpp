@@ -23,7 +23,7 @@ AxisMeans scaled_single_shot(const std::vector<PairOutcome>& pairs, double scale
   for (const PairOutcome& pair : pairs) {
     const AxisErrors& e = pair.single_shot;
     means.add(AxisErrors{scale * e.x_mm, scale * e.y_mm, scale * e.z_mm, scale * e.roll_deg, scale * e.pitch_deg,
-               scale * e.yaw_deg});
+                         scale * e.yaw_deg});
   }
   return means;
 }
@@ -64,7 +64,8 @@ std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& train
       rows.push_back({set, what, scale, inserted_share(ends, scale), scaled_single_shot(*pairs, scale)});
     };
     row("today", 1);
-    for (const double share : shares) row("for " + shortest_text(100 * share) + "% inserted", scale_for_share(ends, share));
+    for (const double share : shares)
+      row("for " + shortest_text(100 * share) + "% inserted", scale_for_share(ends, share));
     const AxisMeans today = scaled_single_shot(*pairs, 1);
     for (const AccuracyBar& bar : bars) {
       if (!(bar.mm > 0 && bar.deg > 0))
