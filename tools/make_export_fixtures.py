@@ -103,9 +103,12 @@ class TorchvisionVSNet(nn.Module):
         return self.fc(torch.cat((a, b), 1))
 
 
-def real_pairs() -> list[tuple[np.ndarray, np.ndarray]]:
-    left, right = (cv2.resize(cv2.imread(str(FIXTURES / f"aloe_{side}.jpg")), SIZE[::-1], interpolation=cv2.INTER_AREA)
-                   for side in ("left", "right"))
+def aloe_pairs(size: tuple[int, int] | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The two real photographs as a pair both ways round, shrunk to size (height, width)
+    or, without one, the whole frames."""
+    left, right = (cv2.imread(str(FIXTURES / f"aloe_{side}.jpg")) for side in ("left", "right"))
+    if size:
+        left, right = (cv2.resize(x, size[::-1], interpolation=cv2.INTER_AREA) for x in (left, right))
     return [(left, right), (right, left)]
 
 
@@ -113,34 +116,25 @@ def preprocess(image: np.ndarray) -> torch.Tensor:
     return make_fixtures.preprocess(image, "vsnet")  # RGB in [0, 1]: the VSNet metadata
 
 
-def write_golden(net: nn.Module, path: Path) -> None:
-    pairs = real_pairs()
-    with open(path, "wb") as f:
-        f.write(b"VKSG" + np.array([1, len(pairs), SIZE[0], SIZE[1]], "<u4").tobytes())
-        for a, b in pairs:
-            with torch.no_grad():
-                raw = net(preprocess(a), preprocess(b))[0]
-            pose = torch.cat([raw[:3], raw[3:] / raw[3:].norm()]).numpy().astype("<f4")  # vkservo normalises q
-            f.write(a.tobytes() + b.tobytes() + pose.tobytes())
-
-
-def write_cropped_golden(net: nn.Module, path: Path) -> None:
-    """As write_golden, but the images are the whole frames and PyTorch sees them cut to
-    CROP and resized by tools/train.py's prepare, as training does."""
-    left, right = (cv2.imread(str(FIXTURES / f"aloe_{side}.jpg")) for side in ("left", "right"))
-    pairs = [(left, right), (right, left)]
-    with open(path, "wb") as f:
-        f.write(b"VKSG" + np.array([1, len(pairs), *left.shape[:2]], "<u4").tobytes())
-        for a, b in pairs:
-            with torch.no_grad():
-                raw = net(*(torch.from_numpy(train.prepare(x, "vsnet", SIZE, CROP))[None] for x in (a, b)))[0]
-            pose = torch.cat([raw[:3], raw[3:] / raw[3:].norm()]).numpy().astype("<f4")
-            f.write(a.tobytes() + b.tobytes() + pose.tobytes())
-
-
 # The crop variant's window: edges at 32 and 272 of 320 columns, 41.55 -> 42 and 235.45 ->
 # 235 of 277 rows (rounding both ways), then shrunk to SIZE.
 CROP = (0.1, 0.15, 0.75, 0.7)
+
+
+def prepare_cropped(image: np.ndarray) -> torch.Tensor:
+    """A whole frame cut to CROP and resized by tools/train.py's prepare, as training does."""
+    return torch.from_numpy(train.prepare(image, "vsnet", SIZE, CROP))[None]
+
+
+def write_golden(net: nn.Module, path: Path, pairs: list[tuple[np.ndarray, np.ndarray]], prepare) -> None:
+    """The pairs' images and PyTorch's pose for each, each image seen through prepare."""
+    with open(path, "wb") as f:
+        f.write(b"VKSG" + np.array([1, len(pairs), *pairs[0][0].shape[:2]], "<u4").tobytes())
+        for a, b in pairs:
+            with torch.no_grad():
+                raw = net(prepare(a), prepare(b))[0]
+            pose = torch.cat([raw[:3], raw[3:] / raw[3:].norm()]).numpy().astype("<f4")  # vkservo normalises q
+            f.write(a.tobytes() + b.tobytes() + pose.tobytes())
 
 
 def add_metadata(path: Path, crop: tuple[float, float, float, float] | None = None) -> None:
@@ -262,7 +256,11 @@ def export(name: str, out: Path) -> str:
     crop = CROP if name == "crop_window" else None
     add_metadata(path, crop)
     onnx.checker.check_model(onnx.load(str(path)))
-    (write_cropped_golden if crop else write_golden)(net, out / f"{name}.golden")
+    golden = out / f"{name}.golden"
+    if crop:
+        write_golden(net, golden, aloe_pairs(), prepare_cropped)
+    else:
+        write_golden(net, golden, aloe_pairs(SIZE), preprocess)
     return what
 
 
