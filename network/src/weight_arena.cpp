@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <span>
 
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/core/error.hpp"
@@ -27,11 +28,16 @@ WeightArena::Handle WeightArena::add(std::string label, std::vector<float> value
       if (!(std::abs(values[i]) <= kHalfMax))
         throw InputError("weight " + label + "[" + std::to_string(i) + "] = " + std::to_string(values[i]) +
                          " does not fit fp16 (largest 65504): use precision fp32");
-  std::vector<std::byte> host = to_bytes(values, fp16 ? 2 : 4);
-  std::vector<float>().swap(values);
-  const uint64_t bytes = host.size();
-  bytes_ += bytes;
-  tensors_.push_back({std::move(label), std::move(host), bytes, 0, 0});
+  Tensor tensor{.label = std::move(label)};
+  if (fp16) {
+    tensor.fp16 = to_bytes(values, 2);
+    tensor.bytes = tensor.fp16.size();
+  } else {
+    tensor.bytes = values.size() * sizeof(float);
+    tensor.fp32 = std::move(values);  // no byte copy: fc6 of the full-size network is 113 MB
+  }
+  bytes_ += tensor.bytes;
+  tensors_.push_back(std::move(tensor));
   return {tensors_.size() - 1};
 }
 
@@ -63,9 +69,11 @@ void WeightArena::upload() {
     blocks_.push_back(std::make_unique<runtime::Buffer>(context_, block_sizes[b], runtime::MemoryUse::device,
                                                         "weights block " + std::to_string(b)));
   for (Tensor& tensor : tensors_) {
-    runtime::upload(context_, {blocks_[tensor.block].get(), tensor.offset, tensor.bytes},
-                    std::span<const std::byte>(tensor.host));
-    std::vector<std::byte>().swap(tensor.host);
+    const std::span<const std::byte> host =
+        tensor.fp32.empty() ? std::span<const std::byte>(tensor.fp16) : std::as_bytes(std::span(tensor.fp32));
+    runtime::upload(context_, {blocks_[tensor.block].get(), tensor.offset, tensor.bytes}, host);
+    std::vector<float>().swap(tensor.fp32);
+    std::vector<std::byte>().swap(tensor.fp16);
   }
   uploaded_ = true;
 }
