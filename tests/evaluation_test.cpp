@@ -72,6 +72,11 @@ class EvaluationTest : public testing::VulkanTest {
     a1.connector = servo::sim::ConnectorSpec::parse("A1");
     a1.count = 5;
     servo::sim::write_dataset(a1);
+    servo::sim::DatasetOptions c1 = b1;  // 12 images: one test sample, too few for the one shot
+    c1.directory = kData / "C1";
+    c1.connector = servo::sim::ConnectorSpec::parse("C1");
+    c1.count = 12;
+    servo::sim::write_dataset(c1);
   }
   static void TearDownTestSuite() {
     std::filesystem::remove_all(kData);
@@ -258,6 +263,17 @@ TEST_F(EvaluationTest, RefusesBadDataBeforeAnyWork) {
   o = eval_options();
   o.pairs = -1;
   EXPECT_THROW(eval::evaluate(estimator, o), InputError);
+  o = eval_options();
+  o.connectors = {"B1", "C1"};
+  o.trials = 1;  // the one shot starts at another test sample than the reference's: C1 has one
+  try {
+    eval::evaluate(estimator, o);
+    FAIL() << "trials on a connector with one test sample were accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find((kData / "C1" / "labels.csv").string()), std::string::npos) << message;
+    EXPECT_NE(message.find("1 test sample; the one-shot trials need 2"), std::string::npos) << message;
+  }
   o = eval_options();
   o.connectors = {"C3", "B1"};  // no dataset for C3: reported, not an error
   o.pairs = 1;

@@ -90,12 +90,33 @@ TEST(OneShotForecast, RowsScaleTheSingleShotMeansAndKeepTheSetsApart) {
   EXPECT_EQ(one_shot_forecast(training, {}).size(), 5u);  // today, 2 shares, 2 bars; no held-out rows
 }
 
+TEST(OneShotForecast, ErrorFreeAndNonFinitePairsAndTinyShares) {
+  const AxisErrors none{}, bad{0.1, NAN, 0.1, 0.1, 0.1, 0.1};
+  const std::vector<AxisErrors> errors{none, none, {0.3, 0, 0, 0, 0, 0}, bad};
+  EXPECT_DOUBLE_EQ(inserted_share(errors), 0.75);
+  EXPECT_DOUBLE_EQ(inserted_share(errors, 0), 0.75);        // the NaN pair does not insert even unscaled to 0
+  EXPECT_DOUBLE_EQ(inserted_share(errors, INFINITY), 0.5);  // only the error-free ones
+  EXPECT_EQ(scale_for_share(errors, 0.5), INFINITY);
+  EXPECT_NEAR(scale_for_share(errors, 0.75), 2.0, 1e-12);  // 0.3 mm up to 0.6
+  EXPECT_EQ(scale_for_share(errors, 1.0), 0.0);            // the NaN pair never inserts
+  EXPECT_EQ(scale_for_share(errors, 1e-12), INFINITY);     // the fewest pairs is one, not none
+  // Rows at an infinite scale: error-free pairs keep 0 error, the others are infinite.
+  std::vector<PairOutcome> pairs{{none, none}, {none, none}, {{0.3, 0, 0, 0, 0, 0}, {0.3, 0, 0, 0, 0, 0}}};
+  const std::vector<ForecastRow> rows = one_shot_forecast(pairs, {}, {0.5}, {});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].scale, INFINITY);
+  EXPECT_NEAR(rows[1].share, 2.0 / 3, 1e-12);
+  EXPECT_EQ(rows[1].single_shot[0], INFINITY);
+  EXPECT_EQ(rows[1].single_shot[1], 0.0);
+}
+
 TEST(OneShotForecast, RefusesNothingToForecastAndBadShares) {
   const std::vector<AxisErrors> ramp = translation_ramp(10);
   EXPECT_THROW(inserted_share({}), InputError);
   EXPECT_THROW(scale_for_share({}, 0.5), InputError);
   EXPECT_THROW(inserted_share(ramp, -1), InputError);
   EXPECT_THROW(inserted_share(ramp, NAN), InputError);
+  EXPECT_NO_THROW(inserted_share(ramp, INFINITY));
   std::vector<PairOutcome> pairs;
   for (const AxisErrors& e : ramp) pairs.push_back({e, e});
   EXPECT_THROW(one_shot_forecast(pairs, {}, {0.5}, {{0.0, 0.25}}), InputError);

@@ -45,7 +45,26 @@ TEST(InsertionModel, TheIssuesExamplesAndBeyondTheTable) {
   e.x_mm = 0.2, e.y_mm = 0.55, e.z_mm = 0.1, e.yaw_deg = 0.2;
   EXPECT_TRUE(insertion_succeeds(e));  // judged by its largest components: (0.55, 0.2) -> cell (0.6, 0.25)
   e.pitch_deg = 0.3;
-  EXPECT_FALSE(insertion_succeeds(e));  // (0.55, 0.3) -> cell (0.6, 0.5)
+  EXPECT_FALSE(insertion_succeeds(e));    // (0.55, 0.3) -> cell (0.6, 0.5)
+  for (int axis = 0; axis < 6; ++axis) {  // a NaN on any axis, not only the first of its three
+    double v[6] = {0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
+    v[axis] = NAN;
+    EXPECT_FALSE(insertion_succeeds(AxisErrors{v[0], v[1], v[2], v[3], v[4], v[5]})) << "axis " << axis;
+  }
+}
+
+// largest_inserting_scale (and the one-shot forecast on it) needs every success to have
+// only successes at less translation and less rotation: growing an error never brings it
+// back into the table.
+TEST(InsertionModel, TheTableIsClosedDownwards) {
+  for (int r = 0; r < 10; ++r)
+    for (int t = 0; t < 8; ++t) {
+      if (!tolerance_table(t, r)) continue;
+      for (int r2 = 0; r2 <= r; ++r2)
+        for (int t2 = 0; t2 <= t; ++t2) {
+          EXPECT_TRUE(tolerance_table(t2, r2)) << t << "," << r << " -> " << t2 << "," << r2;
+        }
+    }
 }
 
 AxisErrors scaled(const AxisErrors& e, double s) {

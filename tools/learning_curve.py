@@ -8,9 +8,9 @@ Reads the history.json train.py writes (per epoch: validation error per axis, mi
 and fits log(error) = a - b log(pairs) by least squares, per group: translation (the
 mean of x, y, z in mm) and rotation (of roll, pitch, yaw in degrees), over the epochs
 from --from-epoch on. For each --scale s (the factor on today's error a target needs;
-`vkservo eval` prints the one-shot ones) it prints the pairs the fitted curve needs to
-get there and the hours at the run's own pace (the median minutes per epoch) or at
---minutes-per-epoch.
+`vkservo eval` prints the one-shot ones) it prints the pairs the fitted slope needs to
+take the last epoch's measured error there and the hours at the run's own pace (the
+median minutes per epoch) or at --minutes-per-epoch.
 
 A power law fitted inside one run carries that run's learning-rate schedule and its
 starting point with it: it is an extrapolation, and the further it reaches the less it
@@ -57,12 +57,18 @@ def main():
         raise SystemExit(f"learning_curve: {args.history}: fewer than two epochs from epoch {args.from_epoch}")
     if any(not s > 0 for s in args.scale):
         raise SystemExit("learning_curve: --scale must be above 0")
+    if args.pairs_per_epoch <= 0:
+        raise SystemExit("learning_curve: --pairs-per-epoch must be above 0")
     pairs = [e["epoch"] * args.pairs_per_epoch for e in history]
     per_epoch = args.minutes_per_epoch or minutes_per_epoch(history)
     print(f"{args.history}: epochs {history[0]['epoch']}-{history[-1]['epoch']}, {pairs[-1]} pairs, "
           f"{per_epoch:.1f} min per epoch of {args.pairs_per_epoch}")
     for group, key, unit in (("translation", "val_mm", "mm"), ("rotation", "val_deg", "deg")):
         errors = [statistics.fmean(e[key]) for e in history]
+        for e, error in zip(history, errors):
+            if not error > 0:
+                raise SystemExit(f"learning_curve: {args.history}: epoch {e['epoch']}: {group} error {error} "
+                                 "is not above 0: no power law to fit")
         b, a = fit_power_law(pairs, errors)
         print(f"{group}: mean error {errors[-1]:.3f} {unit} now; fit error ~ pairs^-{b:.3f}")
         for s in args.scale:

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vkservo/core/error.hpp"
 
@@ -12,6 +13,12 @@ constexpr double kDegrees = kDegreesPerRadian;
 double angle_difference_deg(double a, double b) {
   double d = std::fmod(std::abs(a - b) * kDegrees, 360.0);
   return d > 180.0 ? 360.0 - d : d;
+}
+// std::max drops a NaN that is not first; an error that is not a number must stay one, or
+// insertion_succeeds would pass a pose whose y is NaN.
+double largest_or_nan(double a, double b, double c) {
+  if (std::isnan(a) || std::isnan(b) || std::isnan(c)) return std::numeric_limits<double>::quiet_NaN();
+  return std::max({a, b, c});
 }
 }  // namespace
 
@@ -61,8 +68,8 @@ Pose reference_from_label(const Pose& label, const Pose& current, LabelConventio
   return convention == LabelConvention::paper ? label * current : current * label;
 }
 
-double AxisErrors::max_translation_mm() const { return std::max({x_mm, y_mm, z_mm}); }
-double AxisErrors::max_rotation_deg() const { return std::max({roll_deg, pitch_deg, yaw_deg}); }
+double AxisErrors::max_translation_mm() const { return largest_or_nan(x_mm, y_mm, z_mm); }
+double AxisErrors::max_rotation_deg() const { return largest_or_nan(roll_deg, pitch_deg, yaw_deg); }
 
 AxisErrors axis_errors(const Pose& estimate, const Pose& truth) {
   const Eigen::Vector3d dt = (estimate.translation() - truth.translation()).cwiseAbs() * 1000.0;

@@ -71,14 +71,17 @@ void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, cons
 }
 
 // Insertion trials: the reference at a random test pose; one shot starts at another test
-// pose, the servo loop from up to the given offsets.
+// pose (never the reference's own: that shot would insert by construction), the servo loop
+// from up to the given offsets. Both images of a trial share one look, as two shots of one
+// cell do (the single-shot pairs are dataset images, each with its own).
 void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample>& test,
                       const servo::sim::Renderer& renderer, const EvalOptions& o, std::mt19937& rng,
                       ConnectorResult& result, std::ostream& csv) {
   TrialCounts& t = result.trials;
   for (int trial = 0; trial < o.trials; ++trial) {
     std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
-    const Pose reference = test[pick(rng)].t_d2e;
+    const size_t reference_index = pick(rng);
+    const Pose reference = test[reference_index].t_d2e;
     const servo::sim::RenderOptions look = servo::sim::RenderOptions::random(rng);
     const cv::Mat reference_image = renderer.render(reference, look);
     auto record = [&](const char* mode, const servo::ServoResult& r) {
@@ -90,8 +93,12 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
       csv << "," << inserted << "\n";
       return inserted;
     };
-    {  // one shot: one estimate from a random test pose, one full move
-      servo::sim::SimulatedRobot robot(test[pick(rng)].t_d2e);
+    {  // one shot: one estimate from another test pose, one full move
+      // One draw over the others (not a redraw on a match), so the trials after it see the
+      // same random stream.
+      std::uniform_int_distribution<size_t> pick_other(0, test.size() - 2);
+      const size_t other = pick_other(rng);
+      servo::sim::SimulatedRobot robot(test[other + (other >= reference_index)].t_d2e);
       servo::sim::SimulatedCamera camera(renderer, robot, look);
       servo::ServoRun run = one_shot_run();
       run.true_reference = reference;
@@ -222,6 +229,9 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
     if (test.empty())
       throw InputError((dir / "labels.csv").string() + ": no test samples (split 'test') for connector " + name +
                        " (a dataset of at least 10 images has some)");
+    if (o.trials > 0 && test.size() < 2)
+      throw InputError((dir / "labels.csv").string() + ": connector " + name +
+                       " has 1 test sample; the one-shot trials need 2 (a dataset of at least 20 images has them)");
   }
   EvalReport report;
   std::ostringstream pairs_csv, trials_csv;  // 0.1 um and 0.0001 deg: far below any error here

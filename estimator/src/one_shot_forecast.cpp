@@ -18,12 +18,16 @@ void check_errors(const std::vector<AxisErrors>& errors) {
   if (errors.empty()) throw InputError("one-shot forecast: no pair errors (single shot not run, or one sample)");
 }
 
+// An error of 0 stays 0 at any scale, infinity included (where no error is the only kind
+// that still inserts).
+double times(double scale, double error) { return error == 0 ? 0 : scale * error; }
+
 AxisMeans scaled_single_shot(const std::vector<PairOutcome>& pairs, double scale) {
   AxisMeans means;
   for (const PairOutcome& pair : pairs) {
     const AxisErrors& e = pair.single_shot;
-    means.add(AxisErrors{scale * e.x_mm, scale * e.y_mm, scale * e.z_mm, scale * e.roll_deg, scale * e.pitch_deg,
-                         scale * e.yaw_deg});
+    means.add(AxisErrors{times(scale, e.x_mm), times(scale, e.y_mm), times(scale, e.z_mm), times(scale, e.roll_deg),
+                         times(scale, e.pitch_deg), times(scale, e.yaw_deg)});
   }
   return means;
 }
@@ -32,11 +36,15 @@ AxisMeans scaled_single_shot(const std::vector<PairOutcome>& pairs, double scale
 
 double inserted_share(const std::vector<AxisErrors>& errors, double scale) {
   check_errors(errors);
-  if (!std::isfinite(scale) || scale < 0)
-    throw InputError("one-shot forecast: the scale must be finite and not negative (got " + std::to_string(scale) +
-                     ")");
-  // The table lookup's own slack (a hair, so that 0.3 mm is the 0.3 mm cell) kept here.
-  const auto inserts = [scale](const AxisErrors& e) { return servo::largest_inserting_scale(e) >= scale * (1 - 1e-9); };
+  if (std::isnan(scale) || scale < 0)
+    throw InputError("one-shot forecast: the scale must be a number, not negative (got " + std::to_string(scale) + ")");
+  // A relative hair of slack, as the table lookup has its own (1e-9 of a grid step there),
+  // so that a pair exactly at its limit inserts. A limit of 0 (an error that is not finite)
+  // never inserts, at scale 0 either; at an infinite scale only error-free pairs do.
+  const auto inserts = [scale](const AxisErrors& e) {
+    const double limit = servo::largest_inserting_scale(e);
+    return limit > 0 && limit >= scale * (1 - 1e-9);
+  };
   return double(std::count_if(errors.begin(), errors.end(), inserts)) / errors.size();
 }
 
@@ -47,7 +55,7 @@ double scale_for_share(const std::vector<AxisErrors>& errors, double share) {
   // The k-th largest of the pairs' own limits, k the fewest pairs that make the share.
   std::vector<double> limits;
   for (const AxisErrors& e : errors) limits.push_back(servo::largest_inserting_scale(e));
-  const size_t k = std::min(errors.size(), size_t(std::ceil(share * errors.size() - 1e-9)));
+  const size_t k = std::clamp<size_t>(size_t(std::ceil(share * errors.size() - 1e-9)), 1, errors.size());
   std::nth_element(limits.begin(), limits.begin() + (k - 1), limits.end(), std::greater<>());
   return limits[k - 1];
 }

@@ -41,7 +41,7 @@ Pose reference_from_label(const Pose& label, const Pose& current, LabelConventio
 struct AxisErrors {
   double x_mm = 0, y_mm = 0, z_mm = 0;
   double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;
-  double max_translation_mm() const;
+  double max_translation_mm() const;  // NaN when any axis is
   double max_rotation_deg() const;
 };
 AxisErrors axis_errors(const Pose& estimate, const Pose& truth);

@@ -12,12 +12,14 @@
 
 namespace vkservo::eval {
 
-// The share of the errors that insert when each is multiplied by `scale` (>= 0).
-// InputError for no errors or a negative or non-finite scale.
+// The share of the errors that insert when each is multiplied by `scale` (>= 0; at
+// infinity, the error-free ones). An error that is not finite never inserts. InputError for
+// no errors or a negative or NaN scale.
 double inserted_share(const std::vector<AxisErrors>& errors, double scale = 1);
 
-// The largest scale at which at least `share` (0 < share <= 1) of the errors insert.
-// InputError for no errors or a share outside (0, 1].
+// The largest scale at which at least `share` (0 < share <= 1) of the errors insert
+// (infinity when that many are error-free). InputError for no errors or a share outside
+// (0, 1].
 double scale_for_share(const std::vector<AxisErrors>& errors, double share);
 
 // A single-shot accuracy asked for: every axis's mean error within mm and deg.

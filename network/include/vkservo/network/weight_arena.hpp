@@ -42,8 +42,8 @@ class WeightArena {
  private:
   struct Tensor {
     std::string label;
-    std::vector<float> fp32;         // the host copy until upload(): as given ...
-    std::vector<std::byte> fp16;     // ... or rounded to fp16
+    std::vector<float> fp32;      // the host copy until upload(): as given ...
+    std::vector<std::byte> fp16;  // ... or rounded to fp16
     uint64_t bytes = 0;
     size_t block = 0;
     uint64_t offset = 0;
