@@ -64,17 +64,21 @@ std::vector<ForecastRow> one_shot_forecast(const std::vector<PairOutcome>& train
                                            const std::vector<PairOutcome>& held, const std::vector<double>& shares,
                                            const std::vector<AccuracyBar>& bars) {
   std::vector<ForecastRow> rows;
-  for (const auto& [set, pairs] : {std::pair{"training", &training}, std::pair{"held out", &held}}) {
-    if (pairs->empty()) continue;
+  // Named variables, not a structured binding: clang 14 (the sanitizer build) cannot
+  // capture one in the lambda below.
+  for (const auto& entry : {std::pair{"training", &training}, std::pair{"held out", &held}}) {
+    const std::string set = entry.first;
+    const std::vector<PairOutcome>& pairs = *entry.second;
+    if (pairs.empty()) continue;
     std::vector<AxisErrors> ends;
-    for (const PairOutcome& pair : *pairs) ends.push_back(pair.one_shot_end);
+    for (const PairOutcome& pair : pairs) ends.push_back(pair.one_shot_end);
     const auto row = [&](const std::string& what, double scale) {
-      rows.push_back({set, what, scale, inserted_share(ends, scale), scaled_single_shot(*pairs, scale)});
+      rows.push_back({set, what, scale, inserted_share(ends, scale), scaled_single_shot(pairs, scale)});
     };
     row("today", 1);
     for (const double share : shares)
       row("for " + shortest_text(100 * share) + "% inserted", scale_for_share(ends, share));
-    const AxisMeans today = scaled_single_shot(*pairs, 1);
+    const AxisMeans today = scaled_single_shot(pairs, 1);
     for (const AccuracyBar& bar : bars) {
       if (!(bar.mm > 0 && bar.deg > 0))
         throw InputError("one-shot forecast: an accuracy bar must be above 0 mm and 0 deg (got " +
