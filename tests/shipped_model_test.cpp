@@ -22,13 +22,13 @@ namespace vkservo::testing {
 namespace {
 
 // Measured on these pairs (rendered by the default camera, its light on) when the model
-// was shipped (0.63 mm, 0.32 deg, 0.27 deg; the identity, predicting no motion, scores
+// was shipped (0.68 mm, 0.34 deg, 0.25 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.84, kBoundRollPitchDeg = 0.43, kBoundYawDeg = 0.36;
+constexpr double kBoundMm = 0.88, kBoundRollPitchDeg = 0.44, kBoundYawDeg = 0.32;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
-// (0.50; docs/evaluation.md, "One-shot forecast": 0.44 over 19 600 test pairs) less
+// (0.56; docs/evaluation.md, "One-shot forecast": 0.49 over 19 600 test pairs) less
 // 30%.
-constexpr double kOneShotHalfScaleBound = 0.35;
+constexpr double kOneShotHalfScaleBound = 0.39;
 constexpr double kFp16BoundMm = 0.15, kFp16BoundDeg = 0.1;  // twice the largest move over the test pairs, below
 
 struct Sums {
@@ -99,7 +99,7 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
   EXPECT_LT(s.model.yaw / n, kBoundYawDeg);
   // The one shot from the same estimates: the factor on its end errors at which half of
   // the pairs would insert (estimator/one_shot_forecast.hpp), a continuous figure where
-  // the share inserted today, ~5%, is 0 or 1 of 12 pairs.
+  // the share inserted today, ~8%, is 0 or 1 of 12 pairs.
   const double scale = eval::scale_for_share(s.one_shot_ends, 0.5);
   std::cout << "one shot: half of these pairs insert at " << scale << "x their errors\n";
   EXPECT_GT(scale, kOneShotHalfScaleBound);
