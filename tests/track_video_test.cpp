@@ -22,9 +22,9 @@ namespace {
 const std::filesystem::path kWork = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "track-video-test";
 
 // docs/evaluation.md, single shot as the paper runs it on the training connectors' test
-// pairs (mean absolute error per axis): x/y/z 0.82/0.67/0.63 mm, roll/pitch/yaw
-// 0.26/0.28/0.33 deg.
-constexpr double kDocumentedMm[3] = {0.82, 0.67, 0.63}, kDocumentedDeg[3] = {0.26, 0.28, 0.33};
+// pairs (mean absolute error per axis): x/y/z 0.67/0.56/0.55 mm, roll/pitch/yaw
+// 0.23/0.23/0.26 deg.
+constexpr double kDocumentedMm[3] = {0.67, 0.56, 0.55}, kDocumentedDeg[3] = {0.23, 0.23, 0.26};
 // The video's compression may move an estimate by a fraction of that (measured: see the
 // printed line), never by the documented error itself.
 constexpr double kVideoAddsMm = 0.3, kVideoAddsDeg = 0.1;
