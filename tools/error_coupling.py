@@ -44,8 +44,8 @@ def main() -> None:
         pairs = data.all_pairs(args.pairs, np.random.default_rng(0))
         for k in range(0, len(pairs), 50):
             chunk = pairs[k:k + 50]
-            a = torch.from_numpy(np.stack([data.groups[g][0][i] for g, i, _ in chunk]))
-            b = torch.from_numpy(np.stack([data.groups[g][0][j] for g, _, j in chunk]))
+            a = torch.from_numpy(np.stack([data.input(g, i) for g, i, _ in chunk]))
+            b = torch.from_numpy(np.stack([data.input(g, j) for g, _, j in chunk]))
             for (g, i, j), out in zip(chunk, net(a, b).numpy()):
                 truth = train.label(data.groups[g][1][i], data.groups[g][1][j])
                 rpy = (train.rpy_deg(train.quaternion_to_matrix(out[3:]))

@@ -66,8 +66,9 @@ def parse_crop(text: str) -> tuple[float, float, float, float]:
     return x, y, w, h
 
 
-def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int],
-            crop: tuple[float, float, float, float] | None = None) -> np.ndarray:
+def network_pixels(image_bgr: np.ndarray, size: tuple[int, int],
+                   crop: tuple[float, float, float, float] | None = None) -> np.ndarray:
+    """The image cut to the crop window and resized to the input size, still 8-bit BGR."""
     h, w = size
     if crop is not None:
         left, top, right, bottom = crop_pixels(crop, *image_bgr.shape[:2])
@@ -75,9 +76,19 @@ def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int],
     if image_bgr.shape[0] != h or image_bgr.shape[1] != w:
         shrinking = image_bgr.shape[0] > h or image_bgr.shape[1] > w
         image_bgr = cv2.resize(image_bgr, (w, h), interpolation=cv2.INTER_AREA if shrinking else cv2.INTER_LINEAR)
-    x = image_bgr.astype(np.float32)
+    return np.ascontiguousarray(image_bgr)
+
+
+def network_input(pixels: np.ndarray, arch: str) -> np.ndarray:
+    """8-bit BGR pixels of the input size as the network's float CHW input."""
+    x = pixels.astype(np.float32)
     x = x - CAFFE_MEAN_BGR if arch == "paper" else x[:, :, ::-1] / np.float32(255.0)
     return np.ascontiguousarray(x.transpose(2, 0, 1))
+
+
+def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int],
+            crop: tuple[float, float, float, float] | None = None) -> np.ndarray:
+    return network_input(network_pixels(image_bgr, size, crop), arch)
 
 
 def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
@@ -144,11 +155,15 @@ def onnx_crop(path: Path) -> tuple[float, float, float, float] | None:
 
 
 class Dataset:
-    """The samples of one split of several dataset directories, images preprocessed once."""
+    """The samples of one split of several dataset directories, images cut and resized once.
+
+    They are held as 8-bit pixels (a quarter of the bytes of float inputs: 18 400 samples at
+    227x227 take 2.8 GB, not 11) and made network inputs per batch (`input`)."""
 
     def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int],
                  crop: tuple[float, float, float, float] | None = None):
-        self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector (or sample group): images, poses
+        self.arch = arch
+        self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector (or sample group): pixels, poses
         for directory in directories:
             images, poses = [], []
             with open(directory / "labels.csv") as f:
@@ -163,7 +178,7 @@ class Dataset:
                 image = cv2.imread(str(directory / row[0]), cv2.IMREAD_COLOR)
                 if image is None:
                     raise SystemExit(f"{directory / row[0]}: cannot read")
-                images.append(prepare(image, arch, size, crop))
+                images.append(network_pixels(image, size, crop))
                 values = np.array([float(v) for v in row[2:9]])
                 poses.append(pose_matrix(values[:3], values[3:]))
             step = group or len(images)
@@ -172,16 +187,21 @@ class Dataset:
         if not self.groups:
             raise SystemExit(f"no '{split}' samples in {', '.join(map(str, directories))}")
 
+    def input(self, group: int, index: int) -> np.ndarray:
+        """Sample `index` of group `group` as the network's input (float CHW)."""
+        return network_input(self.groups[group][0][index], self.arch)
+
     def pair_count(self) -> int:
         return sum(len(g[0]) ** 2 for g in self.groups)
 
     def batch(self, rng: np.random.Generator, size: int):
         a_images, b_images, labels = [], [], []
         for _ in range(size):
-            images, poses = self.groups[rng.integers(len(self.groups))]
+            g = rng.integers(len(self.groups))
+            images, poses = self.groups[g]
             i, j = rng.integers(len(images), size=2)
-            a_images.append(images[i])
-            b_images.append(images[j])
+            a_images.append(self.input(g, i))
+            b_images.append(self.input(g, j))
             labels.append(label(poses[i], poses[j]))
         return (torch.from_numpy(np.stack(a_images)), torch.from_numpy(np.stack(b_images)),
                 torch.from_numpy(np.stack(labels)))
@@ -218,8 +238,8 @@ def evaluate(net, data: Dataset, pairs, batch: int) -> np.ndarray:
     with torch.no_grad():
         for k in range(0, len(pairs), batch):
             chunk = pairs[k:k + batch]
-            a = torch.from_numpy(np.stack([data.groups[g][0][i] for g, i, _ in chunk]))
-            b = torch.from_numpy(np.stack([data.groups[g][0][j] for g, _, j in chunk]))
+            a = torch.from_numpy(np.stack([data.input(g, i) for g, i, _ in chunk]))
+            b = torch.from_numpy(np.stack([data.input(g, j) for g, _, j in chunk]))
             outputs.append(net(a, b).numpy())
             targets.append(np.stack([label(data.groups[g][1][i], data.groups[g][1][j]) for g, i, j in chunk]))
     net.train()

@@ -1,0 +1,66 @@
+"""tools/train.py's Dataset on a fresh random dataset directory: each sample it serves is
+exactly what train.prepare makes of the image file (the preprocessing the exported models
+are matched against in onnx_export_test), for both architectures, with and without a crop
+window; the pixels are held as 8 bits; batches pair samples of one group with the label
+of their two poses; a `--group K` header splits the pairs."""
+import random
+import sys
+import tempfile
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+import train  # noqa: E402
+
+
+def write_dataset(directory: Path, rng: np.random.Generator, count: int, group: int = 0) -> list[np.ndarray]:
+    directory.mkdir()
+    header = f"# test dataset; count={count}" + (f"; group={group}" if group else "")
+    rows, poses = [header, "file,split,x_m,y_m,z_m,qw,qx,qy,qz"], []
+    for k in range(count):
+        name = f"{k:06d}.png"
+        cv2.imwrite(str(directory / name), rng.integers(0, 256, size=(480, 640, 3), dtype=np.uint8))
+        t = rng.uniform(-0.005, 0.005, 3)
+        q = rng.normal(size=4) * [1, 0.05, 0.05, 0.05] + [4, 0, 0, 0]
+        q /= np.linalg.norm(q)
+        poses.append(train.pose_matrix(t, q))
+        split = "val" if k == count - 1 else "train"
+        rows.append(f"{name},{split}," + ",".join(repr(float(v)) for v in [*t, *q]))
+    (directory / "labels.csv").write_text("\n".join(rows) + "\n")
+    return poses
+
+
+def main():
+    seed = random.randrange(1 << 30)
+    rng = np.random.default_rng(seed)
+    with tempfile.TemporaryDirectory() as root:
+        plain, grouped = Path(root) / "plain", Path(root) / "grouped"
+        poses = write_dataset(plain, rng, 5)
+        write_dataset(grouped, rng, 7, group=3)
+        for arch, size, crop in [("paper", (227, 227), None), ("vsnet", (113, 150), (0.15, 0.2, 0.5, 0.6))]:
+            data = train.Dataset([plain], "train", arch, size, crop)
+            assert len(data.groups) == 1 and len(data.groups[0][0]) == 4, f"seed {seed}: {len(data.groups)} groups"
+            assert data.groups[0][0].dtype == np.uint8, f"seed {seed}: pixels held as {data.groups[0][0].dtype}"
+            for i in range(4):
+                expected = train.prepare(cv2.imread(str(plain / f"{i:06d}.png")), arch, size, crop)
+                served = data.input(0, i)
+                assert served.dtype == np.float32 and served.shape == (3, *size), f"seed {seed}: {served.shape}"
+                assert np.array_equal(served, expected), f"seed {seed}, {arch}: sample {i} differs from prepare()"
+            a, b, labels = data.batch(np.random.default_rng(seed), 16)
+            assert tuple(a.shape) == (16, 3, *size) and tuple(b.shape) == (16, 3, *size), f"seed {seed}: {a.shape}"
+            inputs = [data.input(0, i) for i in range(4)]
+            for k in range(16):
+                i = next(n for n in range(4) if np.array_equal(a[k].numpy(), inputs[n]))
+                j = next(n for n in range(4) if np.array_equal(b[k].numpy(), inputs[n]))
+                assert np.allclose(labels[k].numpy(), train.label(poses[i], poses[j])), f"seed {seed}: label of {i},{j}"
+        # 6 training samples in groups of 3: two groups, pairs within each only.
+        data = train.Dataset([grouped], "train", "paper", (227, 227))
+        assert [len(g[0]) for g in data.groups] == [3, 3], f"seed {seed}: groups {[len(g[0]) for g in data.groups]}"
+        assert data.pair_count() == 18, f"seed {seed}: {data.pair_count()} pairs"
+    print(f"train.Dataset matches train.prepare (seed {seed})")
+
+
+if __name__ == "__main__":
+    main()
