@@ -2,7 +2,8 @@
 exactly what train.prepare makes of the image file (the preprocessing the exported models
 are matched against in onnx_export_test), for both architectures, with and without a crop
 window; the pixels are held as 8 bits; batches pair samples of one group with the label
-of their two poses; a `--group K` header splits the pairs."""
+of their two poses; a `--group K` header splits the pairs; groups are drawn in proportion
+to their samples."""
 import random
 import sys
 import tempfile
@@ -59,6 +60,15 @@ def main():
         data = train.Dataset([grouped], "train", "paper", (227, 227))
         assert [len(g[0]) for g in data.groups] == [3, 3], f"seed {seed}: groups {[len(g[0]) for g in data.groups]}"
         assert data.pair_count() == 18, f"seed {seed}: {data.pair_count()} pairs"
+        # Directories of 4 and 8 training samples: the first's pairs are a third of the draws
+        # (a uniform draw per directory would give half). 6000 draws: one sigma is 0.006.
+        larger = Path(root) / "larger"
+        write_dataset(larger, rng, 9)
+        data = train.Dataset([plain, larger], "train", "paper", (227, 227))
+        draws = data.pair_indices(np.random.default_rng(seed), 6000)
+        share = sum(g == 0 for g, _, _ in draws) / len(draws)
+        assert abs(share - 1 / 3) < 0.03, f"seed {seed}: the 4-sample directory drawn {share:.3f} of the time"
+        assert all(j < len(data.groups[g][0]) and i < len(data.groups[g][0]) for g, i, j in draws)
     print(f"train.Dataset matches train.prepare (seed {seed})")
 
 

@@ -186,6 +186,11 @@ class Dataset:
                 self.groups.append((np.stack(images[k:k + step]), np.stack(poses[k:k + step])))
         if not self.groups:
             raise SystemExit(f"no '{split}' samples in {', '.join(map(str, directories))}")
+        # A group is drawn in proportion to its samples, so each sample is seen as often
+        # whatever directory it came in (a uniform draw showed a 900-sample directory's
+        # samples 4x as often as those of a 3900-sample one of the same connector).
+        sizes = np.array([len(images) for images, _ in self.groups], dtype=np.float64)
+        self.group_weights = sizes / sizes.sum()
 
     def input(self, group: int, index: int) -> np.ndarray:
         """Sample `index` of group `group` as the network's input (float CHW)."""
@@ -194,12 +199,15 @@ class Dataset:
     def pair_count(self) -> int:
         return sum(len(g[0]) ** 2 for g in self.groups)
 
+    def pair_indices(self, rng: np.random.Generator, size: int) -> list[tuple[int, int, int]]:
+        """`size` random pairs (group, i, j) of one group's samples each."""
+        groups = rng.choice(len(self.groups), size=size, p=self.group_weights)
+        return [(int(g), *map(int, rng.integers(len(self.groups[g][0]), size=2))) for g in groups]
+
     def batch(self, rng: np.random.Generator, size: int):
         a_images, b_images, labels = [], [], []
-        for _ in range(size):
-            g = rng.integers(len(self.groups))
-            images, poses = self.groups[g]
-            i, j = rng.integers(len(images), size=2)
+        for g, i, j in self.pair_indices(rng, size):
+            poses = self.groups[g][1]
             a_images.append(self.input(g, i))
             b_images.append(self.input(g, j))
             labels.append(label(poses[i], poses[j]))
