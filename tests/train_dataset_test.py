@@ -3,7 +3,9 @@ exactly what train.prepare makes of the image file (the preprocessing the export
 are matched against in onnx_export_test), for both architectures, with and without a crop
 window; the pixels are held as 8 bits; batches pair samples of one group with the label
 of their two poses; a `--group K` header splits the pairs; groups are drawn in proportion
-to their samples."""
+to their samples; a pixel cache serves the same samples, from the file on a second run,
+and a rewritten dataset gets a new one."""
+import os
 import random
 import sys
 import tempfile
@@ -31,6 +33,33 @@ def write_dataset(directory: Path, rng: np.random.Generator, count: int, group: 
         rows.append(f"{name},{split}," + ",".join(repr(float(v)) for v in [*t, *q]))
     (directory / "labels.csv").write_text("\n".join(rows) + "\n")
     return poses
+
+
+def check_pixel_cache(root: Path, directory: Path, seed: int) -> None:
+    cache = root / "cache"
+    size, crop = (113, 150), (0.1, 0.1, 0.7, 0.8)
+    plain = train.Dataset([directory], "train", "vsnet", size, crop)
+    first = train.Dataset([directory], "train", "vsnet", size, crop, cache)
+    files = sorted(f.name for f in cache.iterdir())
+    assert len(files) == 1 and files[0].endswith(".npy"), f"seed {seed}: cache holds {files}"
+    reading = train.cv2.imread
+    train.cv2.imread = lambda *_: (_ for _ in ()).throw(AssertionError("read an image despite the cache"))
+    try:
+        second = train.Dataset([directory], "train", "vsnet", size, crop, cache)
+    finally:
+        train.cv2.imread = reading
+    assert isinstance(second.groups[0][0], np.memmap), f"seed {seed}: {type(second.groups[0][0])}"
+    for data in (first, second):
+        for i in range(len(plain.groups[0][0])):
+            assert np.array_equal(data.input(0, i), plain.input(0, i)), f"seed {seed}: cached sample {i} differs"
+        assert np.array_equal(data.groups[0][1], plain.groups[0][1]), f"seed {seed}: cached poses differ"
+    # Rewritten (labels.csv new): a second cache file, never the stale one.
+    labels = directory / "labels.csv"
+    labels.write_text(labels.read_text())
+    stat = labels.stat()  # a time surely later than the first write's, whatever the clock's grain
+    os.utime(labels, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    train.Dataset([directory], "train", "vsnet", size, crop, cache)
+    assert len(list(cache.glob("*.npy"))) == 2, f"seed {seed}: {sorted(f.name for f in cache.iterdir())}"
 
 
 def main():
@@ -69,6 +98,7 @@ def main():
         share = sum(g == 0 for g, _, _ in draws) / len(draws)
         assert abs(share - 1 / 3) < 0.03, f"seed {seed}: the 4-sample directory drawn {share:.3f} of the time"
         assert all(j < len(data.groups[g][0]) and i < len(data.groups[g][0]) for g, i, j in draws)
+        check_pixel_cache(Path(root), plain, seed)
     print(f"train.Dataset matches train.prepare (seed {seed})")
 
 

@@ -24,8 +24,10 @@ from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import json
 import math
+import os
 import re
 import sys
 import time
@@ -84,6 +86,43 @@ def network_input(pixels: np.ndarray, arch: str) -> np.ndarray:
     x = pixels.astype(np.float32)
     x = x - CAFFE_MEAN_BGR if arch == "paper" else x[:, :, ::-1] / np.float32(255.0)
     return np.ascontiguousarray(x.transpose(2, 0, 1))
+
+
+def directory_pixels(directory: Path, files: list[str], size: tuple[int, int],
+                     crop: tuple[float, float, float, float] | None, cache: Path | None) -> np.ndarray:
+    """`files` of `directory` as network pixels (N x H x W x 3, 8-bit BGR). With a cache
+    directory they are written there once as an .npy file and mapped from it on every later
+    run: loading takes seconds instead of minutes, and the samples need not fit in memory
+    (the page cache holds what it can)."""
+    def read(name: str) -> np.ndarray:
+        image = cv2.imread(str(directory / name), cv2.IMREAD_COLOR)
+        if image is None:
+            raise SystemExit(f"{directory / name}: cannot read")
+        return network_pixels(image, size, crop)
+
+    shape = (len(files), *size, 3)
+    if cache is None or not files:
+        return np.stack([read(name) for name in files]) if files else np.zeros(shape, np.uint8)
+    # Keyed by the directory, the files, the input size and crop, and labels.csv's bytes and
+    # time: `vkservo dataset` writes a directory only when new or empty, so a rewritten
+    # dataset has a new labels.csv and gets a new cache file.
+    labels = directory / "labels.csv"
+    key = hashlib.sha1(json.dumps([str(directory.resolve()), files, list(size), crop,
+                                   labels.stat().st_mtime_ns]).encode() + labels.read_bytes()).hexdigest()[:16]
+    path = cache / f"{directory.name}-{size[0]}x{size[1]}-{key}.npy"
+    if not path.exists():
+        cache.mkdir(parents=True, exist_ok=True)
+        partial = path.with_name(path.stem + ".partial.npy")  # renamed when complete
+        pixels = np.lib.format.open_memmap(partial, mode="w+", dtype=np.uint8, shape=shape)
+        for k, name in enumerate(files):
+            pixels[k] = read(name)
+        pixels.flush()
+        del pixels
+        os.replace(partial, path)
+    pixels = np.load(path, mmap_mode="r")
+    if pixels.shape != shape or pixels.dtype != np.uint8:
+        raise SystemExit(f"{path}: holds {pixels.dtype} {pixels.shape}, expected uint8 {shape}; delete it")
+    return pixels
 
 
 def prepare(image_bgr: np.ndarray, arch: str, size: tuple[int, int],
@@ -158,14 +197,15 @@ class Dataset:
     """The samples of one split of several dataset directories, images cut and resized once.
 
     They are held as 8-bit pixels (a quarter of the bytes of float inputs: 18 400 samples at
-    227x227 take 2.8 GB, not 11) and made network inputs per batch (`input`)."""
+    227x227 take 2.8 GB, not 11), in memory or mapped from a pixel cache, and made network
+    inputs per batch (`input`)."""
 
     def __init__(self, directories: list[Path], split: str, arch: str, size: tuple[int, int],
-                 crop: tuple[float, float, float, float] | None = None):
+                 crop: tuple[float, float, float, float] | None = None, cache: Path | None = None):
         self.arch = arch
         self.groups: list[tuple[np.ndarray, np.ndarray]] = []  # per connector (or sample group): pixels, poses
         for directory in directories:
-            images, poses = [], []
+            files, poses = [], []
             with open(directory / "labels.csv") as f:
                 lines = f.readlines()
             # `vkservo dataset --group K` (fine-model data): pairs only within each K samples.
@@ -175,15 +215,13 @@ class Dataset:
             for row in rows:
                 if row[1] != split:
                     continue
-                image = cv2.imread(str(directory / row[0]), cv2.IMREAD_COLOR)
-                if image is None:
-                    raise SystemExit(f"{directory / row[0]}: cannot read")
-                images.append(network_pixels(image, size, crop))
+                files.append(row[0])
                 values = np.array([float(v) for v in row[2:9]])
                 poses.append(pose_matrix(values[:3], values[3:]))
+            images = directory_pixels(directory, files, size, crop, cache)
             step = group or len(images)
             for k in range(0, len(images), max(step, 1)):
-                self.groups.append((np.stack(images[k:k + step]), np.stack(poses[k:k + step])))
+                self.groups.append((images[k:k + step], np.stack(poses[k:k + step])))
         if not self.groups:
             raise SystemExit(f"no '{split}' samples in {', '.join(map(str, directories))}")
         # A group is drawn in proportion to its samples, so each sample is seen as often
@@ -283,11 +321,13 @@ def main() -> None:
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
+    p.add_argument("--pixel-cache", type=Path, help="directory for each dataset's network pixels as .npy files, "
+                   "written on the first run and mapped on the next ones (seconds to load instead of minutes; "
+                   "more samples than memory), e.g. build/pixel-cache")
     p.add_argument("--init", type=Path, help="start from these weights (a best.pt, a checkpoint.pt, or an ONNX file "
                    "this tool exported, e.g. models/paper-w025.onnx) with a fresh optimiser and schedule: "
                    "fine-tuning, e.g. the shipped model's on your own images")
     args = p.parse_args()
-    import os
     torch.set_num_threads(args.threads or os.cpu_count() or 1)
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
@@ -298,8 +338,8 @@ def main() -> None:
         if args.crop is not None:
             print(f"crop window {export_onnx.crop_metadata(args.crop)} from {args.init}", flush=True)
 
-    train = Dataset(args.data, "train", args.arch, size, args.crop)
-    val = Dataset(args.data, "val", args.arch, size, args.crop)
+    train = Dataset(args.data, "train", args.arch, size, args.crop, args.pixel_cache)
+    val = Dataset(args.data, "val", args.arch, size, args.crop, args.pixel_cache)
     val_pairs = val.all_pairs(args.val_pairs, np.random.default_rng(0))
     print(f"train: {sum(len(g[0]) for g in train.groups)} samples ({train.pair_count()} pairs), "
           f"val: {len(val_pairs)} pairs", flush=True)
