@@ -22,13 +22,13 @@ namespace vkservo::testing {
 namespace {
 
 // Measured on these pairs (rendered by the default camera, its light on) when the model
-// was shipped (0.52 mm, 0.22 deg, 0.24 deg; the identity, predicting no motion, scores
+// was shipped (0.47 mm, 0.19 deg, 0.24 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.68, kBoundRollPitchDeg = 0.29, kBoundYawDeg = 0.31;
+constexpr double kBoundMm = 0.60, kBoundRollPitchDeg = 0.25, kBoundYawDeg = 0.31;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
-// (0.85; docs/evaluation.md, "One-shot forecast": 0.67 over 19 600 test pairs) less
+// (1.02; docs/evaluation.md, "One-shot forecast": 0.72 over 19 600 test pairs) less
 // 30%.
-constexpr double kOneShotHalfScaleBound = 0.60;
+constexpr double kOneShotHalfScaleBound = 0.71;
 constexpr double kFp16BoundMm = 0.15, kFp16BoundDeg = 0.1;  // twice the largest move over the test pairs, below
 
 struct Sums {
