@@ -101,8 +101,10 @@ def directory_pixels(directory: Path, files: list[str], size: tuple[int, int],
         return network_pixels(image, size, crop)
 
     shape = (len(files), *size, 3)
-    if cache is None or not files:
-        return np.stack([read(name) for name in files]) if files else np.zeros(shape, np.uint8)
+    if not files:
+        return np.zeros(shape, np.uint8)
+    if cache is None:
+        return np.stack([read(name) for name in files])
     # Keyed by the directory, the files, the input size and crop, and labels.csv's bytes and
     # time: `vkservo dataset` writes a directory only when new or empty, so a rewritten
     # dataset has a new labels.csv and gets a new cache file.
