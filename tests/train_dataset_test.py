@@ -4,7 +4,8 @@ are matched against in onnx_export_test), for both architectures, with and witho
 window; the pixels are held as 8 bits; batches pair samples of one group with the label
 of their two poses; a `--group K` header splits the pairs; groups are drawn in proportion
 to their samples; a pixel cache serves the same samples, from the file on a second run,
-and a rewritten dataset gets a new one."""
+and a rewritten dataset gets a new one. The reference-BLAS warning names the library when
+and only when torch runs on Debian's reference BLAS."""
 import os
 import random
 import sys
@@ -62,6 +63,22 @@ def check_pixel_cache(root: Path, directory: Path, seed: int) -> None:
     assert len(list(cache.glob("*.npy"))) == 2, f"seed {seed}: {sorted(f.name for f in cache.iterdir())}"
 
 
+def check_blas_warning() -> None:
+    line = "7f00-7f10 r-xp 00000000 fe:01 123 {}\n"
+    reference = "/usr/lib/x86_64-linux-gnu/blas/libblas.so.3"
+    openblas = "/usr/lib/x86_64-linux-gnu/openblas-openmp/libblas.so.3"
+    warning = train.reference_blas_warning(line.format(reference) * 2 + line.format("/usr/lib/libc.so.6"))
+    assert warning and reference in warning and "libopenblas0-openmp" in warning, warning
+    assert train.reference_blas_warning(line.format(openblas)) is None
+    assert train.reference_blas_warning(line.format(openblas) + line.format(reference)), "preloaded, it answers"
+    assert train.reference_blas_warning(line.format("/usr/lib/libc.so.6")) is None
+    # This process: torch is loaded, so libblas.so.3 is mapped; the warning must agree with
+    # where Debian's alternative points.
+    chosen = os.path.realpath("/usr/lib/x86_64-linux-gnu/libblas.so.3")
+    mapped = train.reference_blas_warning(Path("/proc/self/maps").read_text())
+    assert (mapped is not None) == ("/blas/" in chosen), f"libblas.so.3 is {chosen}, warning: {mapped}"
+
+
 def main():
     seed = random.randrange(1 << 30)
     rng = np.random.default_rng(seed)
@@ -99,6 +116,7 @@ def main():
         assert abs(share - 1 / 3) < 0.03, f"seed {seed}: the 4-sample directory drawn {share:.3f} of the time"
         assert all(j < len(data.groups[g][0]) and i < len(data.groups[g][0]) for g, i, j in draws)
         check_pixel_cache(Path(root), plain, seed)
+    check_blas_warning()
     print(f"train.Dataset matches train.prepare (seed {seed})")
 
 

@@ -46,6 +46,18 @@ CAFFE_MEAN_BGR = np.array([104.0, 117.0, 123.0], dtype=np.float32)
 W_TRANSLATION = 0.99
 
 
+def reference_blas_warning(maps: str) -> str | None:
+    """A warning when the process maps Debian's reference BLAS (`/proc/self/maps` text):
+    torch's dense layers (fc6 ... fc11) then run on it and a training step of the paper
+    network at width 0.25 takes ~1.45x as long as with OpenBLAS (bench/train_step.py)."""
+    # Mapped at all, it is the one that answers: only LD_PRELOAD maps both, and then it wins.
+    reference = sorted({line.split()[-1] for line in maps.splitlines() if "/blas/libblas.so" in line})
+    if not reference:
+        return None
+    return (f"warning: torch uses the reference BLAS ({reference[0]}): a training step takes ~1.45x as long; "
+            "install libopenblas0-openmp (scripts/setup.sh does), which Debian then picks for libblas.so.3")
+
+
 def crop_pixels(crop: tuple[float, float, float, float], rows: int, cols: int) -> tuple[int, int, int, int]:
     """A crop window (fractions x, y, width, height) as pixel edges left, top, right, bottom:
     each at the nearest pixel boundary, half up (network/preprocess.hpp's crop_pixels)."""
@@ -330,6 +342,10 @@ def main() -> None:
                    "this tool exported, e.g. models/paper-w025.onnx) with a fresh optimiser and schedule: "
                    "fine-tuning, e.g. the shipped model's on your own images")
     args = p.parse_args()
+    maps = Path("/proc/self/maps")
+    warning = reference_blas_warning(maps.read_text()) if maps.exists() else None
+    if warning:
+        print(warning, file=sys.stderr, flush=True)
     torch.set_num_threads(args.threads or os.cpu_count() or 1)
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
