@@ -36,10 +36,7 @@ def main() -> None:
     times = []
     for k in range(args.steps + 3):  # 3 to warm up
         start = time.perf_counter()
-        loss = train.loss_fn(net(a, b), target, 0.8)
-        optimiser.zero_grad()
-        loss.backward()
-        optimiser.step()
+        train.train_step(net, optimiser, a, b, target, 0.8)
         if k >= 3:
             times.append(time.perf_counter() - start)
     maps = Path("/proc/self/maps").read_text()

@@ -281,6 +281,15 @@ def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION
     return torch.mean(w * t_rms + (1 - w) * q_rms)
 
 
+def train_step(net, optimiser, a: torch.Tensor, b: torch.Tensor, target: torch.Tensor, w: float) -> torch.Tensor:
+    """One step on a batch of pairs: both arms, the loss, backward, the optimiser; the loss."""
+    loss = loss_fn(net(a, b), target, w)
+    optimiser.zero_grad()
+    loss.backward()
+    optimiser.step()
+    return loss
+
+
 def axis_errors(output: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Per-axis absolute errors: x, y, z in mm and roll, pitch, yaw in degrees."""
     errors = []
@@ -391,10 +400,7 @@ def main() -> None:
         bar = tqdm(range(steps), desc=f"epoch {epoch + 1}/{args.epochs}", file=sys.stdout, mininterval=5)
         for _ in bar:
             a, b, target = train.batch(rng, args.batch)
-            loss = loss_fn(net(a, b), target, args.translation_weight)
-            optimiser.zero_grad()
-            loss.backward()
-            optimiser.step()
+            loss = train_step(net, optimiser, a, b, target, args.translation_weight)
             running = loss.item() if running is None else 0.98 * running + 0.02 * loss.item()
             bar.set_postfix_str(f"loss {running:.5f}, last validation {validation_summary(history)}")
             if args.minutes and time.time() - started > args.minutes * 60:
