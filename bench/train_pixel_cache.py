@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """How long tools/train.py takes to load one dataset directory's training samples: decoding
-the PNGs (no cache), decoding them and writing the pixel cache (`--pixel-cache`, the first
+the PNGs (no cache; on one thread, then on one per core as train.py does), decoding them and writing the pixel cache (`--pixel-cache`, the first
 run), then mapping the cache (every later run) with the page cache dropped (as root) and
 warm. Each load ends with every sample read whole once in random order, as the batches do.
 
@@ -33,7 +33,11 @@ def main() -> None:
             int(pixels[i].sum())
         print(f"{what:<40} {time.perf_counter() - start:7.1f} s  ({len(pixels)} samples)", flush=True)
 
-    load("decode the PNGs (no cache)", None)
+    threads = train.LOAD_THREADS
+    train.LOAD_THREADS = 1
+    load("decode the PNGs, one thread", None)
+    train.LOAD_THREADS = threads
+    load(f"decode the PNGs ({threads} threads, no cache)", None)
     load("decode them, write the cache", args.cache)
     try:
         Path("/proc/sys/vm/drop_caches").write_text("3\n")

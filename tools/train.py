@@ -31,6 +31,7 @@ import os
 import re
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import cv2
@@ -100,6 +101,11 @@ def network_input(pixels: np.ndarray, arch: str) -> np.ndarray:
     return np.ascontiguousarray(x.transpose(2, 0, 1))
 
 
+# OpenCV decodes and resizes without holding the GIL, so one thread per core loads the
+# PNGs about that many times as fast (bench/train_pixel_cache.py measures both).
+LOAD_THREADS = os.cpu_count() or 1
+
+
 def directory_pixels(directory: Path, files: list[str], size: tuple[int, int],
                      crop: tuple[float, float, float, float] | None, cache: Path | None) -> np.ndarray:
     """`files` of `directory` as network pixels (N x H x W x 3, 8-bit BGR). With a cache
@@ -112,11 +118,15 @@ def directory_pixels(directory: Path, files: list[str], size: tuple[int, int],
             raise SystemExit(f"{directory / name}: cannot read")
         return network_pixels(image, size, crop)
 
+    def read_all():
+        with ThreadPoolExecutor(LOAD_THREADS) as pool:
+            yield from pool.map(read, files)
+
     shape = (len(files), *size, 3)
     if not files:
         return np.zeros(shape, np.uint8)
     if cache is None:
-        return np.stack([read(name) for name in files])
+        return np.stack(list(read_all()))
     # Keyed by the directory, the files, the input size and crop, and labels.csv's bytes and
     # time: `vkservo dataset` writes a directory only when new or empty, so a rewritten
     # dataset has a new labels.csv and gets a new cache file.
@@ -128,8 +138,8 @@ def directory_pixels(directory: Path, files: list[str], size: tuple[int, int],
         cache.mkdir(parents=True, exist_ok=True)
         partial = path.with_name(path.stem + ".partial.npy")  # renamed when complete
         pixels = np.lib.format.open_memmap(partial, mode="w+", dtype=np.uint8, shape=shape)
-        for k, name in enumerate(files):
-            pixels[k] = read(name)
+        for k, image in enumerate(read_all()):
+            pixels[k] = image
         pixels.flush()
         del pixels
         os.replace(partial, path)
