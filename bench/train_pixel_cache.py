@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """How long tools/train.py takes to load one dataset directory's training samples: decoding
-the PNGs (no cache; on one thread, then on one per core as train.py does), decoding them and writing the pixel cache (`--pixel-cache`, the first
-run), then mapping the cache (every later run) with the page cache dropped (as root) and
-warm. Each load ends with every sample read whole once in random order, as the batches do.
+the PNGs (no cache; on one thread, then on one per core as train.py does), decoding them
+and writing the pixel cache (`--pixel-cache`, the first run), then mapping the cache (every
+later run) with the page cache dropped (as root) and warm. Each load ends with every
+sample read whole once in random order, as the batches do.
 
     /usr/bin/python3 bench/train_pixel_cache.py build/lit2/A1 [--cache build/pixel-cache-bench]
 """
