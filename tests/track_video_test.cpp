@@ -22,11 +22,11 @@ namespace {
 const std::filesystem::path kWork = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "track-video-test";
 
 // docs/evaluation.md, single shot as the paper runs it on the training connectors' test
-// pairs (mean absolute error per axis): x/y/z 0.52/0.40/0.43 mm, roll/pitch/yaw
-// 0.17/0.19/0.20 deg.
-constexpr double kDocumentedMm[3] = {0.52, 0.40, 0.43}, kDocumentedDeg[3] = {0.17, 0.19, 0.20};
-// The video's compression may move an estimate by a fraction of that (measured 0.28 mm,
-// 0.10 deg: see the printed line), never by the documented error itself.
+// pairs (mean absolute error per axis): x/y/z 0.52/0.39/0.41 mm, roll/pitch/yaw
+// 0.16/0.18/0.21 deg.
+constexpr double kDocumentedMm[3] = {0.52, 0.39, 0.41}, kDocumentedDeg[3] = {0.16, 0.18, 0.21};
+// The video's compression may move an estimate by a fraction of that (measured 0.26 mm,
+// 0.09 deg: see the printed line), never by the documented error itself.
 constexpr double kVideoAddsMm = 0.4, kVideoAddsDeg = 0.15;
 
 class TrackVideoTest : public testing::VulkanTest {};
