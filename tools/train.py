@@ -81,6 +81,17 @@ def parse_crop(text: str) -> tuple[float, float, float, float]:
     return x, y, w, h
 
 
+def parse_axis_weights(text: str) -> tuple[float, float, float]:
+    """--axis-weights x,y,z: positive weights of the translation axes in the loss."""
+    try:
+        x, y, z = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': expected three weights x,y,z")
+    if not all(math.isfinite(v) and v > 0 for v in (x, y, z)):
+        raise argparse.ArgumentTypeError(f"'{text}': each weight must be a positive number")
+    return x, y, z
+
+
 def network_pixels(image_bgr: np.ndarray, size: tuple[int, int],
                    crop: tuple[float, float, float, float] | None = None) -> np.ndarray:
     """The image cut to the crop window and resized to the input size, still 8-bit BGR."""
@@ -284,16 +295,21 @@ class Dataset:
         return pairs[:limit]
 
 
-def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION) -> torch.Tensor:
-    t_rms = torch.sqrt(torch.mean((output[:, :3] - target[:, :3]) ** 2, dim=1) + 1e-12)
+def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION,
+            axis_weights: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> torch.Tensor:
+    # Each translation axis's squared error is scaled by its weight over the weights' mean,
+    # so (1, 1, 1) is the paper's RMS and only the split between the axes moves.
+    scale = torch.tensor(axis_weights, dtype=output.dtype) * (3 / sum(axis_weights))
+    t_rms = torch.sqrt(torch.mean(scale * (output[:, :3] - target[:, :3]) ** 2, dim=1) + 1e-12)
     q = output[:, 3:] / torch.linalg.norm(output[:, 3:], dim=1, keepdim=True)
     q_rms = torch.sqrt(torch.mean((q - target[:, 3:]) ** 2, dim=1) + 1e-12)
     return torch.mean(w * t_rms + (1 - w) * q_rms)
 
 
-def train_step(net, optimiser, a: torch.Tensor, b: torch.Tensor, target: torch.Tensor, w: float) -> torch.Tensor:
+def train_step(net, optimiser, a: torch.Tensor, b: torch.Tensor, target: torch.Tensor, w: float,
+               axis_weights: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> torch.Tensor:
     """One step on a batch of pairs: both arms, the loss, backward, the optimiser; the loss."""
-    loss = loss_fn(net(a, b), target, w)
+    loss = loss_fn(net(a, b), target, w, axis_weights)
     optimiser.zero_grad()
     loss.backward()
     optimiser.step()
@@ -351,6 +367,9 @@ def main() -> None:
     p.add_argument("--translation-weight", type=float, default=W_TRANSLATION,
                    help="w of the loss (the paper's 0.99, translation in metres); "
                    "lower gives rotation more of the gradient")
+    p.add_argument("--axis-weights", type=parse_axis_weights, default=(1.0, 1.0, 1.0),
+                   help="x,y,z: weights of the translation axes' squared errors in the loss (normalised to mean "
+                        "1; default 1,1,1, the paper's), e.g. 1.4,0.8,0.8 for an axis the model gets worst")
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
@@ -410,7 +429,7 @@ def main() -> None:
         bar = tqdm(range(steps), desc=f"epoch {epoch + 1}/{args.epochs}", file=sys.stdout, mininterval=5)
         for _ in bar:
             a, b, target = train.batch(rng, args.batch)
-            loss = train_step(net, optimiser, a, b, target, args.translation_weight)
+            loss = train_step(net, optimiser, a, b, target, args.translation_weight, args.axis_weights)
             running = loss.item() if running is None else 0.98 * running + 0.02 * loss.item()
             bar.set_postfix_str(f"loss {running:.5f}, last validation {validation_summary(history)}")
             if args.minutes and time.time() - started > args.minutes * 60:
