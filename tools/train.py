@@ -45,6 +45,7 @@ import vkservo_models  # noqa: E402
 
 CAFFE_MEAN_BGR = np.array([104.0, 117.0, 123.0], dtype=np.float32)
 W_TRANSLATION = 0.99
+PAPER_AXIS_WEIGHTS = (1.0, 1.0, 1.0)  # every translation axis alike, as the paper's RMS(t)
 
 
 def reference_blas_warning(maps: str) -> str | None:
@@ -296,7 +297,7 @@ class Dataset:
 
 
 def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION,
-            axis_weights: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> torch.Tensor:
+            axis_weights: tuple[float, float, float] = PAPER_AXIS_WEIGHTS) -> torch.Tensor:
     # Each translation axis's squared error is scaled by its weight over the weights' mean,
     # so (1, 1, 1) is the paper's RMS and only the split between the axes moves.
     scale = torch.tensor(axis_weights, dtype=output.dtype) * (3 / sum(axis_weights))
@@ -307,7 +308,7 @@ def loss_fn(output: torch.Tensor, target: torch.Tensor, w: float = W_TRANSLATION
 
 
 def train_step(net, optimiser, a: torch.Tensor, b: torch.Tensor, target: torch.Tensor, w: float,
-               axis_weights: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> torch.Tensor:
+               axis_weights: tuple[float, float, float] = PAPER_AXIS_WEIGHTS) -> torch.Tensor:
     """One step on a batch of pairs: both arms, the loss, backward, the optimiser; the loss."""
     loss = loss_fn(net(a, b), target, w, axis_weights)
     optimiser.zero_grad()
@@ -367,7 +368,7 @@ def main() -> None:
     p.add_argument("--translation-weight", type=float, default=W_TRANSLATION,
                    help="w of the loss (the paper's 0.99, translation in metres); "
                    "lower gives rotation more of the gradient")
-    p.add_argument("--axis-weights", type=parse_axis_weights, default=(1.0, 1.0, 1.0),
+    p.add_argument("--axis-weights", type=parse_axis_weights, default=PAPER_AXIS_WEIGHTS,
                    help="x,y,z: weights of the translation axes' squared errors in the loss (normalised to mean "
                         "1; default 1,1,1, the paper's), e.g. 1.4,0.8,0.8 for an axis the model gets worst")
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
