@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Seconds per tools/train.py step (a batch of pairs through both arms, the loss, backward,
-Adam) of the paper network at width 0.25, 227x227, on random inputs; the BLAS that torch's
-dense layers run on is printed beside it. Run it once per BLAS in one command to compare:
+Adam) of the paper network at width 0.25 (or --width W), 227x227, on random inputs; the BLAS
+that torch's dense layers run on is printed beside it. Run it once per BLAS (or width) in one
+command to compare:
 
     for blas in blas openblas-openmp; do
       LD_PRELOAD="/usr/lib/x86_64-linux-gnu/$blas/libblas.so.3 /usr/lib/x86_64-linux-gnu/libtcmalloc_minimal.so.4" \\
@@ -26,10 +27,11 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--batch", type=int, default=32)
     p.add_argument("--steps", type=int, default=12)
+    p.add_argument("--width", type=float, default=0.25, help="the network's width multiplier (the shipped model: 0.25)")
     args = p.parse_args()
     torch.set_num_threads(os.cpu_count() or 1)  # as tools/train.py: torch alone takes one per physical core
     torch.manual_seed(0)
-    net = vkservo_models.ARCHITECTURES["paper"](0.25, (227, 227))
+    net = vkservo_models.ARCHITECTURES["paper"](args.width, (227, 227))
     a, b = torch.randn(args.batch, 3, 227, 227), torch.randn(args.batch, 3, 227, 227)
     target = torch.randn(args.batch, 7) * 0.01
     optimiser = torch.optim.Adam(net.parameters(), lr=1e-5)
@@ -41,7 +43,7 @@ def main() -> None:
             times.append(time.perf_counter() - start)
     maps = Path("/proc/self/maps").read_text()
     blas = "reference BLAS" if train.reference_blas_warning(maps) else "OpenBLAS" if "openblas" in maps else "?"
-    print(f"{blas:<15} batch {args.batch}: median {statistics.median(times) * 1000:6.0f} ms per step, "
+    print(f"{blas:<15} width {args.width:g}, batch {args.batch}: median {statistics.median(times) * 1000:6.0f} ms per step, "
           f"min {min(times) * 1000:.0f}, max {max(times) * 1000:.0f} ({args.steps} steps, "
           f"{torch.get_num_threads()} threads)", flush=True)
 
