@@ -43,7 +43,8 @@ def main() -> None:
             times.append(time.perf_counter() - start)
     maps = Path("/proc/self/maps").read_text()
     blas = "reference BLAS" if train.reference_blas_warning(maps) else "OpenBLAS" if "openblas" in maps else "?"
-    print(f"{blas:<15} width {args.width:g}, batch {args.batch}: median {statistics.median(times) * 1000:6.0f} ms per step, "
+    print(f"{blas:<15} width {args.width:g}, batch {args.batch}: "
+          f"median {statistics.median(times) * 1000:6.0f} ms per step, "
           f"min {min(times) * 1000:.0f}, max {max(times) * 1000:.0f} ({args.steps} steps, "
           f"{torch.get_num_threads()} threads)", flush=True)
 
