@@ -342,6 +342,7 @@ set_tests_properties(readme.cpp_snippet_catches_a_stale_line PROPERTIES
 add_test(NAME tools.learning_curve COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/learning_curve_test.py)
 add_test(NAME tools.train_dataset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/train_dataset_test.py)
 add_test(NAME tools.train_loss COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/train_loss_test.py)
+add_test(NAME tools.widen COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/widen_test.py)
 add_test(NAME style.flake8 COMMAND /usr/bin/python3 -m flake8 tools bench tests python WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
 # Every tracked C++ file is as .clang-format lays it out (clang-format 14, scripts/setup.sh);
