@@ -79,6 +79,33 @@ def check_blas_warning() -> None:
     assert (mapped is not None) == ("/blas/" in chosen), f"libblas.so.3 is {chosen}, warning: {mapped}"
 
 
+def occluder_reach(image: np.ndarray, plain: np.ndarray) -> int | None:
+    """How deep a flat occluder from one edge reaches into `image` (CHW), `plain` being the
+    image without it; None when the two differ other than by such a strip."""
+    for side in range(4):
+        oriented = [lambda x: x, lambda x: x[:, :, ::-1], lambda x: x.transpose(0, 2, 1),
+                    lambda x: x.transpose(0, 2, 1)[:, :, ::-1]][side]
+        got, want = oriented(image), oriented(plain)
+        colour = got[:, :1, :1]  # the corner pixel; every pixel of a covered column has it
+        reach = 0
+        while reach < got.shape[2] and (got[:, :, reach:reach + 1] == colour).all():
+            reach += 1
+        if np.array_equal(got[:, :, reach:], want[:, :, reach:]):
+            return reach
+    return None
+
+
+def check_occluded_batch(data, seed: int, plain_batch) -> None:
+    """--occlude 1: every current image is the plain one with a flat strip from an edge (up
+    to OCCLUDER_DEPTH deep), the references and labels as without it."""
+    a, b, labels = data.batch(np.random.default_rng(seed), 16, occlude=1.0)
+    same = np.array_equal(a.numpy(), plain_batch[0].numpy()) and np.array_equal(labels.numpy(), plain_batch[2].numpy())
+    assert same, f"seed {seed}: the references or labels moved"
+    reaches = [occluder_reach(b[k].numpy(), plain_batch[1][k].numpy()) for k in range(16)]
+    assert None not in reaches, f"seed {seed}: a current image differs by more than an occluder: {reaches}"
+    assert max(reaches) <= round(train.OCCLUDER_DEPTH * 227) and max(reaches) > 0, f"seed {seed}: reaches {reaches}"
+
+
 def main():
     seed = random.randrange(1 << 30)
     rng = np.random.default_rng(seed)
@@ -102,6 +129,8 @@ def main():
                 i = next(n for n in range(4) if np.array_equal(a[k].numpy(), inputs[n]))
                 j = next(n for n in range(4) if np.array_equal(b[k].numpy(), inputs[n]))
                 assert np.allclose(labels[k].numpy(), train.label(poses[i], poses[j])), f"seed {seed}: label of {i},{j}"
+            if arch == "paper":
+                check_occluded_batch(data, seed, (a, b, labels))
         # 6 training samples in groups of 3: two groups, pairs within each only.
         data = train.Dataset([grouped], "train", "paper", (227, 227))
         assert [len(g[0]) for g in data.groups] == [3, 3], f"seed {seed}: groups {[len(g[0]) for g in data.groups]}"

@@ -113,6 +113,25 @@ def network_input(pixels: np.ndarray, arch: str) -> np.ndarray:
     return np.ascontiguousarray(x.transpose(2, 0, 1))
 
 
+OCCLUDER_DEPTH = 0.45  # the deepest an occluder reaches in from its edge, as a fraction of the image
+
+
+def occluded(pixels: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A copy of 8-bit pixels with a flat occluder coming in from one edge (drawn: which
+    edge, how deep, up to OCCLUDER_DEPTH of the image, and its grey-ish colour): with the
+    connector left of centre, it covers from none to all of it, as an arm, a cable or a
+    finger would (the eval's occlusion rows are one case: from the left, 10-30% covered)."""
+    out = pixels.copy()
+    h, w = out.shape[:2]
+    side, depth = int(rng.integers(4)), rng.uniform(0, OCCLUDER_DEPTH)
+    colour = rng.integers(40, 201, size=3).astype(np.uint8)
+    reach = int(round(depth * (w if side < 2 else h)))
+    region = [(slice(None), slice(0, reach)), (slice(None), slice(w - reach, w)),
+              (slice(0, reach), slice(None)), (slice(h - reach, h), slice(None))][side]
+    out[region] = colour
+    return out
+
+
 # OpenCV decodes and resizes without holding the GIL, so one thread per core loads the
 # PNGs about that many times as fast (bench/train_pixel_cache.py measures both).
 LOAD_THREADS = os.cpu_count() or 1
@@ -278,12 +297,17 @@ class Dataset:
         groups = rng.choice(len(self.groups), size=size, p=self.group_weights)
         return [(int(g), *map(int, rng.integers(len(self.groups[g][0]), size=2))) for g in groups]
 
-    def batch(self, rng: np.random.Generator, size: int):
+    def batch(self, rng: np.random.Generator, size: int, occlude: float = 0.0):
+        """`size` random pairs as network inputs and labels; with `occlude` > 0 that share of
+        the current images (B) gets an occluder (`occluded`), the reference images never."""
         a_images, b_images, labels = [], [], []
         for g, i, j in self.pair_indices(rng, size):
             poses = self.groups[g][1]
             a_images.append(self.input(g, i))
-            b_images.append(self.input(g, j))
+            if occlude > 0 and rng.random() < occlude:
+                b_images.append(network_input(occluded(self.groups[g][0][j], rng), self.arch))
+            else:
+                b_images.append(self.input(g, j))
             labels.append(label(poses[i], poses[j]))
         return (torch.from_numpy(np.stack(a_images)), torch.from_numpy(np.stack(b_images)),
                 torch.from_numpy(np.stack(labels)))
@@ -371,6 +395,8 @@ def main() -> None:
     p.add_argument("--axis-weights", type=parse_axis_weights, default=PAPER_AXIS_WEIGHTS,
                    help="x,y,z: weights of the translation axes' squared errors in the loss (normalised to mean "
                         "1; default 1,1,1, the paper's), e.g. 1.4,0.8,0.8 for an axis the model gets worst")
+    p.add_argument("--occlude", type=float, default=0.0, help="share of the pairs (0-1) whose current image "
+                   "gets a flat occluder from one edge (none by default, as the paper; validation pairs never)")
     p.add_argument("--minutes", type=float, default=0, help="stop after this long (0: no limit)")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: all cores)")
     p.add_argument("--resume", action="store_true")
@@ -381,6 +407,8 @@ def main() -> None:
                    "this tool exported, e.g. models/paper-w025.onnx) with a fresh optimiser and schedule: "
                    "fine-tuning, e.g. the shipped model's on your own images")
     args = p.parse_args()
+    if not 0 <= args.occlude <= 1:
+        p.error(f"--occlude {args.occlude}: a share of the pairs, 0 to 1")
     maps = Path("/proc/self/maps")
     warning = reference_blas_warning(maps.read_text()) if maps.exists() else None
     if warning:
@@ -429,7 +457,7 @@ def main() -> None:
         running = None
         bar = tqdm(range(steps), desc=f"epoch {epoch + 1}/{args.epochs}", file=sys.stdout, mininterval=5)
         for _ in bar:
-            a, b, target = train.batch(rng, args.batch)
+            a, b, target = train.batch(rng, args.batch, args.occlude)
             loss = train_step(net, optimiser, a, b, target, args.translation_weight, args.axis_weights)
             running = loss.item() if running is None else 0.98 * running + 0.02 * loss.item()
             bar.set_postfix_str(f"loss {running:.5f}, last validation {validation_summary(history)}")
