@@ -29,8 +29,8 @@ def main():
     with torch.no_grad():
         want, got = narrow(a, b), wide(a, b)
     # float32 sums taken in another order, and the LRN windows at the blocks' ends (alpha
-    # 1e-4 over squared activations of ~1): ~1e-7 of outputs ~1e-2 to 1 (a unit dropped or
-    # doubled would move them by ~1e-3).
+    # 1e-4 over squared activations of ~1): ~1e-7 of outputs ~1e-2 to 1 (the arm's features
+    # flattened out of order moved them by ~4e-4, copies given the whole weight by ~4e-2).
     gap = (want - got).abs().max().item()
     assert gap < 1e-5, f"seed {seed}: the wide model's estimates differ from the narrow one's by {gap}"
 

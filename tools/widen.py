@@ -13,8 +13,8 @@ different gradients, so training can make them differ (Chen et al., Net2Net, 201
 random split in place of their equal one plus noise). The one place it is not exact is the
 local response normalisation after conv1 and conv2: its window of 5 neighbouring
 channels sees a copy instead of the next channel at the ends of each block of originals,
-and the trained models' activations are small enough there that the estimates move by
-~1e-6 m (tests/widen_test.py measures it). Then train on with
+and the activations are small enough there that the estimates move by ~1e-7 (3e-8 m on
+stage 18's weights and random inputs; tests/widen_test.py bounds it at 1e-5). Then train on with
 ``tools/train.py --width 0.5 --init`` the file this writes.
 """
 from __future__ import annotations
