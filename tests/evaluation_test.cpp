@@ -31,10 +31,14 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::vector<std::string>& row = rows.emplace_back();
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) row.push_back(cell);
+    std::vector<std::string>& row = rows.emplace_back(1);
+    bool quoted = false;  // RFC 4180: a quoted cell may hold commas; "" is a quote
+    for (size_t k = 0; k < line.size(); ++k) {
+      if (line[k] == '"' && quoted && k + 1 < line.size() && line[k + 1] == '"') row.back() += line[++k];
+      else if (line[k] == '"') quoted = !quoted;
+      else if (line[k] == ',' && !quoted) row.emplace_back();
+      else row.back() += line[k];
+    }
   }
   return rows;
 }
@@ -183,10 +187,15 @@ TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
   ASSERT_EQ(rows.size(), 6u);  // per trial: one shot, iterative, iterative with the tilt known
   int inserted[3] = {0, 0, 0};
   for (const auto& row : rows) {
-    ASSERT_EQ(row.size(), 13u);
+    ASSERT_EQ(row.size(), 14u);
     const AxisErrors e = errors_from(row, 6);
     const bool want = row[4] == "converged" && servo::insertion_succeeds(e);
     EXPECT_EQ(row[12] == "1", want) << row[2] << " trial " << row[3];
+    // Why the run ended, whole (its commas quoted): a converged loop names its last step.
+    if (row[2] != "one_shot" && row[4] == "converged") {
+      EXPECT_EQ(row[13].rfind("estimated step ", 0), 0u) << row[13];
+    }
+    EXPECT_FALSE(row[13].empty()) << row[2] << " trial " << row[3];
     inserted[row[2] == "one_shot" ? 0 : row[2] == "iterative" ? 1 : 2] += row[12] == "1";
     if (row[2] == "one_shot") {
       EXPECT_EQ(row[5], "1");  // one image, one move
@@ -198,7 +207,9 @@ TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
   ASSERT_TRUE(report.hard);
   EXPECT_TRUE(report.hard->has_dataset);
   EXPECT_EQ(report.hard->runs.size(), 3u);  // 100%, 50%, 30% visible
-  EXPECT_EQ(csv_rows(report.hard_cases_csv).size(), 3u);
+  const auto hard_rows = csv_rows(report.hard_cases_csv);
+  ASSERT_EQ(hard_rows.size(), 3u);
+  for (const auto& row : hard_rows) EXPECT_EQ(row.size(), 15u);  // the reason's commas quoted
 }
 
 // The robustness table's even-light rows against the other path: both images rendered

@@ -1,6 +1,7 @@
 // The servo loop with oracle estimators (no device, no network), and the insertion model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -161,6 +162,37 @@ TEST(ServoLoop, AnEstimatorThatUndershootsByHalfStillConverges) {
     // true error is at most twice them: the loop cannot see a bias, only survive it.
     EXPECT_LE(translation_mm(result.final_pose * reference.inverse()), 2 * run.options.stop_translation_mm);
     EXPECT_LE(rotation_deg(result.final_pose * reference.inverse()), 2 * run.options.stop_rotation_deg);
+  }
+}
+
+// The network beyond its trained range (B2's iterative trials 12 and 15): a goal 20 mm off
+// reported a few mm off, the estimate growing at each step in. Growth alone is no sign of
+// divergence until it goes on for longer than such an approach takes.
+TEST(ServoLoop, AnEstimateThatGrowsAsAFarGoalComesIntoRangeStillConverges) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Pose reference = sim::sample_pose(rng);
+    const Pose start = offset_start(reference, rng, 20.0, 2.0);
+    auto run_from_start = [&](int growth_limit) {
+      sim::SimulatedRobot robot(start);
+      OracleEstimator saturating(robot, reference, {0.1, 0.05, 1.0, static_cast<uint32_t>(trial + 1), 6.0});
+      BlankCamera camera;
+      ServoRun run;
+      run.true_reference = reference;
+      run.options.growth_limit = growth_limit;
+      return run_servo({}, saturating, camera, robot, run);
+    };
+    const ServoResult result = run_from_start(ServoOptions{}.growth_limit);
+    EXPECT_EQ(result.status, ServoStatus::converged) << "trial " << trial << ": " << result.reason;
+    EXPECT_TRUE(insertion_succeeds(*result.final_error)) << "trial " << trial;
+    int grown = 0, longest = 0;  // the longest run of growing estimates on the way in
+    for (size_t k = 1; k < result.iterations.size(); ++k) {
+      grown = result.iterations[k].step_mm > result.iterations[k - 1].step_mm && !result.iterations[k].fine ? grown + 1
+                                                                                                           : 0;
+      longest = std::max(longest, grown);
+    }
+    EXPECT_GE(longest, 4) << "trial " << trial << ": the approach must grow the estimate for the test to bite";
+    EXPECT_EQ(run_from_start(longest).status, ServoStatus::diverged) << "trial " << trial;
   }
 }
 

@@ -35,6 +35,14 @@ void write_axes(std::ostream& csv, const AxisErrors& e) {
   csv << e.x_mm << "," << e.y_mm << "," << e.z_mm << "," << e.roll_deg << "," << e.pitch_deg << "," << e.yaw_deg;
 }
 
+// A text cell: quoted, with its quotes doubled, where it holds a comma or a quote (RFC 4180).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 // Single shot over the n^2 ordered pairs of the first n test samples: each image encoded
 // once, the head per pair.
 void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, const std::vector<servo::sim::Sample>& test,
@@ -90,7 +98,7 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
       csv << result.name << "," << result.held_out << "," << mode << "," << trial << "," << servo::status_name(r.status)
           << "," << r.iterations.size() << ",";
       write_axes(csv, e);
-      csv << "," << inserted << "\n";
+      csv << "," << inserted << "," << csv_field(r.reason) << "\n";
       return inserted;
     };
     {  // one shot: one estimate from another test pose, one full move
@@ -104,6 +112,7 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
       run.true_reference = reference;
       servo::ServoResult r = servo::run_servo(reference_image, estimator.coarse(), camera, robot, run);
       r.status = servo::ServoStatus::converged;  // one shot is judged by where it ends
+      r.reason = "one estimate, the whole move";
       t.one_shot += record("one_shot", r);
     }
     const Pose start = servo::sim::random_start_offset(rng, o.offset_mm, o.offset_deg, 0.0) * reference;
@@ -162,7 +171,7 @@ HardCases hard_cases(Estimator& estimator, const EvalOptions& o, std::mt19937& r
       csv << o.hard_connector << "," << fraction << "," << k + 1 << "," << servo::translation_mm(offset) << ","
           << servo::rotation_deg(offset) << "," << servo::status_name(r.status) << "," << r.iterations.size() << ",";
       write_axes(csv, e);
-      csv << "," << hard.inserted << ",\"" << r.reason << "\"\n";
+      csv << "," << hard.inserted << "," << csv_field(r.reason) << "\n";
     }
   }
   return cases;
@@ -237,7 +246,7 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
   std::ostringstream pairs_csv, trials_csv;  // 0.1 um and 0.0001 deg: far below any error here
   pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n"
             << std::fixed << std::setprecision(4);
-  trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted\n";
+  trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
   std::mt19937 rng(o.seed);
   for (const std::string& name : o.connectors) {
     ConnectorResult& result = report.connectors.emplace_back();

@@ -1,6 +1,8 @@
 #include "vkservo/core/angles.hpp"
 #include "vkservo/servo/oracle_estimator.hpp"
 
+#include <cmath>
+
 namespace vkservo::servo {
 
 OracleEstimator::OracleEstimator(const Robot& robot, const Pose& reference, OracleOptions options)
@@ -8,7 +10,11 @@ OracleEstimator::OracleEstimator(const Robot& robot, const Pose& reference, Orac
 
 Pose OracleEstimator::estimate(const cv::Mat&) {
   const Pose truth = pair_label(reference_, robot_.pose(), LabelConvention::paper);
-  const Pose scaled = interpolate(Pose::Identity(), truth, options_.scale);
+  const double distance_mm = truth.translation().norm() * 1e3;
+  const double saturated = options_.saturation_mm > 0 && distance_mm > options_.saturation_mm
+                               ? std::pow(options_.saturation_mm / distance_mm, 2)
+                               : 1.0;
+  const Pose scaled = interpolate(Pose::Identity(), truth, options_.scale * saturated);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double t = options_.translation_noise_mm * 1e-3, r = radians(options_.rotation_noise_deg);
   const Eigen::Vector3d rpy = roll_pitch_yaw(scaled.linear());

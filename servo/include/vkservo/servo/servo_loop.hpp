@@ -24,7 +24,10 @@ struct ServoOptions {
   double fine_gain = 0.3;
   double fine_translation_mm = 2.0, fine_rotation_deg = 1.0;
   double stop_translation_mm = 1.0, stop_rotation_deg = 0.6;
-  int min_fine_iterations = 8;
+  // 10, not 8: the network's estimates undershoot (B1's iterative trial 10 closed x by x0.83
+  // an image at gain 0.3, its estimates ~0.6 of the truth), so 8 fine steps from the 2 mm
+  // radius could leave 0.6 mm, the insertion tolerance; 10 leave ~0.3.
+  int min_fine_iterations = 10;
   // Trust region: a network is accurate only within the pose differences it was trained
   // on (the paper's: up to 10 mm and 20 degrees), so far from the goal, where its estimate
   // is a direction more than a distance, each move is at most this long.
@@ -37,8 +40,11 @@ struct ServoOptions {
   int max_iterations = 60;
   // Diverged: the estimated step grew this many iterations in a row (outside the fine
   // radius), or a command would leave this box around the default pose (or, from a start
-  // outside it, move farther out).
-  int growth_limit = 4;
+  // outside it, move farther out). 8, not 4: from beyond its trained range the network
+  // reports a few mm where the goal is 10-25 mm off, and its estimate grows as the robot
+  // comes into that range (B2's iterative trials 12 and 15 grew 4 times while their true
+  // error fell from 24 to 7 mm, and insert when let on).
+  int growth_limit = 8;
   double workspace_mm = 150, workspace_deg = 60;
 
   void validate() const;  // InputError naming a gain outside (0, 1] or a limit below 1
