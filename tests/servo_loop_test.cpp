@@ -187,8 +187,8 @@ TEST(ServoLoop, AnEstimateThatGrowsAsAFarGoalComesIntoRangeStillConverges) {
     EXPECT_TRUE(insertion_succeeds(*result.final_error)) << "trial " << trial;
     int grown = 0, longest = 0;  // the longest run of growing estimates on the way in
     for (size_t k = 1; k < result.iterations.size(); ++k) {
-      grown = result.iterations[k].step_mm > result.iterations[k - 1].step_mm && !result.iterations[k].fine ? grown + 1
-                                                                                                           : 0;
+      const bool grew = result.iterations[k].step_mm > result.iterations[k - 1].step_mm && !result.iterations[k].fine;
+      grown = grew ? grown + 1 : 0;
       longest = std::max(longest, grown);
     }
     EXPECT_GE(longest, 4) << "trial " << trial << ": the approach must grow the estimate for the test to bite";

@@ -24,7 +24,7 @@ namespace {
 // Measured on these pairs (rendered by the default camera, its light on) when the model
 // was shipped (0.32 mm, 0.13 deg, 0.13 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.42, kBoundRollPitchDeg = 0.17, kBoundYawDeg = 0.16;
+constexpr double kBoundMm = 0.42, kBoundRollPitchDeg = 0.17, kBoundYawDeg = 0.17;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
 // (1.15; docs/evaluation.md, "One-shot forecast": 0.90 over 19 600 test pairs) less
 // 30%.

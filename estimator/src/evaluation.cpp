@@ -246,7 +246,8 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
   std::ostringstream pairs_csv, trials_csv;  // 0.1 um and 0.0001 deg: far below any error here
   pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n"
             << std::fixed << std::setprecision(4);
-  trials_csv << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
+  trials_csv
+      << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
   std::mt19937 rng(o.seed);
   for (const std::string& name : o.connectors) {
     ConnectorResult& result = report.connectors.emplace_back();

@@ -43,7 +43,7 @@ struct ServoOptions {
   // outside it, move farther out). 8, not 4: from beyond its trained range the network
   // reports a few mm where the goal is 10-25 mm off, and its estimate grows as the robot
   // comes into that range (B2's iterative trials 12 and 15 grew 4 times while their true
-  // error fell from 24 to 7 mm, and insert when let on).
+  // error fell from 18 to 10 and 24 to 7.5 mm, and insert when let on).
   int growth_limit = 8;
   double workspace_mm = 150, workspace_deg = 60;
 
