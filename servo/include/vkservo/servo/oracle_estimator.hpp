@@ -17,8 +17,8 @@ struct OracleOptions {
   double scale = 1.0;                 // fraction of the true delta reported
   uint32_t seed = 1;
   // When > 0: a delta farther than this (mm) is reported shrunk by (this / distance)^2, as a
-  // network does beyond its trained range: a goal 20 mm off seen ~2 mm off, the estimate
-  // growing as the robot comes closer.
+  // network does beyond its trained range (at 6 mm: a goal 20 mm off reported 1.8 mm off),
+  // the estimate growing as the robot comes closer.
   double saturation_mm = 0.0;
 };
 

@@ -24,9 +24,10 @@ struct ServoOptions {
   double fine_gain = 0.3;
   double fine_translation_mm = 2.0, fine_rotation_deg = 1.0;
   double stop_translation_mm = 1.0, stop_rotation_deg = 0.6;
-  // 10, not 8: the network's estimates undershoot (B1's iterative trial 10 closed x by x0.83
-  // an image at gain 0.3, its estimates ~0.6 of the truth), so 8 fine steps from the 2 mm
-  // radius could leave 0.6 mm, the insertion tolerance; 10 leave ~0.3.
+  // 10, not 8: the network's estimates undershoot. B1's iterative trial 10 came within the
+  // fine radius 2.9 mm off in x (its estimate said 2.0) and closed x0.83 an image at gain
+  // 0.3 (estimates ~0.6 of the truth): 8 fine steps left it 0.61 mm off, outside the
+  // insertion tolerance; with 10 it inserts.
   int min_fine_iterations = 10;
   // Trust region: a network is accurate only within the pose differences it was trained
   // on (the paper's: up to 10 mm and 20 degrees), so far from the goal, where its estimate
