@@ -389,6 +389,9 @@ def main() -> None:
     p.add_argument("--lr", type=float, default=1e-4)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--val-pairs", type=int, default=800)
+    p.add_argument("--val-data", type=Path, nargs="+", help="validation samples from these directories instead of "
+                   "--data's (e.g. the paper's range alone when --data adds a wider set, so the best epoch is chosen "
+                   "and compared on the pairs the evaluation scores)")
     p.add_argument("--translation-weight", type=float, default=W_TRANSLATION,
                    help="w of the loss (the paper's 0.99, translation in metres); "
                    "lower gives rotation more of the gradient")
@@ -424,7 +427,7 @@ def main() -> None:
             print(f"crop window {export_onnx.crop_metadata(args.crop)} from {args.init}", flush=True)
 
     train = Dataset(args.data, "train", args.arch, size, args.crop, args.pixel_cache)
-    val = Dataset(args.data, "val", args.arch, size, args.crop, args.pixel_cache)
+    val = Dataset(args.val_data or args.data, "val", args.arch, size, args.crop, args.pixel_cache)
     val_pairs = val.all_pairs(args.val_pairs, np.random.default_rng(0))
     print(f"train: {sum(len(g[0]) for g in train.groups)} samples ({train.pair_count()} pairs), "
           f"val: {len(val_pairs)} pairs", flush=True)
