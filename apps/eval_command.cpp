@@ -171,7 +171,8 @@ void add_eval_command(CLI::App& app) {
                    "one-shot pairs per condition of the robustness table (light, occlusion, blur, noise, the "
                    "connector off its place in the frame, the held-out one; 0: none)")
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--out", o->out, "new (or empty) directory for single_shot.csv, insertion.csv, hard_cases.csv");
+  command->add_option("--out", o->out,
+                      "new (or empty) directory for single_shot.csv, insertion.csv, iterations.csv, hard_cases.csv");
   command->callback([o] {
     if ((!o->estimator.fine_model.empty() || !o->estimator.wide_model.empty()) && !o->eval.known_tilt)
       throw InputError(
@@ -194,8 +195,9 @@ void add_eval_command(CLI::App& app) {
     if (!o->out.empty()) {
       report.write_csv(o->out);
       if (robustness) write_file_atomically(std::filesystem::path(o->out) / "robustness.csv", robustness->csv);
-      std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv" << (report.hard ? ", hard_cases.csv" : "")
-                << (robustness ? ", robustness.csv" : "") << " (plots: tools/plot_eval.py " << o->out << ")\n";
+      std::cout << "\nwrote " << o->out << "/single_shot.csv, insertion.csv, iterations.csv"
+                << (report.hard ? ", hard_cases.csv" : "") << (robustness ? ", robustness.csv" : "")
+                << " (plots: tools/plot_eval.py " << o->out << ")\n";
     }
   });
 }

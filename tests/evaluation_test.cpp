@@ -3,7 +3,9 @@
 // trial verdicts against the insertion rule, and its refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
@@ -204,6 +206,32 @@ TEST_F(EvaluationTest, TrialsAreCountedAndJudgedByTheInsertionRule) {
   EXPECT_EQ(t.one_shot, inserted[0]);
   EXPECT_EQ(t.iterative, inserted[1]);
   EXPECT_EQ(t.tilt, inserted[2]);
+
+  // iterations.csv: one row per image of each iterative run, as many as insertion.csv says
+  // it took; the step the loop read is the estimate's size; both modes of a trial start
+  // from the same pose, so their first true deltas agree whatever the estimates were.
+  const auto iteration_rows = csv_rows(report.iterations_csv);
+  std::map<std::string, int> rows_per_run;
+  std::map<std::string, std::vector<std::string>> first_row;
+  for (const auto& row : iteration_rows) {
+    ASSERT_EQ(row.size(), 20u);
+    const std::string run = row[2] + " " + row[3];
+    EXPECT_EQ(std::stoi(row[4]), rows_per_run[run]++) << run;
+    if (row[4] == "0") first_row[run] = row;
+    const double est_mm = std::hypot(std::stod(row[12]), std::stod(row[13]), std::stod(row[14]));
+    EXPECT_NEAR(std::stod(row[18]), est_mm, 1e-3) << run << " image " << row[4];
+  }
+  for (const auto& row : rows) {
+    if (row[2] == "one_shot") continue;
+    EXPECT_EQ(rows_per_run[row[2] + " " + row[3]], std::stoi(row[5])) << row[2] << " trial " << row[3];
+  }
+  for (int trial = 0; trial < 2; ++trial) {
+    const auto& plain = first_row["iterative " + std::to_string(trial)];
+    const auto& tilt = first_row["iterative_known_tilt " + std::to_string(trial)];
+    ASSERT_EQ(plain.size(), 20u);
+    ASSERT_EQ(tilt.size(), 20u);
+    for (size_t axis = 6; axis < 12; ++axis) EXPECT_EQ(plain[axis], tilt[axis]) << "trial " << trial;
+  }
   ASSERT_TRUE(report.hard);
   EXPECT_TRUE(report.hard->has_dataset);
   EXPECT_EQ(report.hard->runs.size(), 3u);  // 100%, 50%, 30% visible

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "vkservo/core/angles.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/core/files.hpp"
 #include "vkservo/network/preprocess.hpp"
@@ -41,6 +42,27 @@ std::string csv_field(const std::string& text) {
   std::string quoted = "\"";
   for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
+}
+
+// A signed pose difference in the label convention: x, y, z (mm), roll, pitch, yaw (deg).
+void write_signed(std::ostream& csv, const Pose& delta) {
+  const Eigen::Vector3d t = delta.translation() * 1000.0, r = degrees(roll_pitch_yaw(delta.linear()));
+  csv << t.x() << "," << t.y() << "," << t.z() << "," << r.x() << "," << r.y() << "," << r.z();
+}
+
+// Every image of a servo run: the true delta to the reference (what a perfect estimator
+// would say), the estimate, and the step the loop read from it; where a run went wrong
+// (a first move the wrong way, a stop at a pose that looks like the goal) shows here.
+void write_iterations(std::ostream& csv, const ConnectorResult& result, const char* mode, int trial,
+                      const servo::ServoResult& run, const Pose& reference, LabelConvention convention) {
+  for (const servo::ServoIteration& it : run.iterations) {
+    csv << result.name << "," << result.held_out << "," << mode << "," << trial << "," << it.index << "," << it.fine
+        << ",";
+    write_signed(csv, pair_label(reference, it.pose, convention));
+    csv << ",";
+    write_signed(csv, it.estimate);
+    csv << "," << it.step_mm << "," << it.step_deg << "\n";
+  }
 }
 
 // Single shot over the n^2 ordered pairs of the first n test samples: each image encoded
@@ -84,7 +106,7 @@ void single_shot(NetworkEstimator& model, const std::filesystem::path& dir, cons
 // cell do (the single-shot pairs are dataset images, each with its own).
 void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample>& test,
                       const servo::sim::Renderer& renderer, const EvalOptions& o, std::mt19937& rng,
-                      ConnectorResult& result, std::ostream& csv) {
+                      ConnectorResult& result, std::ostream& csv, std::ostream& iterations_csv) {
   TrialCounts& t = result.trials;
   for (int trial = 0; trial < o.trials; ++trial) {
     std::uniform_int_distribution<size_t> pick(0, test.size() - 1);
@@ -125,7 +147,9 @@ void insertion_trials(Estimator& estimator, const std::vector<servo::sim::Sample
       if (tilt) run.known_tilt = servo::KnownTilt::of_reference(reference, renderer.camera());
       servo::PoseEstimator& used = tilt ? estimator.servo_estimator() : estimator.coarse();
       const servo::ServoResult r = servo::run_servo(reference_image, used, camera, robot, run);
-      (tilt ? t.tilt : t.iterative) += record(tilt ? "iterative_known_tilt" : "iterative", r);
+      const char* mode = tilt ? "iterative_known_tilt" : "iterative";
+      (tilt ? t.tilt : t.iterative) += record(mode, r);
+      write_iterations(iterations_csv, result, mode, trial, r, reference, used.convention());
       if (r.status == servo::ServoStatus::converged)
         (tilt ? t.tilt_images : t.images).push_back(static_cast<int>(r.iterations.size()));
     }
@@ -224,6 +248,7 @@ void EvalReport::write_csv(const std::filesystem::path& directory) const {
   create_output_directory(directory);
   write_file_atomically(directory / "single_shot.csv", single_shot_csv);
   write_file_atomically(directory / "insertion.csv", insertion_csv);
+  write_file_atomically(directory / "iterations.csv", iterations_csv);
   if (!hard_cases_csv.empty()) write_file_atomically(directory / "hard_cases.csv", hard_cases_csv);
 }
 
@@ -243,11 +268,15 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
                        " has 1 test sample; the one-shot trials need 2 (a dataset of at least 20 images has them)");
   }
   EvalReport report;
-  std::ostringstream pairs_csv, trials_csv;  // 0.1 um and 0.0001 deg: far below any error here
+  std::ostringstream pairs_csv, trials_csv, iterations_csv;  // 0.1 um and 0.0001 deg: far below any error here
   pairs_csv << "connector,held_out,method,reference,current,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n"
             << std::fixed << std::setprecision(4);
   trials_csv
       << "connector,held_out,mode,trial,status,images,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,inserted,reason\n";
+  iterations_csv << "connector,held_out,mode,trial,iteration,fine,true_x_mm,true_y_mm,true_z_mm,true_roll_deg,"
+                    "true_pitch_deg,true_yaw_deg,est_x_mm,est_y_mm,est_z_mm,est_roll_deg,est_pitch_deg,est_yaw_deg,"
+                    "step_mm,step_deg\n"
+                 << std::fixed << std::setprecision(4);
   std::mt19937 rng(o.seed);
   for (const std::string& name : o.connectors) {
     ConnectorResult& result = report.connectors.emplace_back();
@@ -263,7 +292,7 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
     progress(o, name + ": single shot");
     single_shot(estimator.coarse(), dir, test, renderer, o.pairs, result, pairs_csv);
     progress(o, name + ": insertion trials");
-    insertion_trials(estimator, test, renderer, o, rng, result, trials_csv);
+    insertion_trials(estimator, test, renderer, o, rng, result, trials_csv, iterations_csv);
     for (int m = 0; m < method_count; ++m)
       (result.held_out ? report.held : report.training)[m].add(result.single_shot[m]);
     (result.held_out ? report.held_trials : report.training_trials).add(result.trials);
@@ -272,6 +301,7 @@ EvalReport evaluate(Estimator& estimator, const EvalOptions& o) {
   }
   report.single_shot_csv = pairs_csv.str();
   report.insertion_csv = trials_csv.str();
+  report.iterations_csv = iterations_csv.str();
   if (o.hard_tests > 0) {
     std::ostringstream hard_csv;
     report.hard = hard_cases(estimator, o, rng, hard_csv);

@@ -95,8 +95,9 @@ struct EvalReport {
   std::vector<PairOutcome> training_pairs, held_pairs;
   TrialCounts training_trials, held_trials;
   std::optional<HardCases> hard;  // when hard_tests > 0
-  // single_shot.csv, insertion.csv and hard_cases.csv (empty without hard cases).
-  std::string single_shot_csv, insertion_csv, hard_cases_csv;
+  // single_shot.csv, insertion.csv, iterations.csv (every image of the iterative trials:
+  // the true delta, the estimate, the step) and hard_cases.csv (empty without hard cases).
+  std::string single_shot_csv, insertion_csv, iterations_csv, hard_cases_csv;
 
   // Into a new (or empty) directory, each file written whole (core/files.hpp).
   void write_csv(const std::filesystem::path& directory) const;
