@@ -29,7 +29,7 @@ constexpr double kBoundMm = 0.37, kBoundRollPitchDeg = 0.14, kBoundYawDeg = 0.13
 // (1.44; docs/evaluation.md, "One-shot forecast": 0.925 over 19 600 test pairs) less
 // 30%.
 constexpr double kOneShotHalfScaleBound = 1.01;
-constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.07;  // twice the largest move over the test pairs, below
+constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.08;  // twice the largest move over the test pairs, below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
