@@ -22,13 +22,13 @@ namespace vkservo::testing {
 namespace {
 
 // Measured on these pairs (rendered by the default camera, its light on) when the model
-// was shipped (0.282 mm, 0.104 deg, 0.100 deg; the identity, predicting no motion, scores
+// was shipped (0.248 mm, 0.119 deg, 0.093 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.37, kBoundRollPitchDeg = 0.14, kBoundYawDeg = 0.13;
+constexpr double kBoundMm = 0.32, kBoundRollPitchDeg = 0.16, kBoundYawDeg = 0.12;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
-// (1.44; docs/evaluation.md, "One-shot forecast": 0.925 over 19 600 test pairs) less
+// (1.24; docs/evaluation.md, "One-shot forecast": 0.955 over 19 600 test pairs) less
 // 30%.
-constexpr double kOneShotHalfScaleBound = 1.01;
+constexpr double kOneShotHalfScaleBound = 0.87;
 constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.08;  // twice the largest move over the test pairs, below
 
 struct Sums {
@@ -107,8 +107,8 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 
 // --precision fp16-weights and fp16 on the same pairs: what holding the weights (and the
 // activations) as fp16 moves each estimate by. Over the 22 500 held-out test pairs
-// (docs/benchmarks.md, "Precision") the largest move was 0.013 mm, 0.009 deg
-// (fp16-weights) and 0.056 mm, 0.040 deg (fp16); the bounds are about twice that: far below the
+// (docs/benchmarks.md, "Precision") the largest move was 0.025 mm, 0.012 deg
+// (fp16-weights) and 0.060 mm, 0.044 deg (fp16); the bounds are about twice that: far below the
 // model's own error, far above nothing (an estimate identical to fp32's means nothing was
 // held as fp16), and a misread weight or activation moves estimates by millimetres.
 TEST_F(ShippedModel, Fp16StorageMovesEachEstimateByLittle) {
