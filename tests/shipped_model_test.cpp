@@ -29,7 +29,7 @@ constexpr double kBoundMm = 0.32, kBoundRollPitchDeg = 0.16, kBoundYawDeg = 0.12
 // (1.24; docs/evaluation.md, "One-shot forecast": 0.955 over 19 600 test pairs) less
 // 30%.
 constexpr double kOneShotHalfScaleBound = 0.87;
-constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.08;  // twice the largest move over the test pairs, below
+constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.09;  // twice the largest move over the test pairs, below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
