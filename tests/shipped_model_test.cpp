@@ -22,14 +22,14 @@ namespace vkservo::testing {
 namespace {
 
 // Measured on these pairs (rendered by the default camera, its light on) when the model
-// was shipped (0.248 mm, 0.119 deg, 0.093 deg; the identity, predicting no motion, scores
+// was shipped (0.243 mm, 0.094 deg, 0.141 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.32, kBoundRollPitchDeg = 0.16, kBoundYawDeg = 0.12;
+constexpr double kBoundMm = 0.32, kBoundRollPitchDeg = 0.13, kBoundYawDeg = 0.19;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
-// (1.24; docs/evaluation.md, "One-shot forecast": 0.955 over 19 600 test pairs) less
+// (1.33; docs/evaluation.md, "One-shot forecast": 0.965 over 19 600 test pairs) less
 // 30%.
-constexpr double kOneShotHalfScaleBound = 0.87;
-constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.09;  // twice the largest move over the test pairs, below
+constexpr double kOneShotHalfScaleBound = 0.93;
+constexpr double kFp16BoundMm = 0.11, kFp16BoundDeg = 0.08;  // twice the largest move over the test pairs, below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
