@@ -107,8 +107,8 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 
 // --precision fp16-weights and fp16 on the same pairs: what holding the weights (and the
 // activations) as fp16 moves each estimate by. Over the 22 500 held-out test pairs
-// (docs/benchmarks.md, "Precision") the largest move was 0.025 mm, 0.012 deg
-// (fp16-weights) and 0.060 mm, 0.044 deg (fp16); the bounds are about twice that: far below the
+// (docs/benchmarks.md, "Precision") the largest move was 0.012 mm, 0.010 deg
+// (fp16-weights) and 0.055 mm, 0.036 deg (fp16); the bounds are about twice that: far below the
 // model's own error, far above nothing (an estimate identical to fp32's means nothing was
 // held as fp16), and a misread weight or activation moves estimates by millimetres.
 TEST_F(ShippedModel, Fp16StorageMovesEachEstimateByLittle) {
