@@ -22,14 +22,14 @@ namespace vkservo::testing {
 namespace {
 
 // Measured on these pairs (rendered by the default camera, its light on) when the model
-// was shipped (0.243 mm, 0.094 deg, 0.141 deg; the identity, predicting no motion, scores
+// was shipped (0.252 mm, 0.096 deg, 0.108 deg; the identity, predicting no motion, scores
 // 3.32 mm, 2.58 deg, 8.99 deg), plus about 30%.
-constexpr double kBoundMm = 0.32, kBoundRollPitchDeg = 0.13, kBoundYawDeg = 0.19;
+constexpr double kBoundMm = 0.33, kBoundRollPitchDeg = 0.13, kBoundYawDeg = 0.14;
 // The one-shot forecast's scale for half of these pairs, measured on the shipped model
-// (1.33; docs/evaluation.md, "One-shot forecast": 0.965 over 19 600 test pairs) less
+// (1.39; docs/evaluation.md, "One-shot forecast": 1.005 over 19 600 test pairs) less
 // 30%.
-constexpr double kOneShotHalfScaleBound = 0.93;
-constexpr double kFp16BoundMm = 0.11, kFp16BoundDeg = 0.08;  // twice the largest move over the test pairs, below
+constexpr double kOneShotHalfScaleBound = 0.97;
+constexpr double kFp16BoundMm = 0.12, kFp16BoundDeg = 0.09;  // twice the largest move over the test pairs, below
 
 struct Sums {
   double mm = 0, roll_pitch = 0, yaw = 0;
@@ -107,8 +107,8 @@ TEST_F(ShippedModel, ErrorOnFixedPairsStaysUnderItsBound) {
 
 // --precision fp16-weights and fp16 on the same pairs: what holding the weights (and the
 // activations) as fp16 moves each estimate by. Over the 22 500 held-out test pairs
-// (docs/benchmarks.md, "Precision") the largest move was 0.012 mm, 0.010 deg
-// (fp16-weights) and 0.055 mm, 0.036 deg (fp16); the bounds are about twice that: far below the
+// (docs/benchmarks.md, "Precision") the largest move was 0.013 mm, 0.019 deg
+// (fp16-weights) and 0.057 mm, 0.041 deg (fp16); the bounds are about twice that: far below the
 // model's own error, far above nothing (an estimate identical to fp32's means nothing was
 // held as fp16), and a misread weight or activation moves estimates by millimetres.
 TEST_F(ShippedModel, Fp16StorageMovesEachEstimateByLittle) {

@@ -22,9 +22,9 @@ namespace {
 const std::filesystem::path kWork = std::filesystem::path(VKSERVO_TEST_WORK_DIR) / "track-video-test";
 
 // docs/evaluation.md, single shot as the paper runs it on the training connectors' test
-// pairs (mean absolute error per axis): x/y/z 0.41/0.33/0.36 mm, roll/pitch/yaw
+// pairs (mean absolute error per axis): x/y/z 0.40/0.32/0.35 mm, roll/pitch/yaw
 // 0.13/0.15/0.16 deg.
-constexpr double kDocumentedMm[3] = {0.41, 0.33, 0.36}, kDocumentedDeg[3] = {0.13, 0.15, 0.16};
+constexpr double kDocumentedMm[3] = {0.40, 0.32, 0.35}, kDocumentedDeg[3] = {0.13, 0.15, 0.16};
 // The video's compression may move an estimate by a fraction of that (measured 0.22 mm,
 // 0.08 deg: see the printed line), never by the documented error itself.
 constexpr double kVideoAddsMm = 0.4, kVideoAddsDeg = 0.15;
