@@ -45,9 +45,10 @@ void add_info_command(CLI::App& app) {
     network::NetworkDesc desc = options->load();
     const std::string header = describe_model(desc);
     runtime::Context context;
-    network::SiameseProgram program(context, std::move(desc), false, cli_kernel_policy(options->precision));
-    std::cout << options->model << ": " << header << "device: " << context.info().name << "\n"
-              << program.report().str();
+    // Planned, not built: the report needs the layers' shapes and variants, not their weights on the device.
+    const network::ProgramReport report =
+        network::SiameseProgram::plan_report(context, std::move(desc), cli_kernel_policy(options->precision));
+    std::cout << options->model << ": " << header << "device: " << context.info().name << "\n" << report.str();
   });
 }
 

@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build}
 out=$build/bench-results
 mkdir -p "$out"
+rm -f "$out"/cold_start-*.jsonl
 [ -f "$build/paper_random.onnx" ] || /usr/bin/python3 tools/export_onnx.py --arch paper --out "$build/paper_random.onnx"
 mesa25=${VKSERVO_MESA25_DIR:-$PWD/.deps/mesa-25}
 drivers=(mesa22)
@@ -21,6 +22,7 @@ for driver in "${drivers[@]}"; do
     "$build/bench/vkservo_bench_kernels" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
       --benchmark_out="$out/kernels-$driver.json" --benchmark_out_format=json > /dev/null
     for model in "$build/paper_random.onnx" models/paper-w025.onnx; do
+      /usr/bin/python3 -m bench.cold_start --model "$model" --vkservo "$build/apps/vkservo" >> "$out/cold_start-$driver.jsonl"
       VKSERVO_BENCH_MODEL=$model "$build/bench/vkservo_bench_end_to_end" --benchmark_repetitions=5 \
         --benchmark_report_aggregates_only=true --benchmark_out_format=json \
         --benchmark_out="$out/end_to_end-$driver-$(basename "$model" .onnx).json" > /dev/null

@@ -1,7 +1,7 @@
 # The bottom layer: error types, pose maths and label conventions. Eigen only: no Vulkan,
 # no OpenCV, so every other library (runtime, network, servo) may stand on it.
 find_package(Eigen3 REQUIRED NO_MODULE)
-add_library(vkservo_core src/pose.cpp src/files.cpp src/image_file.cpp)
+add_library(vkservo_core src/pose.cpp src/files.cpp src/image_file.cpp src/page_release.cpp)
 add_library(vkservo::core ALIAS vkservo_core)
 set_target_properties(vkservo_core PROPERTIES EXPORT_NAME core)
 target_include_directories(vkservo_core PUBLIC

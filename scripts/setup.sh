@@ -16,6 +16,7 @@ packages=(
   python3-dev pybind11-dev python3-pytest python3-torchvision python3-flake8
   python3-hypothesis python3-venv python3-pip python3-setuptools python3-wheel   # `pip install ./python` into a venv, offline
   libtcmalloc-minimal4
+  time   # bench/cold_start.py: the peak memory of one process (GNU time)
   libopenblas0-openmp   # torch's dense layers: Debian's reference BLAS makes a training step ~1.45x slower (bench/train_step.py)
   clang libclang-rt-14-dev llvm-14 clang-format
   # ROS 1 for ros/vkservo_ros and its test (roscore, rosbag, the messages; Python parts for the test)

@@ -65,7 +65,7 @@ function(vkservo_servo_test name)
 endfunction()
 vkservo_servo_test(servo_tests servo_pose_test.cpp servo_loop_test.cpp servo_sim_test.cpp known_tilt_test.cpp
   insertion_judges_test.cpp frame_poses_test.cpp dataset_shards_test.cpp pbvs_test.cpp
-  cascade_estimator_test.cpp core_files_test.cpp)
+  cascade_estimator_test.cpp core_files_test.cpp page_release_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS calib3d imgcodecs imgproc)
 target_link_libraries(servo_tests PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc)
 find_package(Protobuf REQUIRED)

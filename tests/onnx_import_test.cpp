@@ -136,6 +136,28 @@ onnx::ModelProto load_fixture(const std::string& name) {
   return model;
 }
 
+// The file is parsed as it is read and each weight's payload freed as it is copied out:
+// the network must be exactly the one the bytes in memory give.
+TEST(OnnxImport, TheFileParsedAsItIsReadGivesTheNetworkItsBytesGive) {
+  for (const char* name : {"paper_small.onnx", "vsnet_small.onnx"}) {
+    const NetworkDesc from_file = network::import_onnx(fixture(name));
+    const NetworkDesc from_bytes = network::import_onnx_bytes(file_bytes(fixture(name)), name);
+    ASSERT_EQ(from_file.arm.size(), from_bytes.arm.size()) << name;
+    ASSERT_EQ(from_file.head.size(), from_bytes.head.size()) << name;
+    for (auto layers : {&NetworkDesc::arm, &NetworkDesc::head})
+      for (size_t i = 0; i < (from_file.*layers).size(); ++i) {
+        const network::LayerDesc& f = (from_file.*layers)[i];
+        const network::LayerDesc& b = (from_bytes.*layers)[i];
+        EXPECT_EQ(f.name, b.name);
+        EXPECT_EQ(f.weight, b.weight) << name << " " << f.name;
+        EXPECT_EQ(f.bias, b.bias) << name << " " << f.name;
+        EXPECT_FALSE(f.weight.empty() && !std::holds_alternative<network::LrnParams>(f.params) &&
+                     !std::holds_alternative<network::MaxPool2dParams>(f.params))
+            << f.name;
+      }
+  }
+}
+
 TEST(OnnxErrors, MissingEmptyTruncatedAndCorruptFiles) {
   EXPECT_THROW(network::import_onnx("/nonexistent/model.onnx"), ModelError);
   // Not regular files: refused at once instead of read until memory runs out.

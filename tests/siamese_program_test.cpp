@@ -157,6 +157,19 @@ size_t heap_in_use() {
 // A robot runs estimates for hours: with validation off (as deployed), 200 estimates
 // after a warm-up leave the heap where it was (within 64 KiB: the allocator's own
 // bookkeeping), and destroying the program gives every byte of device memory back.
+// `vkservo info`'s plan: the same layers, variants, shapes and memory as the program
+// built, with no weight uploaded and no buffer allocated.
+TEST_F(SiameseProgramTest, ThePlannedReportIsTheBuiltProgramsWithoutAllocatingAnything) {
+  for (const NetworkDesc& desc : {network::paper_network(0.25f), network::vsnet_network(0.125f, 120, 160)}) {
+    const uint64_t before = context().allocated_bytes();
+    const network::ProgramReport planned = SiameseProgram::plan_report(context(), desc);
+    EXPECT_EQ(context().allocated_bytes(), before) << "planning allocated device memory";
+    const network::ProgramReport built = SiameseProgram(context(), desc).report();
+    EXPECT_EQ(planned.str(), built.str()) << desc.architecture;
+    EXPECT_GE(planned.weight_bytes, desc.weight_bytes()) << desc.architecture;
+  }
+}
+
 TEST(RepeatedEstimates, LeakNoHostOrDeviceMemory) {
   runtime::ContextOptions options = runtime::ContextOptions::from_environment();
   options.validation = false;

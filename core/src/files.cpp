@@ -83,7 +83,7 @@ std::filesystem::path create_private_directory_beside(const std::filesystem::pat
   return pattern;
 }
 
-std::string read_regular_file(const std::filesystem::path& path, uint64_t max_bytes, std::string_view what) {
+RegularFile::RegularFile(const std::filesystem::path& path, uint64_t max_bytes, std::string_view what) {
   const std::string name = std::string(what) + " " + path.string();
   // Non-blocking, so a FIFO is refused below instead of waiting for a writer.
   FileDescriptor file;
@@ -97,12 +97,22 @@ std::string read_regular_file(const std::filesystem::path& path, uint64_t max_by
   if (static_cast<uint64_t>(info.st_size) > max_bytes)
     throw InputError(name + ": " + std::to_string(info.st_size) + " bytes, over the " +
                      std::to_string(max_bytes >> 20) + " MiB limit for a " + std::string(what));
-  std::string bytes(static_cast<size_t>(info.st_size), '\0');
+  size_ = static_cast<uint64_t>(info.st_size);
+  fd_ = file.release();
+}
+
+RegularFile::~RegularFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string read_regular_file(const std::filesystem::path& path, uint64_t max_bytes, std::string_view what) {
+  const RegularFile file(path, max_bytes, what);
+  std::string bytes(static_cast<size_t>(file.size()), '\0');
   size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t got = ::read(file.fd, bytes.data() + done, bytes.size() - done);
+    const ssize_t got = ::read(file.descriptor(), bytes.data() + done, bytes.size() - done);
     if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-    if (got < 0) throw InputError(name + ": " + reason(errno));
+    if (got < 0) throw InputError(std::string(what) + " " + path.string() + ": " + reason(errno));
     if (got == 0) break;  // shrank while read: take what is there
     done += static_cast<size_t>(got);
   }

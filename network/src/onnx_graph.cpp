@@ -1,8 +1,10 @@
 #include "onnx_graph.hpp"
 
 #include <cstring>
+#include <span>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/core/page_release.hpp"
 
 namespace vkservo::network::onnx_import {
 namespace {
@@ -34,8 +36,8 @@ int64_t GraphIndex::element_count(const onnx::TensorProto& t, const onnx::NodePr
   return count;
 }
 
-GraphIndex::GraphIndex(const onnx::GraphProto& graph, std::string source) : graph_(graph), source_(std::move(source)) {
-  for (const auto& t : graph_.initializer()) initializers_[t.name()] = &t;
+GraphIndex::GraphIndex(onnx::GraphProto& graph, std::string source) : graph_(graph), source_(std::move(source)) {
+  for (auto& t : *graph.mutable_initializer()) initializers_[t.name()] = &t;
   for (size_t i = 0; i < node_count(); ++i) {
     const onnx::NodeProto& n = node(i);
     for (const std::string& input : n.input()) {
@@ -90,6 +92,27 @@ std::vector<float> GraphIndex::floats(const std::string& tensor, const onnx::Nod
                      " values but its shape needs " + std::to_string(count));
     values.assign(t->float_data().begin(), t->float_data().end());
   }
+  return values;
+}
+
+std::vector<float> GraphIndex::take_floats(const std::string& tensor, const onnx::NodeProto& user) {
+  const auto it = initializers_.find(tensor);
+  const std::vector<size_t>& readers = consumers(tensor);
+  if (it == initializers_.end() || readers.size() != 1 || &node(readers[0]) != &user || !it->second->has_raw_data() ||
+      it->second->data_type() != onnx::TensorProto::FLOAT || it->second->data_location() == onnx::TensorProto::EXTERNAL)
+    return floats(tensor, user);
+  std::string& raw = *it->second->mutable_raw_data();
+  const int64_t count = element_count(*it->second, &user);
+  if (raw.size() != static_cast<size_t>(count) * sizeof(float)) return floats(tensor, user);  // its error
+  // Copied in pieces, each piece's pages given back once copied (never two copies resident).
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>(count));
+  copy_releasing(std::as_bytes(std::span(raw)), [&](size_t, std::span<const std::byte> piece) {
+    const size_t done = values.size();
+    values.resize(done + piece.size() / sizeof(float));
+    std::memcpy(values.data() + done, piece.data(), piece.size());
+  });
+  std::string().swap(raw);  // swap, as clear() would keep the capacity
   return values;
 }
 

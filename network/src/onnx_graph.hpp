@@ -14,7 +14,8 @@ namespace vkservo::network::onnx_import {
 
 class GraphIndex {
  public:
-  GraphIndex(const onnx::GraphProto& graph, std::string source);
+  // Mutable so that take_floats() can free a weight's payload once it is copied out.
+  GraphIndex(onnx::GraphProto& graph, std::string source);
 
   const onnx::GraphProto& graph() const { return graph_; }
   const std::string& source() const { return source_; }
@@ -30,6 +31,11 @@ class GraphIndex {
   const onnx::TensorProto* constant(const std::string& tensor) const;
   // Its values as floats: float32 only; the element count must match the shape.
   std::vector<float> floats(const std::string& tensor, const onnx::NodeProto& user) const;
+  // The same, and the initialiser's payload freed as it is copied when `user` is its only
+  // reader, so that a large weight (fc6: 113 MB in the full paper model) is never held in
+  // the parsed model and in the network at once. Nothing reads a freed one again: its only
+  // reader has.
+  std::vector<float> take_floats(const std::string& tensor, const onnx::NodeProto& user);
   std::vector<int64_t> dims(const std::string& tensor, const onnx::NodeProto& user) const;
   std::vector<int64_t> ints(const std::string& tensor, const onnx::NodeProto& user) const;
   // A one-element float constant.
@@ -58,7 +64,8 @@ class GraphIndex {
 
   const onnx::GraphProto& graph_;
   std::string source_;
-  std::map<std::string, const onnx::TensorProto*> initializers_, constants_;
+  std::map<std::string, onnx::TensorProto*> initializers_;
+  std::map<std::string, const onnx::TensorProto*> constants_;
   std::map<std::string, std::vector<size_t>> consumers_;
   std::map<std::string, size_t> producers_;
   std::set<size_t> used_;

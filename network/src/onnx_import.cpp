@@ -1,9 +1,11 @@
 #include "vkservo/network/onnx_import.hpp"
 
+#include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <onnx/checker.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -267,7 +269,7 @@ Branch walk_arm(GraphIndex& g, const std::string& input) {
     if (flattened && (op == "Conv" || op == "LRN" || op == "MaxPool"))
       g.fail(n, "follows the arm's flatten; a flatten must come after the arm's last convolution or pooling");
     if (op == "Conv") {
-      LayerDesc layer{node_name(n), conv_params(g, n, g.dims(n.input(1), n)), g.floats(n.input(1), n), {}};
+      LayerDesc layer{node_name(n), conv_params(g, n, g.dims(n.input(1), n)), g.take_floats(n.input(1), n), {}};
       if (n.input_size() > 2 && !n.input(2).empty()) layer.bias = g.floats(n.input(2), n);
       step.layer = std::move(layer);
     } else if (op == "Relu") {
@@ -367,7 +369,7 @@ void append_layers(const GraphIndex& g, std::vector<Step>& steps, std::vector<La
 LayerDesc dense_layer(GraphIndex& g, const onnx::NodeProto& n, std::string& t) {
   const std::vector<int64_t> w_dims = g.dims(n.input(1), n);
   if (w_dims.size() != 2) g.fail(n, "the weight must be a matrix");
-  std::vector<float> w = g.floats(n.input(1), n), bias;
+  std::vector<float> w = g.take_floats(n.input(1), n), bias;
   bool transposed = true;  // stored as [out][in]
   float alpha = 1, beta = 1;
   if (n.op_type() == "Gemm") {
@@ -487,19 +489,14 @@ void read_metadata(const GraphIndex& g, const onnx::ModelProto& model, NetworkDe
     }
 }
 
-}  // namespace
-
-NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source) {
-  if (bytes.empty()) throw ModelError(source + ": the file is empty");
-  onnx::ModelProto model;
-  if (!model.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
-    throw ModelError(source + ": not an ONNX model (the protobuf does not parse: truncated or corrupt file?)");
+// The model once parsed, from bytes or straight from its file.
+NetworkDesc import_model(onnx::ModelProto& model, const std::string& source) {
   try {
     onnx::checker::check_model(model);
   } catch (const std::exception& error) {
     throw ModelError(source + ": invalid ONNX model: " + error.what());
   }
-  GraphIndex g(model.graph(), source);
+  GraphIndex g(*model.mutable_graph(), source);
   // The operator sets vkservo's importer was written against and is tested on (tools/
   // make_export_fixtures.py exports 9 to 17); a later one may mean what it does not read.
   for (const auto& opset : model.opset_import())
@@ -573,16 +570,34 @@ NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source)
   return desc;
 }
 
+}  // namespace
+
+NetworkDesc import_onnx_bytes(std::string_view bytes, const std::string& source) {
+  if (bytes.empty()) throw ModelError(source + ": the file is empty");
+  onnx::ModelProto model;
+  if (!model.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
+    throw ModelError(source + ": not an ONNX model (the protobuf does not parse: truncated or corrupt file?)");
+  return import_model(model, source);
+}
+
 NetworkDesc import_onnx(const std::filesystem::path& file) {
   // A device, a FIFO or /dev/zero would be read until memory runs out: regular files only,
-  // and no larger than protobuf can parse.
-  std::string bytes;
+  // and no larger than protobuf can parse. Parsed from the file as it is read, so the
+  // file's bytes are never held beside the parsed model.
+  const std::string source = file.string();
+  std::optional<RegularFile> opened;
   try {
-    bytes = read_regular_file(file, kMaxModelBytes, "model");
+    opened.emplace(file, kMaxModelBytes, "model");
   } catch (const InputError& error) {
     throw ModelError(error.what());
   }
-  return import_onnx_bytes(bytes, file.string());
+  if (opened->size() == 0) throw ModelError(source + ": the file is empty");
+  onnx::ModelProto model;
+  google::protobuf::io::FileInputStream stream(opened->descriptor());
+  if (!model.ParseFromZeroCopyStream(&stream))
+    throw ModelError(source + ": not an ONNX model (the protobuf does not parse: truncated or corrupt file?)" +
+                     (stream.GetErrno() ? std::string(" ") + std::strerror(stream.GetErrno()) : std::string()));
+  return import_model(model, source);
 }
 
 }  // namespace vkservo::network

@@ -25,10 +25,19 @@ Shape4 with_batch(Shape4 shape, uint32_t batch) {
 }  // namespace
 
 SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy)
+    : SiameseProgram(context, std::move(desc), timestamps, policy, false) {}
+
+ProgramReport SiameseProgram::plan_report(runtime::Context& context, NetworkDesc desc, const KernelPolicy& policy) {
+  return SiameseProgram(context, std::move(desc), false, policy, true).report();
+}
+
+SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy,
+                               bool plan_only)
     : context_(context),
       desc_(std::move(desc)),
       image_shape_(desc_.image_shape(1)),
-      weights_(context),
+      weights_(context, /*keep_values=*/!plan_only),
+      plan_only_(plan_only),
       precision_(policy.precision),
       element_(activation_element_bytes(policy.precision)) {
   // The whole network is checked before any layer is tuned, made or uploaded.
@@ -54,8 +63,9 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
   if (head_shapes_.back().features() != 7)
     throw ModelError("network '" + desc_.architecture + "': the head ends in " + head_shapes_.back().str() +
                      "; a pose needs 7 values (translation and quaternion)");
-  weights_.upload();
   plan();
+  if (plan_only_) return;
+  weights_.upload();
 
   uint32_t sets = 0, buffers = 0;
   for (const auto& layer : arm_) sets += 3 * layer->descriptor_sets(), buffers += 3 * layer->descriptor_buffers();
@@ -139,6 +149,9 @@ void SiameseProgram::plan() {
     workspaces_.push_back({plan.offsets[k + 1 + m + i], workspace.bytes});
   }
 
+  activation_bytes_ = plan.total_bytes;
+  staging_bytes_ = 2 * image_shape_.bytes(element_) + head_shapes_.back().bytes(element_);
+  if (plan_only_) return;
   using runtime::MemoryUse;
   activations_ = std::make_unique<runtime::Buffer>(context_, plan.total_bytes, MemoryUse::device, "activations");
   features_ = std::make_unique<runtime::Buffer>(context_, 2 * feature_bytes_, MemoryUse::device, "features");
@@ -271,11 +284,11 @@ ProgramReport SiameseProgram::report() const {
   rows(head_, head_shapes_, report.head);
   report.precision = precision_;
   report.weight_bytes = weights_.allocated_bytes();
-  report.activation_bytes = activations_->size();
+  report.activation_bytes = activation_bytes_;
   for (size_t i = 0; i < arm_.size(); ++i) report.unplanned_activation_bytes += arm_shapes_[i].bytes(element_);
   for (size_t j = 1; j < head_shapes_.size(); ++j) report.unplanned_activation_bytes += head_shapes_[j].bytes(element_);
-  report.feature_bytes = features_->size();
-  report.staging_bytes = staging_in_->size() + staging_out_->size();
+  report.feature_bytes = 2 * feature_bytes_;
+  report.staging_bytes = staging_bytes_;
   report.device_bytes = report.weight_bytes + report.activation_bytes + report.feature_bytes + report.staging_bytes;
   return report;
 }

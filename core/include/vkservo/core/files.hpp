@@ -26,6 +26,22 @@ std::filesystem::path create_private_directory_beside(const std::filesystem::pat
 // blocking), or larger than `max_bytes`.
 std::string read_regular_file(const std::filesystem::path& path, uint64_t max_bytes, std::string_view what);
 
+// The same checks, the file left open for a reader that streams it instead of holding it
+// whole (a model parsed straight from the file: a 230 MB model is not held twice).
+class RegularFile {
+ public:
+  RegularFile(const std::filesystem::path& path, uint64_t max_bytes, std::string_view what);
+  ~RegularFile();
+  RegularFile(const RegularFile&) = delete;
+  RegularFile& operator=(const RegularFile&) = delete;
+  int descriptor() const { return fd_; }
+  uint64_t size() const { return size_; }  // when opened
+
+ private:
+  int fd_ = -1;
+  uint64_t size_ = 0;
+};
+
 // Refuses, before any work, an output directory that names a file or a directory that
 // holds anything: nothing is ever overwritten. A new or empty one passes.
 void check_output_directory(const std::filesystem::path& path);

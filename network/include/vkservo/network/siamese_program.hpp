@@ -60,6 +60,12 @@ class SiameseProgram {
                  const KernelPolicy& policy = KernelPolicy::from_environment());
   ~SiameseProgram();
 
+  // What the program would be on this device (each layer's variant and shapes, the memory
+  // it would take), planned as the constructor plans it but without uploading a weight,
+  // allocating a buffer or recording a run: `vkservo info`, at a fraction of the memory.
+  static ProgramReport plan_report(runtime::Context& context, NetworkDesc desc,
+                                   const KernelPolicy& policy = KernelPolicy::from_environment());
+
   // Images are preprocessed tensors of image_shape() (C x H x W floats each; at precision
   // fp16 they are rounded to fp16 on the way in, as the features and the pose are).
   PoseVector run_pair(std::span<const float> image_a, std::span<const float> image_b);
@@ -85,6 +91,8 @@ class SiameseProgram {
   const runtime::Sequence& estimate_sequence() const { return *estimate_; }
 
  private:
+  SiameseProgram(runtime::Context& context, NetworkDesc desc, bool timestamps, const KernelPolicy& policy,
+                 bool plan_only);
   // One policy per layer (arm, then head), with the record's variants put in.
   std::vector<KernelPolicy> tuned_policies(const KernelPolicy& policy);
   void plan();
@@ -106,6 +114,8 @@ class SiameseProgram {
   std::vector<uint64_t> arm_offsets_, head_offsets_;       // of those tensors in the activation buffer
   std::vector<std::pair<uint64_t, uint64_t>> workspaces_;  // offset and bytes per layer, arm then head
   uint64_t feature_count_ = 0, feature_bytes_ = 0;         // one image's features
+  uint64_t activation_bytes_ = 0, staging_bytes_ = 0;      // the buffers plan() sizes
+  bool plan_only_ = false;                                 // planned for its report: nothing allocated
   std::unique_ptr<runtime::Buffer> activations_, features_, staging_in_, staging_out_;
   std::unique_ptr<runtime::DescriptorArena> descriptors_;
   std::unique_ptr<runtime::Sequence> pair_, encode_, estimate_, head_only_;

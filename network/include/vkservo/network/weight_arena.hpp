@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vkservo/runtime/buffer.hpp"
@@ -23,7 +24,9 @@ class WeightArena {
     size_t index = SIZE_MAX;
   };
 
-  explicit WeightArena(runtime::Context& context);
+  // `keep_values` false: an arena that only sizes its tensors (a program planned for its
+  // report, never run): add() checks and counts them and drops the values; upload() refuses.
+  explicit WeightArena(runtime::Context& context, bool keep_values = true);
   ~WeightArena();
 
   // Keeps `values` on the host (as fp16 when `fp16`) until upload().
@@ -37,9 +40,15 @@ class WeightArena {
   uint64_t bytes() const { return bytes_; }  // sum of tensor sizes
   size_t tensor_count() const { return tensors_.size(); }
   size_t block_count() const { return blocks_.size(); }
-  uint64_t allocated_bytes() const;  // what the blocks take, alignment included
+  // What the blocks take (or would take, for a sizing arena), alignment included.
+  uint64_t allocated_bytes() const;
 
  private:
+  struct Layout {
+    std::vector<uint64_t> block_sizes;
+    std::vector<std::pair<size_t, uint64_t>> places;  // each tensor's block and offset
+  };
+  Layout lay_out() const;
   struct Tensor {
     std::string label;
     std::vector<float> fp32;      // the host copy until upload(): as given ...
@@ -52,6 +61,7 @@ class WeightArena {
   std::vector<Tensor> tensors_;
   std::vector<std::unique_ptr<runtime::Buffer>> blocks_;
   uint64_t bytes_ = 0;
+  bool keep_values_ = true;
   bool uploaded_ = false;
 };
 
