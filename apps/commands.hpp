@@ -16,5 +16,6 @@ void add_tune_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_judge_command(CLI::App& app);
 void add_manifest_command(CLI::App& app);
+void add_kernels_command(CLI::App& app);
 
 }  // namespace vkservo::apps

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   vkservo::apps::add_track_command(app);
   vkservo::apps::add_judge_command(app);
   vkservo::apps::add_manifest_command(app);
+  vkservo::apps::add_kernels_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,16 +1,35 @@
-# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ... [VARIANTS name:source.comp:DEFINE[,DEFINE] ...])
+# vkservo_embed_shaders(TARGET name SOURCES a.comp b.comp ... [PRECISIONS source.comp:w16,h16 ...]
+#                       [VARIANTS name:source.comp:DEFINE[,DEFINE] ...])
 #
 # Compiles each GLSL compute shader to SPIR-V at build time (a compile error fails the
-# build) and writes a registry that maps ShaderId to the embedded words. A variant is
-# one source compiled again with preprocessor defines (conv2d_h16:conv2d.comp:WEIGHTS_FP16,ACTIVATIONS_FP16).
+# build) and writes a registry that maps ShaderId to the embedded words. PRECISIONS
+# expands a source along the precision axis: w16 builds <name>_w16 with WEIGHTS_FP16 (fp16
+# weights from storage buffers), h16 builds <name>_h16 with ACTIVATIONS_FP16 and, where the
+# source has a w16 form, WEIGHTS_FP16 too (network/kernel_variants.hpp picks among them).
+# A variant is one source compiled again with other defines (name:source.comp:DEFINE,DEFINE).
 # generated/shader_manifest.txt lists each build (name, source, defines) for the test that
 # checks the runtime's reading of the SPIR-V against glslang's own reflection.
 function(vkservo_embed_shaders)
-  cmake_parse_arguments(ARG "" "TARGET" "SOURCES;VARIANTS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TARGET" "SOURCES;PRECISIONS;VARIANTS;DEPENDS" ${ARGN})
   set(builds)
   foreach(src ${ARG_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     list(APPEND builds "${name}:${src}:")
+  endforeach()
+  foreach(entry ${ARG_PRECISIONS})
+    string(REPLACE ":" ";" parts "${entry}")
+    list(GET parts 0 src)
+    list(GET parts 1 axes)
+    get_filename_component(name ${src} NAME_WE)
+    string(REPLACE "," ";" axes "${axes}")
+    set(weights "")
+    if("w16" IN_LIST axes)
+      list(APPEND builds "${name}_w16:${src}:WEIGHTS_FP16")
+      set(weights "WEIGHTS_FP16,")
+    endif()
+    if("h16" IN_LIST axes)
+      list(APPEND builds "${name}_h16:${src}:${weights}ACTIVATIONS_FP16")
+    endif()
   endforeach()
   list(APPEND builds ${ARG_VARIANTS})
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -2,6 +2,7 @@ add_library(vkservo_network
   src/layer.cpp
   src/layer_checks.cpp
   src/kernel_policy.cpp
+  src/kernel_variants.cpp
   src/device_support.cpp
   src/kernel_tuner.cpp
   src/weight_arena.cpp

@@ -4,6 +4,7 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vkservo/runtime/sequence.hpp"
 #include "vulkan_fixture.hpp"
@@ -97,14 +98,13 @@ TEST_P(ConvVariant, MatchesReference) {
 std::string variant_case_name(const ::testing::TestParamInfo<ConvVariantCase>& info) {
   return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
 }
-// Every variant with every case it takes (winograd: the 3x3 stride-1 ones).
+// Every descriptor (network/kernel_variants.hpp) with every case it takes (winograd: the 3x3 stride-1 ones).
 std::vector<ConvVariantCase> variant_cases(const std::vector<OpCase>& ops) {
   std::vector<ConvVariantCase> cases;
-  for (network::ConvKernel kernel :
-       {network::ConvKernel::portable, network::ConvKernel::subgroup, network::ConvKernel::texel,
-        network::ConvKernel::texel16, network::ConvKernel::winograd})
+  for (const network::KernelVariant* variant : network::variants_of(network::VariantOp::conv2d))
     for (const OpCase& op : ops)
-      if (network::Conv2dLayer::takes(kernel, std::get<Conv2dParams>(op.params))) cases.emplace_back(kernel, op);
+      if (network::serves(*variant, op.params))
+        cases.emplace_back(static_cast<network::ConvKernel>(variant->kernel), op);
   return cases;
 }
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvVariant, ::testing::ValuesIn(variant_cases(odd_convs())), variant_case_name);

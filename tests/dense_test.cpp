@@ -4,6 +4,7 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vulkan_fixture.hpp"
 
@@ -40,6 +41,13 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Dense, ::testing::ValuesIn(cases()), case_name)
 // Each dense kernel forced: the texel GEMV on the cases whose inputs are a multiple of 4
 // (it refuses the others, below), the portable kernel on all.
 using DenseVariantCase = std::tuple<network::DenseKernel, OpCase>;
+// Every dense descriptor (network/kernel_variants.hpp).
+std::vector<network::DenseKernel> dense_variants() {
+  std::vector<network::DenseKernel> kernels;
+  for (const network::KernelVariant* v : network::variants_of(network::VariantOp::dense))
+    kernels.push_back(static_cast<network::DenseKernel>(v->kernel));
+  return kernels;
+}
 class DenseVariant : public VulkanTest, public ::testing::WithParamInterface<DenseVariantCase> {};
 TEST_P(DenseVariant, MatchesReference) {
   const auto& [kernel, op] = GetParam();
@@ -52,9 +60,7 @@ TEST_P(DenseVariant, MatchesReference) {
   expect_matches_reference(context(), op, seed(), kFp32Tolerance, policy);
 }
 INSTANTIATE_TEST_SUITE_P(Shapes, DenseVariant,
-                         ::testing::Combine(::testing::Values(network::DenseKernel::portable,
-                                                              network::DenseKernel::texel),
-                                            ::testing::ValuesIn(cases())),
+                         ::testing::Combine(::testing::ValuesIn(dense_variants()), ::testing::ValuesIn(cases())),
                          [](const ::testing::TestParamInfo<DenseVariantCase>& info) {
                            return std::string(network::name(std::get<0>(info.param))) + "_" +
                                   std::get<1>(info.param).name;

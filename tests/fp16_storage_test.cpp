@@ -22,6 +22,7 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_chain.hpp"
 #include "vulkan_fixture.hpp"
 
@@ -55,65 +56,43 @@ std::vector<OpCase> window_cases() {
           OpCase{"lrn7_beyond_channels", {1, 3, 9, 9}, LrnParams{7, 3.0f, 1.0f, 0.5f}}};
 }
 
-enum class Kernel {
-  conv_portable,
-  conv_subgroup,
-  conv_texel,
-  conv_texel16,
-  conv_winograd,
-  dense_portable,
-  dense_texel,
-  window_portable,
-  window_texel
-};
+// Every descriptor (network/kernel_variants.hpp) at both fp16 precisions, on the cases of its op.
+using network::KernelVariant;
+using network::VariantOp;
 struct Case {
-  Kernel kernel;
+  const KernelVariant* variant;
   OpCase op;
   Precision precision;
 };
-std::string kernel_name(Kernel k) {
-  constexpr const char* names[] = {"conv_portable", "conv_subgroup",   "conv_texel",
-                                   "conv_texel16",  "conv_winograd",   "dense_portable",
-                                   "dense_texel",   "window_portable", "window_texel"};
-  return names[static_cast<int>(k)];
-}
-network::ConvKernel conv_kernel(Kernel k) {
-  constexpr network::ConvKernel kernels[] = {network::ConvKernel::portable, network::ConvKernel::subgroup,
-                                             network::ConvKernel::texel, network::ConvKernel::texel16,
-                                             network::ConvKernel::winograd};
-  return kernels[static_cast<int>(k)];
-}
-bool is_dense(Kernel k) { return k == Kernel::dense_portable || k == Kernel::dense_texel; }
-bool is_window(Kernel k) { return k == Kernel::window_portable || k == Kernel::window_texel; }
-bool is_conv(Kernel k) { return !is_dense(k) && !is_window(k); }
+std::string kernel_name(const KernelVariant& v) { return std::string(name(v.op)) + "_" + std::string(v.name); }
+bool is_dense(const KernelVariant& v) { return v.op == VariantOp::dense; }
+bool is_window(const KernelVariant& v) { return v.op == VariantOp::lrn || v.op == VariantOp::maxpool2d; }
+bool is_winograd(const KernelVariant& v) { return &v == &network::variant_of(network::ConvKernel::winograd); }
 
 std::vector<Case> cases() {
   std::vector<Case> result;
-  for (Precision precision : {Precision::fp16_weights, Precision::fp16}) {
-    for (Kernel k : {Kernel::conv_portable, Kernel::conv_subgroup, Kernel::conv_texel, Kernel::conv_texel16,
-                     Kernel::conv_winograd})
-      for (const OpCase& op : conv_cases())
-        if (network::Conv2dLayer::takes(conv_kernel(k), std::get<Conv2dParams>(op.params)))
-          result.push_back({k, op, precision});
-    for (Kernel k : {Kernel::dense_portable, Kernel::dense_texel})
-      for (const OpCase& op : dense_cases())
-        if (k == Kernel::dense_portable || op.input.features() % 4 == 0) result.push_back({k, op, precision});
+  for (const KernelVariant& v : network::kernel_variants()) {
+    // LRN and pooling hold no weights: fp16 activations only.
+    for (Precision precision : {Precision::fp16_weights, Precision::fp16}) {
+      if (is_window(v) && precision == Precision::fp16_weights) continue;
+      const std::vector<OpCase> ops = v.op == VariantOp::conv2d ? conv_cases()
+                                      : is_dense(v)             ? dense_cases()
+                                                                : window_cases();
+      for (const OpCase& op : ops)
+        if (network::variant_op(op.params) == v.op && network::serves(v, op.params, op.input.features()))
+          result.push_back({&v, op, precision});
+    }
   }
-  // LRN and pooling hold no weights: fp16 activations only.
-  for (Kernel k : {Kernel::window_portable, Kernel::window_texel})
-    for (const OpCase& op : window_cases()) result.push_back({k, op, Precision::fp16});
   return result;
 }
 
-network::KernelPolicy policy_for(Kernel k, Precision precision) {
+network::KernelPolicy policy_for(const KernelVariant& v, Precision precision) {
   network::KernelPolicy policy;
   policy.tuning = network::Tuning::off;
   policy.precision = precision;
-  if (is_dense(k))
-    policy.dense = k == Kernel::dense_texel ? network::DenseKernel::texel : network::DenseKernel::portable;
-  else if (is_window(k))
-    policy.window = k == Kernel::window_texel ? network::WindowKernel::texel : network::WindowKernel::portable;
-  else policy.conv = conv_kernel(k);
+  if (is_dense(v)) policy.dense = static_cast<network::DenseKernel>(v.kernel);
+  else if (is_window(v)) policy.window = static_cast<network::WindowKernel>(v.kernel);
+  else policy.conv = static_cast<network::ConvKernel>(v.kernel);
   return policy;
 }
 
@@ -126,18 +105,18 @@ class Fp16Storage : public VulkanTest, public ::testing::WithParamInterface<Case
     if (IsSkipped()) return;
     const Case& c = GetParam();
     const runtime::DeviceInfo& device = context().info();
-    const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
+    const network::KernelPolicy policy = policy_for(*c.variant, c.precision);
     bool runs = true;
-    if (is_dense(c.kernel))
+    if (is_dense(*c.variant))
       runs =
           network::DenseLayer::runs_on(policy.dense, device, c.op.input.features(), c.op.input.elements(), c.precision);
-    else if (is_conv(c.kernel))
+    else if (!is_window(*c.variant))
       runs = network::Conv2dLayer::runs_on(policy.conv, device, std::get<Conv2dParams>(c.op.params), c.precision);
     else
-      runs = network::activation_limit(c.precision, device).empty() &&
-             (c.kernel == Kernel::window_portable || network::texel_reads_at(c.precision, device));
+      runs =
+          network::device_has(*c.variant, device) && network::precision_limit(*c.variant, device, c.precision).empty();
     if (!runs)
-      GTEST_SKIP() << device.name << " cannot run " << kernel_name(c.kernel) << " at precision "
+      GTEST_SKIP() << device.name << " cannot run " << kernel_name(*c.variant) << " at precision "
                    << network::name(c.precision) << " (vkservo devices says why)";
   }
 };
@@ -146,8 +125,8 @@ class Fp16Storage : public VulkanTest, public ::testing::WithParamInterface<Case
 uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const reference::OpData& data,
                              Precision precision) {
   network::WeightArena arena(context);
-  const network::KernelPolicy policy = policy_for(c.kernel, precision);
-  if (is_dense(c.kernel))
+  const network::KernelPolicy policy = policy_for(*c.variant, precision);
+  if (is_dense(*c.variant))
     network::DenseLayer(context, arena, c.op.name, std::get<DenseParams>(c.op.params), data.weight, data.bias,
                         policy.dense, c.op.input, precision);
   else
@@ -167,8 +146,8 @@ uint64_t stored_weight_bytes(runtime::Context& context, const Case& c, const ref
 // kernels measured under 0.35u (fp16-weights) and 0.6u (fp16).
 double rounding_bound(const Case& c) {
   const bool activations = c.precision == Precision::fp16;
-  if (is_window(c.kernel)) return std::holds_alternative<LrnParams>(c.op.params) ? 4 : 1;
-  if (c.kernel == Kernel::conv_winograd) return 4;
+  if (is_window(*c.variant)) return std::holds_alternative<LrnParams>(c.op.params) ? 4 : 1;
+  if (is_winograd(*c.variant)) return 4;
   return activations ? 3 : 1;
 }
 
@@ -198,7 +177,7 @@ std::pair<double, std::string> share_of_bound(const reference::Result& expected,
 TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
   const Case& c = GetParam();
   const bool activations = c.precision == Precision::fp16;
-  const network::KernelPolicy policy = policy_for(c.kernel, c.precision);
+  const network::KernelPolicy policy = policy_for(*c.variant, c.precision);
   const reference::OpData data = reference::random_op_data(c.op, seed());
   const reference::OpCheck rounded = reference::check_op(context(), c.op, data, 1, policy);
   const auto [share, where] =
@@ -206,7 +185,7 @@ TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
   EXPECT_LE(share, 1.0) << "values as drawn, worst at " << where << "; " << rounded.comparison.str();
   // Winograd rounds its transformed weights, which are not half values even when the
   // kernel's are: the bound above is its check.
-  if (c.kernel != Kernel::conv_winograd) {
+  if (!is_winograd(*c.variant)) {
     reference::OpData halves = data;
     for (float& w : halves.weight) w = to_half_and_back(w);
     if (activations)
@@ -217,7 +196,7 @@ TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
     EXPECT_LE(exact_share, 1.0) << "half-valued weights and inputs, worst at " << exact_where << "; "
                                 << exact.comparison.str();
   }
-  if (is_window(c.kernel)) return;
+  if (is_window(*c.variant)) return;
   const uint64_t bias_bytes = data.bias.empty() ? 0 : data.bias.size() * sizeof(float);
   const uint64_t half = stored_weight_bytes(context(), c, data, c.precision);
   const uint64_t full = stored_weight_bytes(context(), c, data, Precision::fp32);
@@ -228,7 +207,7 @@ TEST_P(Fp16Storage, MatchesTheReferenceWithinHalfRounding) {
 INSTANTIATE_TEST_SUITE_P(Variants, Fp16Storage, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return std::string(info.param.precision == Precision::fp16 ? "fp16_" : "fp16weights_") +
-                                  kernel_name(info.param.kernel) + "_" + info.param.op.name;
+                                  kernel_name(*info.param.variant) + "_" + info.param.op.name;
                          });
 
 class Fp16WeightErrors : public VulkanTest {};
@@ -240,7 +219,8 @@ TEST_F(Fp16WeightErrors, AWeightPastHalfRangeIsRefusedNamingIt) {
   reference::OpData data = reference::random_op_data(op, seed());
   data.weight[5] = 1e6f;
   try {
-    reference::check_op(context(), op, data, 1, policy_for(Kernel::dense_portable, Precision::fp16_weights));
+    reference::check_op(context(), op, data, 1,
+                        policy_for(network::variant_of(network::DenseKernel::portable), Precision::fp16_weights));
     FAIL() << "a weight of 1e6 was held as fp16";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("huge.weight[5]"), std::string::npos) << e.what();
@@ -260,15 +240,17 @@ TEST_F(Fp16WeightErrors, ADeviceWithoutHalfStorageRefusesNamingWhatItLacks) {
   EXPECT_FALSE(small->info().storage_buffer_16bit);
   EXPECT_FALSE(small->info().texel_buffers_fp16);
   for (Precision precision : {Precision::fp16_weights, Precision::fp16})
-    for (Kernel k : {Kernel::conv_portable, Kernel::dense_portable, Kernel::window_portable}) {
-      if (is_window(k) && precision != Precision::fp16) continue;
-      const OpCase op = is_dense(k) ? dense_cases()[0] : is_window(k) ? window_cases()[1] : conv_cases()[0];
+    for (const KernelVariant* k :
+         {&network::variant_of(network::ConvKernel::portable), &network::variant_of(network::DenseKernel::portable),
+          &network::variant_of(VariantOp::lrn, network::WindowKernel::portable)}) {
+      if (is_window(*k) && precision != Precision::fp16) continue;
+      const OpCase op = is_dense(*k) ? dense_cases()[0] : is_window(*k) ? window_cases()[1] : conv_cases()[0];
       for (bool automatic : {true, false}) {
-        network::KernelPolicy policy = policy_for(k, precision);
+        network::KernelPolicy policy = policy_for(*k, precision);
         if (automatic) policy = network::KernelPolicy{}, policy.precision = precision;
         try {
           reference::check_op(*small, op, reference::random_op_data(op, seed()), 1, policy);
-          ADD_FAILURE() << kernel_name(k) << " ran at " << network::name(precision) << " without 16-bit storage";
+          ADD_FAILURE() << kernel_name(*k) << " ran at " << network::name(precision) << " without 16-bit storage";
         } catch (const ShaderError& e) {
           const std::string what = e.what();
           EXPECT_NE(what.find("layer " + op.name), std::string::npos) << what;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "op_check.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/op_case.hpp"
 #include "vkservo/runtime/context.hpp"
 
@@ -35,7 +36,14 @@ inline std::string case_name(const ::testing::TestParamInfo<network::OpCase>& in
 
 // LRN and pooling in each of their variants (storage-buffer and texel reads).
 using WindowVariantCase = std::tuple<network::WindowKernel, network::OpCase>;
-inline const auto kWindowKernels = ::testing::Values(network::WindowKernel::portable, network::WindowKernel::texel);
+// Every LRN descriptor (network/kernel_variants.hpp; pooling's have the same names, a test holds them equal).
+inline std::vector<network::WindowKernel> window_variants() {
+  std::vector<network::WindowKernel> kernels;
+  for (const network::KernelVariant* v : network::variants_of(network::VariantOp::lrn))
+    kernels.push_back(static_cast<network::WindowKernel>(v->kernel));
+  return kernels;
+}
+inline const auto kWindowKernels = ::testing::ValuesIn(window_variants());
 inline std::string window_case_name(const ::testing::TestParamInfo<WindowVariantCase>& info) {
   return std::string(network::name(std::get<0>(info.param))) + "_" + std::get<1>(info.param).name;
 }

@@ -5,6 +5,7 @@
 #include "conv2d_winograd.hpp"
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/kernel_shader.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_checks.hpp"
 #include "vkservo/network/op_case.hpp"
 #include "vkservo/runtime/context.hpp"
@@ -15,16 +16,11 @@
 namespace vkservo::network {
 namespace {
 
-// conv2d.comp (portable): each invocation computes a register tile of channels x
-// neighbouring pixels of one row; 4 x 4 keeps the 16 sums in registers on an 8-wide CPU
-// driver and needs 8 loads per 16 multiply-adds, where one pixel x 4 channels needed 5 per 4.
-constexpr uint32_t kChannelsPerInvocation = 4, kPixelsPerInvocation = 4, kTilesPerWorkgroup = 64;
-// conv2d_subgroup.comp: 8 channels (one per subgroup lane, then broadcast) x 8 pixels;
-// 8 pixels ran the paper's convolutions ~8% faster than 4 on lavapipe (docs/benchmarks.md).
-constexpr uint32_t kSubgroupChannels = 8, kSubgroupPixels = 8;
-
-// conv2d_texel.comp: 8 (texel16: 16) channels x up to 8 pixels of a row per invocation.
-constexpr uint32_t kTexelMaxPixels = 8;
+// The direct variants' register tiles are their descriptors' (kernel_variants.cpp): portable
+// 4 channels x 4 pixels keeps 16 sums in registers on an 8-wide CPU driver for 8 loads;
+// subgroup 8 (one channel per lane, then broadcast) x 8; texel 8 or 16 channels x up to 8
+// pixels of a row.
+constexpr uint32_t kTilesPerWorkgroup = 64;
 
 // The push constants every convolution kernel takes (conv2d_interface.glsl, conv2d_texel.comp).
 runtime::PushConstants conv_push(const runtime::ComputePipeline& pipeline, const Shape4& i, const Shape4& o,
@@ -38,10 +34,6 @@ runtime::PushConstants conv_push(const runtime::ComputePipeline& pipeline, const
 }
 
 // The variant for `wanted` on this device; ShaderError when a forced one cannot run.
-bool reads_texel_weights(ConvKernel kernel) {
-  return kernel == ConvKernel::texel || kernel == ConvKernel::texel16 || kernel == ConvKernel::winograd;
-}
-
 ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, const Conv2dParams& params,
                          uint32_t in_per_group, const std::string& layer, const Shape4& input, Precision precision) {
   auto refuse = [&](const std::string& why) -> ConvKernel {
@@ -75,7 +67,8 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, c
   if (usable(ConvKernel::texel) && out_per_group >= 4) return ConvKernel::texel;
   // With fewer than 8 channels per group most of the subgroup kernel's lanes would compute
   // channels that are dropped.
-  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params, precision) && out_per_group >= kSubgroupChannels)
+  if (Conv2dLayer::runs_on(ConvKernel::subgroup, device, params, precision) &&
+      out_per_group >= variant_of(ConvKernel::subgroup).tile_channels)
     return ConvKernel::subgroup;
   if (Conv2dLayer::runs_on(ConvKernel::portable, device, params, precision)) return ConvKernel::portable;
   // fp16 weights on a device with RGBA16F texels but no 16-bit storage: a texel kernel
@@ -84,6 +77,12 @@ ConvKernel choose_kernel(const runtime::DeviceInfo& device, ConvKernel wanted, c
   throw ShaderError("layer " + layer + " (Conv2d): precision " + std::string(name(precision)) + " cannot run on " +
                     device.name + ": " + Conv2dLayer::precision_limit(ConvKernel::portable, device, precision) +
                     ", and " + Conv2dLayer::precision_limit(ConvKernel::texel, device, precision));
+}
+
+// A direct texel variant's channels as RGBA vectors: its tile's, but one vector for a layer
+// of 4 or fewer channels per group (the rest of a larger tile would be dropped).
+uint32_t texel_channel_vecs(const KernelVariant& variant, uint32_t out_per_group) {
+  return out_per_group <= 4 ? 1 : variant.tile_channels / 4;
 }
 
 // [C_out][C_in/groups][KH][KW] -> RGBA32F texels [block][ic][kh][kw][channel_vecs], a block
@@ -110,30 +109,19 @@ std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Co
 }  // namespace
 
 std::string Conv2dLayer::tile(ConvKernel kernel) {
-  auto tile = [](uint32_t channels, uint32_t pixels, const char* of) {
-    return std::to_string(channels) + "ch x " + std::to_string(pixels) + of;
-  };
-  switch (kernel) {
-    case ConvKernel::portable: return tile(kChannelsPerInvocation, kPixelsPerInvocation, "px");
-    case ConvKernel::subgroup: return tile(kSubgroupChannels, kSubgroupPixels, "px");
-    case ConvKernel::texel: return tile(8, kTexelMaxPixels, "px");
-    case ConvKernel::texel16: return tile(16, kTexelMaxPixels, "px");
-    case ConvKernel::winograd: return winograd::tile();
-    case ConvKernel::automatic: break;
-  }
-  return "-";
+  return kernel == ConvKernel::automatic ? "-" : std::string(variant_of(kernel).tile);
 }
 
 bool Conv2dLayer::takes(ConvKernel kernel, const Conv2dParams& params) {
-  return kernel != ConvKernel::winograd || winograd::applies(params);
+  return kernel == ConvKernel::automatic || serves(variant_of(kernel), OpParams{params});
 }
 
 std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& p,
                                      uint32_t in_per_group, const Shape4& input) {
   std::vector<std::pair<const char*, uint64_t>> views;
   const uint32_t out_per_group = p.out_channels / p.groups;
-  if (kernel == ConvKernel::texel || kernel == ConvKernel::texel16) {
-    const uint32_t vecs = kernel == ConvKernel::texel16 ? 4 : out_per_group <= 4 ? 1 : 2;
+  if (kernel != ConvKernel::automatic && variant_of(kernel).tile_channels > 0 && variant_of(kernel).texel_weights) {
+    const uint32_t vecs = texel_channel_vecs(variant_of(kernel), out_per_group);
     views.push_back({"weights", uint64_t{p.groups} * runtime::ceil_div(out_per_group, vecs * 4) * in_per_group *
                                     p.kernel_h * p.kernel_w * vecs});
   } else if (kernel == ConvKernel::winograd) {
@@ -153,30 +141,17 @@ std::string Conv2dLayer::texel_limit(ConvKernel kernel, const runtime::DeviceInf
 }
 
 std::string Conv2dLayer::precision_limit(ConvKernel kernel, const runtime::DeviceInfo& device, Precision precision) {
-  if (precision == Precision::fp32) return {};
-  if (reads_texel_weights(kernel) && !device.texel_buffers_fp16)
-    return "its fp16 weights need RGBA16F uniform texel buffers, which the device lacks";
-  if (precision == Precision::fp16 && !device.storage_buffer_16bit)
-    return "its fp16 activations need storageBuffer16BitAccess, which the device lacks";
-  if (!reads_texel_weights(kernel) && !device.storage_buffer_16bit)
-    return "its fp16 weights need storageBuffer16BitAccess, which the device lacks";
-  return {};
+  return network::precision_limit(variant_of(kernel == ConvKernel::automatic ? ConvKernel::portable : kernel), device,
+                                  precision);
 }
 
 bool Conv2dLayer::runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,
                           Precision precision) {
-  if (!takes(kernel, params)) return false;
   // Automatic picks a variant the precision allows (or says why none can).
-  if (kernel != ConvKernel::automatic && !precision_limit(kernel, device, precision).empty()) return false;
-  switch (kernel) {
-    case ConvKernel::subgroup: return device.subgroup_broadcast && device.subgroup_size >= kSubgroupChannels;
-    case ConvKernel::texel:
-    case ConvKernel::texel16: return device.texel_buffers;
-    case ConvKernel::winograd: return device.texel_buffers;
-    case ConvKernel::automatic:
-    case ConvKernel::portable: break;
-  }
-  return true;
+  if (kernel == ConvKernel::automatic) return true;
+  const KernelVariant& variant = variant_of(kernel);
+  return serves(variant, OpParams{params}) && device_has(variant, device) &&
+         network::precision_limit(variant, device, precision).empty();
 }
 
 Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::string name, const Conv2dParams& params,
@@ -189,9 +164,10 @@ Conv2dLayer::Conv2dLayer(runtime::Context& context, WeightArena& weights, std::s
   if (bias.empty()) bias.assign(p.out_channels, 0.0f);
   in_per_group_ = static_cast<uint32_t>(weight.size() / per_input_channel);
   kernel_ = choose_kernel(context_.info(), kernel, p, in_per_group_, name_, largest_input, precision_);
+  const KernelVariant& variant = variant_of(kernel_);
   if (kernel_ == ConvKernel::winograd) weight = winograd::transform_weights(weight, p, in_per_group_);
-  if (kernel_ == ConvKernel::texel || kernel_ == ConvKernel::texel16) {
-    channel_vecs_ = kernel_ == ConvKernel::texel16 ? 4 : p.out_channels / p.groups <= 4 ? 1 : 2;
+  if (variant.tile_channels > 0 && variant.texel_weights) {
+    channel_vecs_ = texel_channel_vecs(variant, p.out_channels / p.groups);
     weight = pack_texel_weights(weight, p, in_per_group_, channel_vecs_);
   }
   weight_ = weights_.add(name_ + ".weight", std::move(weight), holds_fp16_weights(precision_));
@@ -211,10 +187,8 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   const Shape4& o = output.shape;
   const runtime::BufferSlice weight = weights_.slice(weight_), bias = weights_.slice(bias_);
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
-  // The storage-buffer variants: fp32, fp16 weights (_w16), fp16 weights and activations (_h16).
-  auto storage_variant = [&](shaders::ShaderId f32, shaders::ShaderId w16, shaders::ShaderId h16) {
-    return kernel_shader(half ? h16 : fp16 ? w16 : f32);
-  };
+  const KernelVariant& variant = variant_of(kernel_);
+  const runtime::ShaderCode shader = kernel_shader(shader_at(variant, precision_));
   if (kernel_ == ConvKernel::winograd) {
     winograd::record(context_, sequence, arena, p, in_per_group_, i, o,
                      {in, weight, bias, out, check_workspace(workspace, i)}, name_, precision_);
@@ -223,10 +197,10 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
   if (channel_vecs_ > 0) {
     // As few pixels per invocation as keep the tiles of a row at ceil(width / 8): 13 wide
     // rows take 2 tiles of 7, not 2 of 8 with 3 computed and dropped.
-    const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, kTexelMaxPixels));
+    const uint32_t pixels = runtime::ceil_div(o.w, runtime::ceil_div(o.w, variant.tile_pixels));
     const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
     const runtime::ComputePipeline& pipeline =
-        context_.pipeline({kernel_shader(half ? shaders::ShaderId::conv2d_texel_h16 : shaders::ShaderId::conv2d_texel),
+        context_.pipeline({shader,
                            {kTilesPerWorkgroup, 1, 1},
                            {{"RELU", p.relu},
                             {"PIXELS", pixels},
@@ -245,29 +219,26 @@ void Conv2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& 
     sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), push, groups, {in, weight, bias}, {out}, name_);
     return;
   }
-  const bool subgroup = kernel_ == ConvKernel::subgroup;
-  const uint32_t pixels = subgroup ? kSubgroupPixels : kPixelsPerInvocation;
-  const uint32_t channels = subgroup ? kSubgroupChannels : std::min(kChannelsPerInvocation, out_per_group);
+  const bool subgroup = variant.needs & kNeedsSubgroupBroadcast8;
+  const uint32_t pixels = variant.tile_pixels;
+  const uint32_t channels = subgroup ? variant.tile_channels : std::min(variant.tile_channels, out_per_group);
   const uint64_t tiles = uint64_t{o.h} * runtime::ceil_div(o.w, pixels);
   // Every lane of conv2d_subgroup.comp runs (lanes past the end repeat the last tile), so a
   // small map gets a smaller workgroup, whole groups of 8 lanes.
-  const uint32_t local = subgroup
-                             ? static_cast<uint32_t>(std::min<uint64_t>(
-                                   kTilesPerWorkgroup, runtime::ceil_div(tiles, kSubgroupChannels) * kSubgroupChannels))
-                             : kTilesPerWorkgroup;
+  const uint32_t local =
+      subgroup
+          ? static_cast<uint32_t>(std::min<uint64_t>(kTilesPerWorkgroup, runtime::ceil_div(tiles, channels) * channels))
+          : kTilesPerWorkgroup;
   const runtime::ComputePipeline& pipeline =
       subgroup
-          ? context_.pipeline(
-                {storage_variant(shaders::ShaderId::conv2d_subgroup, shaders::ShaderId::conv2d_subgroup_w16,
-                                 shaders::ShaderId::conv2d_subgroup_h16),
-                 {local, 1, 1},
-                 {{"RELU", p.relu},
-                  {"PIXELS", pixels},
-                  {"KERNEL_W", p.kernel_w},
-                  {"STRIDE_W", p.stride_w},
-                  {"DILATION_W", p.dilation_w}}})
-          : context_.pipeline({storage_variant(shaders::ShaderId::conv2d, shaders::ShaderId::conv2d_w16,
-                                               shaders::ShaderId::conv2d_h16),
+          ? context_.pipeline({shader,
+                               {local, 1, 1},
+                               {{"RELU", p.relu},
+                                {"PIXELS", pixels},
+                                {"KERNEL_W", p.kernel_w},
+                                {"STRIDE_W", p.stride_w},
+                                {"DILATION_W", p.dilation_w}}})
+          : context_.pipeline({shader,
                                {kTilesPerWorkgroup, 1, 1},
                                {{"OC_PER_INVOCATION", channels}, {"RELU", p.relu}, {"PIXELS_PER_INVOCATION", pixels}}});
   const runtime::BufferSlice bindings[] = {in, weight, bias, out};

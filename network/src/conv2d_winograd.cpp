@@ -4,6 +4,7 @@
 #include <array>
 
 #include "vkservo/network/kernel_shader.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
 #include "vkservo/runtime/pipeline.hpp"
@@ -140,11 +141,11 @@ void record(runtime::Context& context, runtime::Sequence& sequence, runtime::Des
                       {transformed, b.weight}, {product}, layer + " product");
   }
   {
-    const runtime::ComputePipeline& pipeline = context.pipeline(
-        {kernel_shader(half ? shaders::ShaderId::winograd_output_h16 : shaders::ShaderId::winograd_output),
-         {kWorkgroup, 1, 1},
-         {{"RELU", p.relu}, {"CHANNEL_VECS", kChannelVecs}},
-         {rgba32, storage, storage}});
+    const runtime::ComputePipeline& pipeline =
+        context.pipeline({kernel_shader(shader_at(variant_of(ConvKernel::winograd), precision)),
+                          {kWorkgroup, 1, 1},
+                          {{"RELU", p.relu}, {"CHANNEL_VECS", kChannelVecs}},
+                          {rgba32, storage, storage}});
     const runtime::BufferSlice bindings[] = {product, b.bias, b.output};
     runtime::PushConstants push(pipeline);
     push.set("out_channels", o.c).set("out_height", o.h).set("out_width", o.w);

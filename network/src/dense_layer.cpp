@@ -4,6 +4,7 @@
 
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/kernel_shader.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_checks.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
@@ -67,19 +68,18 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
 }  // namespace
 
 std::string DenseLayer::tile(DenseKernel kernel) {
-  if (kernel == DenseKernel::texel) return "1 row";
-  if (kernel == DenseKernel::portable) return std::to_string(kRowsPerGroup) + " rows / " + std::to_string(kLocalSize);
-  return "-";
+  return kernel == DenseKernel::automatic ? "-" : std::string(variant_of(kernel).tile);
 }
 
 bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
                          uint64_t input_elements, Precision precision) {
-  const bool fp16 = holds_fp16_weights(precision);
-  if (precision == Precision::fp16 && !device.storage_buffer_16bit) return false;  // every variant writes fp16
-  if (kernel == DenseKernel::portable) return !fp16 || device.storage_buffer_16bit;
-  if (kernel != DenseKernel::texel) return true;
-  return device.texel_buffers && (!fp16 || device.texel_buffers_fp16) && in_features % 4 == 0 &&
-         input_elements / 4 <= device.max_texel_buffer_elements;
+  if (kernel == DenseKernel::automatic) return true;
+  const KernelVariant& variant = variant_of(kernel);
+  // A texel variant binds its input as one RGBA view.
+  const bool input_fits =
+      !(variant.needs & kNeedsTexelBuffers) || input_elements / 4 <= device.max_texel_buffer_elements;
+  return device_has(variant, device) && precision_limit(variant, device, precision).empty() &&
+         serves(variant, DenseParams{}, in_features) && input_fits;
 }
 
 DenseLayer::DenseLayer(runtime::Context& context, WeightArena& weights, std::string name, const DenseParams& params,
@@ -132,15 +132,12 @@ void DenseLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& a
   const bool fp16 = holds_fp16_weights(precision_), half = fp16_activations();
   const uint32_t local = portable_local_size(context_.info(), input.shape.n);
   const runtime::ComputePipeline& pipeline =
-      texel ? context_.pipeline(
-                  {kernel_shader(half ? shaders::ShaderId::dense_texel_h16 : shaders::ShaderId::dense_texel),
-                   {kTexelRowsPerGroup, 1, 1},
-                   {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"IN_VECS", in_features_ / 4}},
-                   {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
-                    fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
-            : context_.pipeline({kernel_shader(half   ? shaders::ShaderId::dense_h16
-                                               : fp16 ? shaders::ShaderId::dense_w16
-                                                      : shaders::ShaderId::dense),
+      texel ? context_.pipeline({kernel_shader(shader_at(variant_of(kernel_), precision_)),
+                                 {kTexelRowsPerGroup, 1, 1},
+                                 {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"IN_VECS", in_features_ / 4}},
+                                 {half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
+                                  fp16 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT}})
+            : context_.pipeline({kernel_shader(shader_at(variant_of(kernel_), precision_)),
                                  {local, 1, 1},
                                  {{"BATCH", input.shape.n}, {"RELU", params_.relu}, {"ROWS", kRowsPerGroup}},
                                  {},

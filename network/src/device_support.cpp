@@ -1,8 +1,7 @@
 #include "vkservo/network/device_support.hpp"
 
-#include "vkservo/network/conv2d_layer.hpp"
-#include "vkservo/network/dense_layer.hpp"
-#include "vkservo/network/kernel_policy.hpp"
+#include "vkservo/network/kernel_variants.hpp"
+#include "vkservo/runtime/device_info.hpp"
 
 namespace vkservo::network {
 namespace {
@@ -15,29 +14,21 @@ std::string texel_reason(const runtime::DeviceInfo& d) {
 }  // namespace
 
 std::vector<Support> kernel_support(const runtime::DeviceInfo& d) {
-  Conv2dParams conv3x3;  // the shape Winograd takes: 3x3, stride 1
-  conv3x3.out_channels = 16;
-  conv3x3.kernel_h = conv3x3.kernel_w = 3;
   std::vector<Support> rows;
-  auto conv = [&](ConvKernel k, const std::string& why) {
-    rows.push_back({"conv " + std::string(name(k)), Conv2dLayer::runs_on(k, d, conv3x3), why});
-  };
-  conv(ConvKernel::portable, "storage buffers only");
-  conv(ConvKernel::subgroup, std::string("subgroup broadcast in compute with at least 8 lanes: ") +
-                                 (d.subgroup_broadcast ? "yes" : "no") + ", " + std::to_string(d.subgroup_size) +
-                                 " lanes");
-  conv(ConvKernel::texel, texel_reason(d));
-  conv(ConvKernel::texel16, texel_reason(d));
-  conv(ConvKernel::winograd, "3x3 stride-1 layers only; " + texel_reason(d));
-  for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel})
-    rows.push_back({"dense " + std::string(name(k)), DenseLayer::runs_on(k, d, 4096),
-                    k == DenseKernel::portable
-                        ? "storage buffers; weights over " + std::to_string(d.max_storage_buffer_range) +
-                              " bytes are split over bindings"
-                        : "inputs of a multiple of 4 features; " + texel_reason(d)});
-  for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel})
-    rows.push_back({"lrn/pool " + std::string(name(k)), runs_on(k, d.texel_buffers),
-                    k == WindowKernel::portable ? "storage buffers only" : texel_reason(d)});
+  for (const KernelVariant& v : kernel_variants()) {
+    std::string why;
+    if (v.serves == VariantServes::conv3x3_stride1) why = "3x3 stride-1 layers only; ";
+    if (v.serves == VariantServes::features_multiple_of_4) why = "inputs of a multiple of 4 features; ";
+    if (v.needs & kNeedsTexelBuffers) why += texel_reason(d);
+    else if (v.needs & kNeedsSubgroupBroadcast8)
+      why += std::string("subgroup broadcast in compute with at least 8 lanes: ") +
+             (d.subgroup_broadcast ? "yes" : "no") + ", " + std::to_string(d.subgroup_size) + " lanes";
+    else if (v.op == VariantOp::dense)
+      why += "storage buffers; weights over " + std::to_string(d.max_storage_buffer_range) +
+             " bytes are split over bindings";
+    else why += "storage buffers only";
+    rows.push_back({std::string(name(v.op)) + " " + std::string(v.name), device_has(v, d), why});
+  }
   return rows;
 }
 

@@ -3,31 +3,22 @@
 #include <array>
 #include <cstdlib>
 #include <utility>
+#include <vector>
 
 #include "vkservo/core/error.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/runtime/device_info.hpp"
 
 namespace vkservo::network {
 namespace {
 
-constexpr std::array<std::pair<ConvKernel, std::string_view>, 6> kConvNames{{{ConvKernel::automatic, "auto"},
-                                                                             {ConvKernel::portable, "portable"},
-                                                                             {ConvKernel::subgroup, "subgroup"},
-                                                                             {ConvKernel::texel, "texel"},
-                                                                             {ConvKernel::texel16, "texel16"},
-                                                                             {ConvKernel::winograd, "winograd"}}};
-constexpr std::array<std::pair<WindowKernel, std::string_view>, 3> kWindowNames{
-    {{WindowKernel::automatic, "auto"}, {WindowKernel::portable, "portable"}, {WindowKernel::texel, "texel"}}};
 constexpr std::array<std::pair<Tuning, std::string_view>, 3> kTuningNames{
     {{Tuning::off, "off"}, {Tuning::records, "records"}, {Tuning::measure, "measure"}}};
-constexpr std::array<std::pair<DenseKernel, std::string_view>, 3> kDenseNames{
-    {{DenseKernel::automatic, "auto"}, {DenseKernel::portable, "portable"}, {DenseKernel::texel, "texel"}}};
 constexpr std::array<std::pair<Precision, std::string_view>, 3> kPrecisionNames{
     {{Precision::fp32, "fp32"}, {Precision::fp16_weights, "fp16-weights"}, {Precision::fp16, "fp16"}}};
 
-template <typename Kernel, size_t N>
-Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, std::string_view text,
-             const std::string& what) {
+template <typename Names>
+auto parse(const Names& names, std::string_view text, const std::string& what) {
   std::string accepted;
   for (const auto& [kernel, kernel_name] : names) {
     if (text == kernel_name) return kernel;
@@ -36,24 +27,44 @@ Kernel parse(const std::array<std::pair<Kernel, std::string_view>, N>& names, st
   throw InputError(what + ": unknown value '" + std::string(text) + "' (one of " + accepted + ")");
 }
 
-template <typename Kernel, size_t N>
-std::string_view lookup(const std::array<std::pair<Kernel, std::string_view>, N>& names, Kernel kernel) {
+template <typename Names, typename Kernel>
+std::string_view lookup(const Names& names, Kernel kernel) {
   for (const auto& [k, kernel_name] : names)
     if (k == kernel) return kernel_name;
   return "?";
 }
 
+// "auto", then the op's variants as their descriptors name them (kernel_variants.cpp).
+template <typename Kernel>
+std::vector<std::pair<Kernel, std::string_view>> variant_names(VariantOp op) {
+  std::vector<std::pair<Kernel, std::string_view>> names{{Kernel::automatic, "auto"}};
+  for (const KernelVariant* v : variants_of(op)) names.emplace_back(static_cast<Kernel>(v->kernel), v->name);
+  return names;
+}
+const auto& conv_names() {
+  static const auto names = variant_names<ConvKernel>(VariantOp::conv2d);
+  return names;
+}
+const auto& dense_names() {
+  static const auto names = variant_names<DenseKernel>(VariantOp::dense);
+  return names;
+}
+const auto& window_names() {  // LRN's and pooling's variants have the same names (a test holds them equal)
+  static const auto names = variant_names<WindowKernel>(VariantOp::lrn);
+  return names;
+}
+
 }  // namespace
 
-std::string_view name(ConvKernel kernel) { return lookup(kConvNames, kernel); }
-std::string_view name(DenseKernel kernel) { return lookup(kDenseNames, kernel); }
-std::string_view name(WindowKernel kernel) { return lookup(kWindowNames, kernel); }
+std::string_view name(ConvKernel kernel) { return lookup(conv_names(), kernel); }
+std::string_view name(DenseKernel kernel) { return lookup(dense_names(), kernel); }
+std::string_view name(WindowKernel kernel) { return lookup(window_names(), kernel); }
 WindowKernel parse_window_kernel(std::string_view text, const std::string& what) {
-  return parse(kWindowNames, text, what);
+  return parse(window_names(), text, what);
 }
-ConvKernel parse_conv_kernel(std::string_view text, const std::string& what) { return parse(kConvNames, text, what); }
+ConvKernel parse_conv_kernel(std::string_view text, const std::string& what) { return parse(conv_names(), text, what); }
 DenseKernel parse_dense_kernel(std::string_view text, const std::string& what) {
-  return parse(kDenseNames, text, what);
+  return parse(dense_names(), text, what);
 }
 Tuning parse_tuning(std::string_view text, const std::string& what) { return parse(kTuningNames, text, what); }
 std::string_view name(Precision precision) { return lookup(kPrecisionNames, precision); }

@@ -13,8 +13,8 @@
 #include "vkservo/core/files.hpp"
 #include "vkservo/network/conv2d_layer.hpp"
 #include "vkservo/network/dense_layer.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/network/lrn_layer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/shaders/shader_id.hpp"
 
@@ -28,31 +28,24 @@ constexpr uint64_t kMaxRecordBytes = uint64_t{16} << 20;  // thousands of lines;
 std::vector<std::pair<std::string, KernelPolicy>> KernelTuner::variants(const OpCase& op,
                                                                         const runtime::DeviceInfo& device) {
   std::vector<std::pair<std::string, KernelPolicy>> out;
-  KernelPolicy policy;
-  policy.tuning = Tuning::off;
-  if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
-    for (ConvKernel k :
-         {ConvKernel::portable, ConvKernel::subgroup, ConvKernel::texel, ConvKernel::texel16, ConvKernel::winograd}) {
-      if (!Conv2dLayer::runs_on(k, device, *conv) ||
-          !Conv2dLayer::texel_limit(k, device, *conv, op.input.c / conv->groups, op.input).empty())
-        continue;
-      policy.conv = k;
-      out.emplace_back(name(k), policy);
+  // Every descriptor of the op (kernel_variants.cpp) that this device runs at this shape.
+  for (const KernelVariant* v : variants_of(variant_op(op.params))) {
+    KernelPolicy policy;
+    policy.tuning = Tuning::off;
+    bool runs = false;
+    if (const auto* conv = std::get_if<Conv2dParams>(&op.params)) {
+      policy.conv = static_cast<ConvKernel>(v->kernel);
+      runs = Conv2dLayer::runs_on(policy.conv, device, *conv) &&
+             Conv2dLayer::texel_limit(policy.conv, device, *conv, op.input.c / conv->groups, op.input).empty();
+    } else if (std::holds_alternative<DenseParams>(op.params)) {
+      policy.dense = static_cast<DenseKernel>(v->kernel);
+      runs = DenseLayer::runs_on(policy.dense, device, op.input.features(), op.input.elements());
+    } else {  // LRN, max pooling
+      policy.window = static_cast<WindowKernel>(v->kernel);
+      runs = device_has(*v, device) &&
+             (policy.window != WindowKernel::texel || op.input.elements() <= device.max_texel_buffer_elements);
     }
-  } else if (std::holds_alternative<DenseParams>(op.params)) {
-    for (DenseKernel k : {DenseKernel::portable, DenseKernel::texel}) {
-      if (!DenseLayer::runs_on(k, device, op.input.features(), op.input.elements())) continue;
-      policy.dense = k;
-      out.emplace_back(name(k), policy);
-    }
-  } else {  // LRN, max pooling
-    for (WindowKernel k : {WindowKernel::portable, WindowKernel::texel}) {
-      if (!runs_on(k, device.texel_buffers) ||
-          (k == WindowKernel::texel && op.input.elements() > device.max_texel_buffer_elements))
-        continue;
-      policy.window = k;
-      out.emplace_back(name(k), policy);
-    }
+    if (runs) out.emplace_back(v->name, policy);
   }
   return out;
 }
@@ -182,16 +175,9 @@ std::string KernelTuner::key(const OpCase& op) {
 }
 
 std::string KernelTuner::tile(const OpCase& op, const std::string& variant) {
-  try {
-    if (std::holds_alternative<Conv2dParams>(op.params))
-      return Conv2dLayer::tile(parse_conv_kernel(variant, "variant"));
-    if (std::holds_alternative<DenseParams>(op.params)) return DenseLayer::tile(parse_dense_kernel(variant, "variant"));
-    parse_window_kernel(variant, "variant");
-  } catch (const InputError&) {
-    return "-";  // a name this build does not know
-  }
-  if (std::holds_alternative<LrnParams>(op.params)) return LrnLayer::tile();
-  return "1px";  // max pooling: one output per invocation
+  for (const KernelVariant* v : variants_of(variant_op(op.params)))
+    if (v->name == variant) return std::string(v->tile);
+  return "-";  // a name this build does not know
 }
 
 const TuningResult* KernelTuner::recorded(const OpCase& op) const {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vkservo/network/kernel_shader.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_checks.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/descriptor_arena.hpp"
@@ -35,11 +36,8 @@ void LrnLayer::record(runtime::Sequence& sequence, runtime::DescriptorArena& are
   const auto [in, out] = check_tensors(input, output);
   const bool texel = kernel_ == WindowKernel::texel, half = fp16_activations();
   const bool three_quarters = params_.beta == 0.75f;
-  using shaders::ShaderId;
-  const ShaderId shader =
-      texel ? (half ? ShaderId::lrn_texel_h16 : ShaderId::lrn_texel) : (half ? ShaderId::lrn_h16 : ShaderId::lrn);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {kernel_shader(shader),
+      {kernel_shader(shader_at(variant_of(VariantOp::lrn, kernel_), precision_)),
        {kLocalSize, 1, 1},
        {{"SIZE", params_.size}, {"RUN", kChannelsPerInvocation}, {"BETA_THREE_QUARTERS", three_quarters}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});

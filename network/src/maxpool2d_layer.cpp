@@ -1,6 +1,7 @@
 #include "vkservo/network/maxpool2d_layer.hpp"
 
 #include "vkservo/network/kernel_shader.hpp"
+#include "vkservo/network/kernel_variants.hpp"
 #include "vkservo/network/layer_checks.hpp"
 #include "vkservo/network/op_case.hpp"
 #include "vkservo/network/window_size.hpp"
@@ -32,11 +33,8 @@ void MaxPool2dLayer::record(runtime::Sequence& sequence, runtime::DescriptorAren
   const auto [in, out] = check_tensors(input, output);
   const MaxPool2dParams& p = params_;
   const bool texel = kernel_ == WindowKernel::texel, half = fp16_activations();
-  using shaders::ShaderId;
-  const ShaderId shader = texel ? (half ? ShaderId::maxpool2d_texel_h16 : ShaderId::maxpool2d_texel)
-                                : (half ? ShaderId::maxpool2d_h16 : ShaderId::maxpool2d);
   const runtime::ComputePipeline& pipeline = context_.pipeline(
-      {kernel_shader(shader),
+      {kernel_shader(shader_at(variant_of(VariantOp::maxpool2d, kernel_), precision_)),
        {kLocalSize, 1, 1},
        {{"KERNEL_H", p.kernel_h}, {"KERNEL_W", p.kernel_w}},
        texel ? std::vector<VkFormat>{half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT} : std::vector<VkFormat>{}});

@@ -1,0 +1,171 @@
+#include "vkservo/network/kernel_variants.hpp"
+
+#include <algorithm>
+#include <array>
+#include <sstream>
+
+#include "vkservo/core/error.hpp"
+#include "vkservo/runtime/device_info.hpp"
+
+namespace vkservo::network {
+namespace {
+
+constexpr int id(ConvKernel k) { return static_cast<int>(k); }
+constexpr int id(DenseKernel k) { return static_cast<int>(k); }
+constexpr int id(WindowKernel k) { return static_cast<int>(k); }
+
+// The descriptors. The tile fields of the direct convolutions are what their layer
+// dispatches (conv2d_layer.cpp reads them), not a description of it.
+constexpr std::array kVariants{
+    KernelVariant{VariantOp::conv2d, id(ConvKernel::portable), "portable", "conv2d", "", false, kNeedsNothing,
+                  VariantServes::every_layer, 4, 4, "4ch x 4px",
+                  "storage buffers only: every device; 4 x 4 keeps 16 sums in registers for 8 loads"},
+    KernelVariant{VariantOp::conv2d, id(ConvKernel::subgroup), "subgroup", "conv2d_subgroup", "", false,
+                  kNeedsSubgroupBroadcast8, VariantServes::every_layer, 8, 8, "8ch x 8px",
+                  "weights broadcast across 8 subgroup lanes: GPUs whose shared loads are slow"},
+    KernelVariant{VariantOp::conv2d, id(ConvKernel::texel), "texel", "conv2d_texel", "", true, kNeedsTexelBuffers,
+                  VariantServes::every_layer, 8, 8, "8ch x 8px",
+                  "operands through texel buffers (vector gathers on lavapipe), weights re-packed"},
+    KernelVariant{VariantOp::conv2d, id(ConvKernel::texel16), "texel16", "conv2d_texel", "", true, kNeedsTexelBuffers,
+                  VariantServes::every_layer, 16, 8, "16ch x 8px",
+                  "the texel kernel at 16 channels: fewer input fetches, more sums"},
+    KernelVariant{VariantOp::conv2d, id(ConvKernel::winograd), "winograd", "winograd_output",
+                  "winograd_input winograd_gemm", true, kNeedsTexelBuffers, VariantServes::conv3x3_stride1, 0, 0,
+                  "8ch x 8 tiles of 2x2",
+                  "Winograd F(2x2, 3x3) in three passes (input, GEMM, output): 16 multiplies per 2x2 tile, not 36"},
+    KernelVariant{VariantOp::dense, id(DenseKernel::portable), "portable", "dense", "", false, kNeedsNothing,
+                  VariantServes::every_layer, 0, 0, "4 rows / 256 lanes",
+                  "storage buffers, a workgroup reduces 4 rows; weights past a binding's range split"},
+    KernelVariant{VariantOp::dense, id(DenseKernel::texel), "texel", "dense_texel", "", true, kNeedsTexelBuffers,
+                  VariantServes::features_multiple_of_4, 0, 0, "1 row",
+                  "one output row per invocation through RGBA texels"},
+    KernelVariant{VariantOp::lrn, id(WindowKernel::portable), "portable", "lrn", "", false, kNeedsNothing,
+                  VariantServes::every_layer, 0, 0, "4ch x 1px", "storage buffers only"},
+    KernelVariant{VariantOp::lrn, id(WindowKernel::texel), "texel", "lrn_texel", "", false, kNeedsTexelBuffers,
+                  VariantServes::every_layer, 0, 0, "4ch x 1px", "the input through an R32F texel buffer"},
+    KernelVariant{VariantOp::maxpool2d, id(WindowKernel::portable), "portable", "maxpool2d", "", false, kNeedsNothing,
+                  VariantServes::every_layer, 0, 0, "1px", "storage buffers only"},
+    KernelVariant{VariantOp::maxpool2d, id(WindowKernel::texel), "texel", "maxpool2d_texel", "", false,
+                  kNeedsTexelBuffers, VariantServes::every_layer, 0, 0, "1px",
+                  "the input through an R32F texel buffer"},
+};
+
+bool holds_weights(VariantOp op) { return op == VariantOp::conv2d || op == VariantOp::dense; }
+
+const KernelVariant& find(VariantOp op, int kernel, std::string_view what) {
+  for (const KernelVariant& v : kVariants)
+    if (v.op == op && v.kernel == kernel) return v;
+  throw InputError(std::string(what) + ": no kernel variant " + std::to_string(kernel) + " of " +
+                   std::string(name(op)) + " (automatic is resolved by the layer, not a variant)");
+}
+
+std::string needs_text(uint32_t needs) {
+  std::string text;
+  if (needs & kNeedsTexelBuffers) text += "R32F/RGBA32F uniform texel buffers";
+  if (needs & kNeedsSubgroupBroadcast8)
+    text += std::string(text.empty() ? "" : ", ") + "subgroup broadcast, >= 8 lanes";
+  return text.empty() ? "storage buffers" : text;
+}
+
+std::string serves_text(VariantServes serves) {
+  switch (serves) {
+    case VariantServes::every_layer: return "every layer";
+    case VariantServes::conv3x3_stride1: return "3x3, stride 1, undilated";
+    case VariantServes::features_multiple_of_4: return "inputs of 4k features";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string_view name(VariantOp op) {
+  constexpr std::array<std::string_view, 4> names{"conv2d", "dense", "lrn", "maxpool2d"};
+  return names[static_cast<size_t>(op)];
+}
+
+VariantOp variant_op(const OpParams& params) {
+  struct {
+    VariantOp operator()(const Conv2dParams&) const { return VariantOp::conv2d; }
+    VariantOp operator()(const DenseParams&) const { return VariantOp::dense; }
+    VariantOp operator()(const LrnParams&) const { return VariantOp::lrn; }
+    VariantOp operator()(const MaxPool2dParams&) const { return VariantOp::maxpool2d; }
+  } visitor;
+  return std::visit(visitor, params);
+}
+
+std::span<const KernelVariant> kernel_variants() { return kVariants; }
+
+std::vector<const KernelVariant*> variants_of(VariantOp op) {
+  std::vector<const KernelVariant*> out;
+  for (const KernelVariant& v : kVariants)
+    if (v.op == op) out.push_back(&v);
+  return out;
+}
+
+const KernelVariant& variant_of(ConvKernel kernel) { return find(VariantOp::conv2d, id(kernel), "conv"); }
+const KernelVariant& variant_of(DenseKernel kernel) { return find(VariantOp::dense, id(kernel), "dense"); }
+const KernelVariant& variant_of(VariantOp op, WindowKernel kernel) { return find(op, id(kernel), "window"); }
+
+shaders::ShaderId shader_at(const KernelVariant& variant, Precision precision, std::string_view shader) {
+  std::string wanted(shader.empty() ? variant.shader : shader);
+  if (precision == Precision::fp16) wanted += "_h16";
+  else if (precision == Precision::fp16_weights && holds_weights(variant.op) && !variant.texel_weights)
+    wanted += "_w16";
+  if (const auto found = shaders::find(wanted)) return *found;
+  throw InputError("kernel variant " + std::string(name(variant.op)) + " " + std::string(variant.name) +
+                   " at precision " + std::string(name(precision)) + " needs shader " + wanted +
+                   ", which this build lacks (shaders/CMakeLists.txt, PRECISIONS)");
+}
+
+bool device_has(const KernelVariant& variant, const runtime::DeviceInfo& device) {
+  if ((variant.needs & kNeedsTexelBuffers) && !device.texel_buffers) return false;
+  if ((variant.needs & kNeedsSubgroupBroadcast8) && !(device.subgroup_broadcast && device.subgroup_size >= 8))
+    return false;
+  return true;
+}
+
+bool serves(const KernelVariant& variant, const OpParams& params, uint64_t in_features) {
+  switch (variant.serves) {
+    case VariantServes::every_layer: return true;
+    case VariantServes::conv3x3_stride1: {
+      const auto* p = std::get_if<Conv2dParams>(&params);
+      return p && p->kernel_h == 3 && p->kernel_w == 3 && p->stride_h == 1 && p->stride_w == 1 && p->dilation_h == 1 &&
+             p->dilation_w == 1;
+    }
+    case VariantServes::features_multiple_of_4: return in_features % 4 == 0;
+  }
+  return false;
+}
+
+std::string precision_limit(const KernelVariant& variant, const runtime::DeviceInfo& device, Precision precision) {
+  if (precision == Precision::fp32) return {};
+  const bool texel_reads = variant.needs & kNeedsTexelBuffers;
+  if (texel_reads && variant.texel_weights && !device.texel_buffers_fp16)
+    return "its fp16 weights need RGBA16F uniform texel buffers, which the device lacks";
+  if (precision == Precision::fp16 && !device.storage_buffer_16bit)
+    return "its fp16 activations need storageBuffer16BitAccess, which the device lacks";
+  if (precision == Precision::fp16 && texel_reads && !device.texel_buffers_fp16)
+    return "its fp16 activations need R16F uniform texel buffers, which the device lacks";
+  if (holds_weights(variant.op) && !variant.texel_weights && !device.storage_buffer_16bit)
+    return "its fp16 weights need storageBuffer16BitAccess, which the device lacks";
+  return {};
+}
+
+std::string variant_table_markdown() {
+  std::ostringstream out;
+  out << "| op | variant | shader | needs | takes | tile | what for |\n|---|---|---|---|---|---|---|\n";
+  for (const KernelVariant& v : kVariants) {
+    std::string shaders;
+    for (std::string_view rest = v.passes_before; !rest.empty();) {
+      const size_t end = std::min(rest.find(' '), rest.size());
+      shaders += std::string(rest.substr(0, end)) + ".comp, ";
+      rest.remove_prefix(std::min(end + 1, rest.size()));
+    }
+    shaders += std::string(v.shader) + ".comp";
+    out << "| " << name(v.op) << " | " << v.name << " | " << shaders << " | " << needs_text(v.needs) << " | "
+        << serves_text(v.serves) << " | " << v.tile << " | " << v.summary << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace vkservo::network
