@@ -24,6 +24,7 @@ enum class ConvKernel {
   texel,     // conv2d_texel.comp: operands through uniform texel buffers, re-packed weights,
              // 8 output channels per invocation
   texel16,   // the same with 16 output channels per invocation (fewer input fetches, more sums)
+  texel32,   // and 32: fewer input fetches again, at the cost of the registers 64 sums take
   winograd,  // winograd_{input,gemm,output}.comp: F(2x2, 3x3) through texel buffers, for 3x3
              // stride-1 undilated layers only (16 multiplies per 2x2 tile where direct needs 36)
 };
@@ -75,7 +76,7 @@ struct KernelPolicy {
   // Called while measuring: layers done, layers to measure, the layer being measured.
   std::function<void(size_t done, size_t total, const std::string& layer)> on_tuning_progress;
 
-  // VKSERVO_CONV_KERNEL=auto|portable|subgroup|texel|texel16|winograd,
+  // VKSERVO_CONV_KERNEL=auto|<a conv variant of kernel_variants.cpp: portable, texel16, ...>,
   // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_WINDOW_KERNEL=auto|portable|texel (LRN
   // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights|fp16
   // (unset: auto, records and fp32); InputError
