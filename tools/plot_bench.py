@@ -14,9 +14,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-VARIANTS = ["portable", "subgroup", "texel", "texel16", "winograd"]
-
-
 def medians(path: Path) -> dict:
     rows = {}
     for b in json.load(open(path))["benchmarks"]:
@@ -34,14 +31,16 @@ def main(results: Path, out: Path) -> None:
     for ax, (driver, path) in zip(axes[:, 0], drivers):
         rows = medians(path)
         layers = list(rows)
-        width = 0.8 / len(VARIANTS)
+        # The variants the bench ran (the tuner's list, from the kernel descriptors), in the order met.
+        variants = list(dict.fromkeys(v for r in rows.values() for v in r if v != "-")) + ["-"]
+        width = 0.8 / len(variants)
         x = np.arange(len(layers))
-        for i, variant in enumerate(VARIANTS + ["-"]):
+        for i, variant in enumerate(variants):
             times = [rows[layer].get(variant, np.nan) for layer in layers]
             if all(np.isnan(times)):
                 continue
             label = "only kernel (LRN/pool: see table)" if variant == "-" else variant
-            ax.bar(x + (i - (len(VARIANTS) - 1) / 2) * width, times, width, label=label)
+            ax.bar(x + (i - (len(variants) - 1) / 2) * width, times, width, label=label)
         ax.set_yscale("log")
         ax.set_xticks(x, layers, rotation=45)
         ax.set_ylabel("device ms (log)")
