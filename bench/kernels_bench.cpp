@@ -95,6 +95,17 @@ void native_fma(benchmark::State& state, bool avx512) {
   state.counters["GFLOP/s"] = peak.gflops;
 }
 
+// One more dispatch in a recorded sequence: what fusing two layers into one would save.
+void dispatch_cost(benchmark::State& state) {
+  network::DispatchCost cost;
+  for (auto _ : state) {
+    cost = network::measure_dispatch_cost(shared_context());
+    state.SetIterationTime(cost.device_us * 1e-6);
+  }
+  state.counters["device_us"] = cost.device_us;
+  state.counters["wall_us"] = cost.wall_us;
+}
+
 void native_read(benchmark::State& state) {
   NativeBandwidth read;
   for (auto _ : state) {
@@ -119,6 +130,10 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("roofline/texel_read", bench::bandwidth, texel_read)
       ->UseManualTime()
       ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("roofline/dispatch", bench::dispatch_cost)
+      ->UseManualTime()
+      ->Iterations(3)
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("native/fma_avx2", bench::native_fma, false)->UseManualTime()->Iterations(3);
   if (__builtin_cpu_supports("avx512f"))
     benchmark::RegisterBenchmark("native/fma_avx512", bench::native_fma, true)->UseManualTime()->Iterations(3);

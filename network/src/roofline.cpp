@@ -1,6 +1,7 @@
 #include "vkservo/network/roofline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "vkservo/network/kernel_shader.hpp"
@@ -75,6 +76,28 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context) {
   sequence.run();  // first touch of fresh memory is not bandwidth
   sequence.run();
   return {sequence.total_milliseconds(), 0, double(kCopyBytes)};
+}
+
+DispatchCost measure_dispatch_cost(runtime::Context& context) {
+  const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_copy), {16, 1, 1}, {}});
+  runtime::Buffer in(context, 256, runtime::MemoryUse::device, "dispatch in");
+  runtime::Buffer out(context, 256, runtime::MemoryUse::device, "dispatch out");
+  runtime::DescriptorArena arena(context, kDispatchCount, 2 * kDispatchCount);
+  const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
+  runtime::Sequence sequence(context, true);
+  for (uint32_t i = 0; i < kDispatchCount; ++i)  // each writes what the next overwrites: a barrier between
+    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), runtime::PushConstants(pipeline).set("count", 16u),
+                      {1, 1, 1}, {bindings[0]}, {bindings[1]}, "dispatch");
+  sequence.finish();
+  sequence.run();  // the driver's first-run work is not the steady cost
+  std::vector<double> wall;
+  for (int run = 0; run < 9; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    sequence.run();
+    wall.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  return {sequence.total_milliseconds() * 1e3 / kDispatchCount, wall[wall.size() / 2] / kDispatchCount};
 }
 
 Roofline Roofline::measure(runtime::Context& context) {

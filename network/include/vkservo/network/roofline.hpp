@@ -21,6 +21,15 @@ RooflineSample measure_copy_bandwidth(runtime::Context& context);
 // Bytes read through an RGBA32F texel buffer (as the texel kernels read their operands).
 RooflineSample measure_texel_read_bandwidth(runtime::Context& context);
 
+// What one more dispatch costs: kDispatchCount dispatches of one tiny workgroup each, one
+// after the other with a barrier between (as the program records its layers), per dispatch:
+// device time from timestamps, and wall time of the whole submission.
+inline constexpr uint32_t kDispatchCount = 64;
+struct DispatchCost {
+  double device_us = 0, wall_us = 0;
+};
+DispatchCost measure_dispatch_cost(runtime::Context& context);
+
 // The two ceilings of the roofline model: arithmetic and the faster way of reading memory.
 struct Roofline {
   double gflops = 0;
