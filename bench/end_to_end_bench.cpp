@@ -44,21 +44,31 @@ network::KernelPolicy with_precision(network::Precision precision) {
   return policy;
 }
 
+// The program as a servo loop runs it (no timestamps: on lavapipe a timestamp pair costs
+// ~60-100 us a command, bench roofline/dispatch), timed by the clock; and one with
+// timestamps, run once after, for the device time the counters report.
+struct Programs {
+  std::unique_ptr<network::SiameseProgram> deployed, timed;
+};
+
 struct Shared {
   runtime::Context context;
   network::NetworkDesc desc = load();
   std::vector<float> a = random_image(desc, 1), b = random_image(desc, 2);
   // Made on first use; null where the device cannot hold that precision (the row says so).
-  std::map<network::Precision, std::unique_ptr<network::SiameseProgram>> programs;
-  network::SiameseProgram* at(network::Precision precision) {
+  std::map<network::Precision, Programs> programs;
+  Programs* at(network::Precision precision) {
     auto [it, added] = programs.try_emplace(precision);
     if (added) {
       try {
-        it->second = std::make_unique<network::SiameseProgram>(context, desc, true, with_precision(precision));
+        it->second.deployed =
+            std::make_unique<network::SiameseProgram>(context, desc, false, with_precision(precision));
+        it->second.timed = std::make_unique<network::SiameseProgram>(context, desc, true, with_precision(precision));
       } catch (const ShaderError&) {
+        it->second = {};
       }
     }
-    return it->second.get();
+    return it->second.deployed ? &it->second : nullptr;
   }
 };
 Shared& shared() {
@@ -67,19 +77,22 @@ Shared& shared() {
 }
 
 void pair(benchmark::State& state, network::Precision precision) {
-  network::SiameseProgram* program = shared().at(precision);
-  if (!program) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
-  for (auto _ : state) benchmark::DoNotOptimize(program->run_pair(shared().a, shared().b));
-  state.counters["device_ms"] = program->pair_sequence().total_milliseconds();
-  state.counters["weight_MiB"] = static_cast<double>(program->report().weight_bytes) / (1 << 20);
+  Programs* programs = shared().at(precision);
+  if (!programs) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
+  for (auto _ : state) benchmark::DoNotOptimize(programs->deployed->run_pair(shared().a, shared().b));
+  programs->timed->run_pair(shared().a, shared().b);
+  state.counters["device_ms"] = programs->timed->pair_sequence().total_milliseconds();
+  state.counters["weight_MiB"] = static_cast<double>(programs->deployed->report().weight_bytes) / (1 << 20);
 }
 
 void cached_iteration(benchmark::State& state, network::Precision precision) {
-  network::SiameseProgram* program = shared().at(precision);
-  if (!program) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
-  program->encode_reference(shared().a);
-  for (auto _ : state) benchmark::DoNotOptimize(program->estimate(shared().b));
-  state.counters["device_ms"] = program->estimate_sequence().total_milliseconds();
+  Programs* programs = shared().at(precision);
+  if (!programs) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
+  programs->deployed->encode_reference(shared().a);
+  for (auto _ : state) benchmark::DoNotOptimize(programs->deployed->estimate(shared().b));
+  programs->timed->encode_reference(shared().a);
+  programs->timed->estimate(shared().b);
+  state.counters["device_ms"] = programs->timed->estimate_sequence().total_milliseconds();
 }
 
 void cold_start(benchmark::State& state, bool cache) {

@@ -100,10 +100,11 @@ void dispatch_cost(benchmark::State& state) {
   network::DispatchCost cost;
   for (auto _ : state) {
     cost = network::measure_dispatch_cost(shared_context());
-    state.SetIterationTime(cost.device_us * 1e-6);
+    state.SetIterationTime(cost.wall_us * 1e-6);
   }
   state.counters["device_us"] = cost.device_us;
   state.counters["wall_us"] = cost.wall_us;
+  state.counters["wall_us_timestamped"] = cost.wall_us_timestamped;
 }
 
 void native_read(benchmark::State& state) {

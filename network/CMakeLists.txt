@@ -13,6 +13,7 @@ add_library(vkservo_network
   src/maxpool2d_layer.cpp
   src/lrn_layer.cpp
   src/dense_layer.cpp
+  src/dense_chain_layer.cpp
   src/layer_chain.cpp
   src/op_case.cpp
   src/window_size.cpp

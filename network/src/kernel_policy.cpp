@@ -102,6 +102,11 @@ KernelPolicy KernelPolicy::from_environment() {
   if (const char* window = std::getenv("VKSERVO_WINDOW_KERNEL"))
     policy.window = parse_window_kernel(window, "VKSERVO_WINDOW_KERNEL");
   if (const char* tuning = std::getenv("VKSERVO_TUNE")) policy.tuning = parse_tuning(tuning, "VKSERVO_TUNE");
+  if (const char* fuse = std::getenv("VKSERVO_FUSE")) {
+    if (std::string_view(fuse) != "0" && std::string_view(fuse) != "1")
+      throw InputError("VKSERVO_FUSE: unknown value '" + std::string(fuse) + "' (one of 1, 0)");
+    policy.fuse_dense_tail = std::string_view(fuse) == "1";
+  }
   if (const char* precision = std::getenv("VKSERVO_PRECISION"))
     policy.precision = parse_precision(precision, "VKSERVO_PRECISION");
   return policy;

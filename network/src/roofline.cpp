@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include "vkservo/network/kernel_shader.hpp"
@@ -82,22 +83,36 @@ DispatchCost measure_dispatch_cost(runtime::Context& context) {
   const auto& pipeline = context.pipeline({kernel_shader(shaders::ShaderId::roofline_copy), {16, 1, 1}, {}});
   runtime::Buffer in(context, 256, runtime::MemoryUse::device, "dispatch in");
   runtime::Buffer out(context, 256, runtime::MemoryUse::device, "dispatch out");
-  runtime::DescriptorArena arena(context, kDispatchCount, 2 * kDispatchCount);
+  runtime::DescriptorArena arena(context, 2 * kDispatchCount, 4 * kDispatchCount);
   const runtime::BufferSlice bindings[] = {runtime::BufferSlice::whole(in), runtime::BufferSlice::whole(out)};
-  runtime::Sequence sequence(context, true);
-  for (uint32_t i = 0; i < kDispatchCount; ++i)  // each writes what the next overwrites: a barrier between
-    sequence.dispatch(pipeline, arena.allocate(pipeline, bindings), runtime::PushConstants(pipeline).set("count", 16u),
-                      {1, 1, 1}, {bindings[0]}, {bindings[1]}, "dispatch");
-  sequence.finish();
-  sequence.run();  // the driver's first-run work is not the steady cost
-  std::vector<double> wall;
-  for (int run = 0; run < 9; ++run) {
-    const auto start = std::chrono::steady_clock::now();
-    sequence.run();
-    wall.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(wall.begin(), wall.end());
-  return {sequence.total_milliseconds() * 1e3 / kDispatchCount, wall[wall.size() / 2] / kDispatchCount};
+  // Timed twice: with timestamps around each dispatch (as `vkservo tune` and the per-layer
+  // tables see them) and without (as a servo loop runs).
+  auto record = [&](bool timestamps) {
+    auto sequence = std::make_unique<runtime::Sequence>(context, timestamps);
+    for (uint32_t i = 0; i < kDispatchCount; ++i)  // each writes what the next overwrites: a barrier between
+      sequence->dispatch(pipeline, arena.allocate(pipeline, bindings),
+                         runtime::PushConstants(pipeline).set("count", 16u), {1, 1, 1}, {bindings[0]}, {bindings[1]},
+                         "dispatch");
+    sequence->finish();
+    sequence->run();  // the driver's first-run work is not the steady cost
+    return sequence;
+  };
+  auto median_wall_us = [](runtime::Sequence& sequence) {
+    std::vector<double> wall;
+    for (int run = 0; run < 9; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      sequence.run();
+      wall.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::sort(wall.begin(), wall.end());
+    return wall[wall.size() / 2] / kDispatchCount;
+  };
+  const auto timed = record(true), plain = record(false);
+  DispatchCost cost;
+  cost.wall_us_timestamped = median_wall_us(*timed);
+  cost.device_us = timed->total_milliseconds() * 1e3 / kDispatchCount;
+  cost.wall_us = median_wall_us(*plain);
+  return cost;
 }
 
 Roofline Roofline::measure(runtime::Context& context) {

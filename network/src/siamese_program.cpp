@@ -2,10 +2,12 @@
 
 #include <cstring>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/activation_plan.hpp"
+#include "vkservo/network/dense_chain_layer.hpp"
 #include "vkservo/network/dense_layer.hpp"
 #include "vkservo/network/half_float.hpp"
 #include "vkservo/network/kernel_tuner.hpp"
@@ -55,9 +57,20 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
   feature_count_ = arm_shapes_.back().features();
   feature_bytes_ = feature_count_ * element_;
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
-  for (LayerDesc& layer : desc_.head) {
+  // The tail of small dense layers as one dispatch where it can be (a dispatch costs more than they compute).
+  const size_t chain = policy.fuse_dense_tail && policy.dense == DenseKernel::automatic
+                           ? DenseChainLayer::dense_chain_start(desc_.head, 1, context_.info(), precision_)
+                           : desc_.head.size();
+  for (size_t j = 0; j < desc_.head.size(); ++j) {
+    if (j == chain) {
+      std::vector<LayerDesc> tail(std::make_move_iterator(desc_.head.begin() + static_cast<std::ptrdiff_t>(j)),
+                                  std::make_move_iterator(desc_.head.end()));
+      head_.push_back(std::make_unique<DenseChainLayer>(context_, weights_, std::move(tail), precision_));
+      head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
+      break;
+    }
     policies[next_policy].input = head_shapes_.back();
-    head_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
+    head_.push_back(make_layer(context_, weights_, std::move(desc_.head[j]), policies[next_policy++]));
     head_shapes_.push_back(head_.back()->output_shape(head_shapes_.back()));
   }
   if (head_shapes_.back().features() != 7)

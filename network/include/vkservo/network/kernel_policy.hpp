@@ -66,6 +66,9 @@ struct KernelPolicy {
   WindowKernel window = WindowKernel::automatic;
   Tuning tuning = Tuning::records;
   Precision precision = Precision::fp32;
+  // The head's tail of small dense layers as one dispatch (dense_chain_layer.hpp), where
+  // the device can and the dense kernel is not forced.
+  bool fuse_dense_tail = true;
   // The largest input the layer runs on, when known (0 elements: not known). A texel
   // variant binds it, and its weights, as texel views: where one would exceed the device's
   // maxTexelBufferElements the variant is not picked (and forcing it is an error).
@@ -78,8 +81,8 @@ struct KernelPolicy {
 
   // VKSERVO_CONV_KERNEL=auto|<a conv variant of kernel_variants.cpp: portable, texel16, ...>,
   // VKSERVO_DENSE_KERNEL=auto|portable|texel, VKSERVO_WINDOW_KERNEL=auto|portable|texel (LRN
-  // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights|fp16
-  // (unset: auto, records and fp32); InputError
+  // and pooling), VKSERVO_TUNE=off|records|measure, VKSERVO_PRECISION=fp32|fp16-weights|fp16,
+  // VKSERVO_FUSE=1|0 (unset: auto, records, fp32 and fused); InputError
   // naming the variable and the value otherwise.
   static KernelPolicy from_environment();
 };

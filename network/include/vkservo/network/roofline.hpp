@@ -23,10 +23,11 @@ RooflineSample measure_texel_read_bandwidth(runtime::Context& context);
 
 // What one more dispatch costs: kDispatchCount dispatches of one tiny workgroup each, one
 // after the other with a barrier between (as the program records its layers), per dispatch:
-// device time from timestamps, and wall time of the whole submission.
+// the wall time of a submission without timestamps (as a servo loop runs), and with a
+// timestamp pair around each dispatch its wall and device time.
 inline constexpr uint32_t kDispatchCount = 64;
 struct DispatchCost {
-  double device_us = 0, wall_us = 0;
+  double wall_us = 0, wall_us_timestamped = 0, device_us = 0;
 };
 DispatchCost measure_dispatch_cost(runtime::Context& context);
 
