@@ -63,8 +63,9 @@ void add_estimate_command(CLI::App& app) {
   command->add_option("--repeat", *repeat, "runs to time (the median is printed)")->check(CLI::Range(1, 1000));
   command->callback([options, reference, current, repeat] {
     // The network is checked and planned on the device before any image is resized to its input.
+    // No timestamps, as a servo loop runs it: on lavapipe a timestamp pair costs more than a small layer.
     runtime::Context context;
-    network::SiameseProgram program(context, options->load(), /*timestamps=*/true,
+    network::SiameseProgram program(context, options->load(), /*timestamps=*/false,
                                     cli_kernel_policy(options->precision));
     const network::NetworkDesc& desc = program.desc();
     const auto image_a = network::preprocess(servo::read_image(*reference), desc.preprocess, desc.channels, desc.height,
@@ -73,13 +74,12 @@ void add_estimate_command(CLI::App& app) {
                                              desc.width, *current);
     const LabelConvention convention = desc.convention;
     network::PoseVector raw{};
-    std::vector<double> pair_ms, device_ms, cached_ms;
+    std::vector<double> pair_ms, cached_ms;
     using clock = std::chrono::steady_clock;
     for (int i = 0; i < *repeat; ++i) {
       const auto start = clock::now();
       raw = program.run_pair(image_a, image_b);
       pair_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
-      device_ms.push_back(program.pair_sequence().total_milliseconds());
     }
     program.encode_reference(image_a);
     for (int i = 0; i < *repeat; ++i) {
@@ -97,7 +97,6 @@ void add_estimate_command(CLI::App& app) {
               << "  \"roll_pitch_yaw_deg\": [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "],\n"
               << "  \"label_convention\": \"" << (convention == LabelConvention::paper ? "paper" : "code") << "\",\n"
               << std::setprecision(2) << "  \"ms_per_pair\": " << median(pair_ms) << ",\n"
-              << "  \"device_ms_per_pair\": " << median(device_ms) << ",\n"
               << "  \"ms_per_estimate_with_cached_reference\": " << median(cached_ms) << ",\n"
               << "  \"device\": \"" << context.info().name << "\"\n}\n";
   });
