@@ -12,6 +12,7 @@ add_library(vkservo_network
   src/roofline.cpp
   src/maxpool2d_layer.cpp
   src/lrn_layer.cpp
+  src/lrn_maxpool_layer.cpp
   src/dense_layer.cpp
   src/dense_chain_layer.cpp
   src/layer_chain.cpp

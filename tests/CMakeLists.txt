@@ -20,7 +20,7 @@ vkservo_test(runtime_tests runtime_device_test.cpp runtime_pipeline_test.cpp run
 target_compile_definitions(runtime_tests PRIVATE VKSERVO_GLSLANG="${GLSLANG_VALIDATOR}"
   VKSERVO_SHADER_MANIFEST="${CMAKE_BINARY_DIR}/shaders/generated/shader_manifest.txt")
 vkservo_test(op_tests conv2d_test.cpp maxpool2d_test.cpp lrn_test.cpp dense_test.cpp layer_chain_test.cpp fp16_storage_test.cpp
-  dense_chain_test.cpp)
+  dense_chain_test.cpp lrn_maxpool_test.cpp)
 vkservo_test(network_tests activation_plan_test.cpp siamese_program_test.cpp kernel_tuner_test.cpp
   kernel_variants_test.cpp)
 target_compile_definitions(network_tests PRIVATE VKSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

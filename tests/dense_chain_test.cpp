@@ -175,9 +175,9 @@ TEST_F(DenseChainProgram, TheFusedHeadGivesTheUnfusedPose) {
   const network::NetworkDesc desc = network::paper_network(0.25f);
   network::KernelPolicy plain;
   plain.tuning = network::Tuning::off;
-  plain.fuse_dense_tail = false;
+  plain.fuse_layers = false;
   network::KernelPolicy fused = plain;
-  fused.fuse_dense_tail = true;
+  fused.fuse_layers = true;
   network::SiameseProgram a(context(), desc, false, plain), b(context(), desc, false, fused);
   const bool chained = b.report().head.back().kind == "DenseChain";
   if (!chained)

@@ -133,7 +133,7 @@ TEST_F(KernelTunerTest, AProgramMeasuresOnceThenRunsWhatTheRecordSaysAndStillMat
       network::paper_network(0.125f, 131, 131);  // 131x131: every layer, a third of the time
   network::KernelPolicy policy;
   policy.tuning = network::Tuning::measure;
-  policy.fuse_dense_tail = false;  // one layer per op, as the record holds them
+  policy.fuse_layers = false;  // one layer per op, as the record holds them
   size_t progress_calls = 0, total = 0;
   policy.on_tuning_progress = [&](size_t, size_t t, const std::string&) { ++progress_calls, total = t; };
   std::mt19937 rng(seed());

@@ -105,7 +105,7 @@ KernelPolicy KernelPolicy::from_environment() {
   if (const char* fuse = std::getenv("VKSERVO_FUSE")) {
     if (std::string_view(fuse) != "0" && std::string_view(fuse) != "1")
       throw InputError("VKSERVO_FUSE: unknown value '" + std::string(fuse) + "' (one of 1, 0)");
-    policy.fuse_dense_tail = std::string_view(fuse) == "1";
+    policy.fuse_layers = std::string_view(fuse) == "1";
   }
   if (const char* precision = std::getenv("VKSERVO_PRECISION"))
     policy.precision = parse_precision(precision, "VKSERVO_PRECISION");

@@ -13,6 +13,7 @@
 #include "vkservo/network/kernel_tuner.hpp"
 #include "vkservo/network/layer_checks.hpp"
 #include "vkservo/network/layer_factory.hpp"
+#include "vkservo/network/lrn_maxpool_layer.hpp"
 #include "vkservo/runtime/context.hpp"
 #include "vkservo/runtime/transfer.hpp"
 
@@ -49,16 +50,28 @@ SiameseProgram::SiameseProgram(runtime::Context& context, NetworkDesc desc, bool
   // Each layer is made knowing its largest input (the arm's at batch 2), for the device's
   // texel-view limits.
   arm_shapes_ = {with_batch(image_shape_, 2)};
-  for (LayerDesc& layer : desc_.arm) {
+  const bool fuse_windows = policy.fuse_layers && policy.window == WindowKernel::automatic;
+  for (size_t i = 0; i < desc_.arm.size(); ++i) {
     policies[next_policy].input = arm_shapes_.back();
-    arm_.push_back(make_layer(context_, weights_, std::move(layer), policies[next_policy++]));
+    const auto* lrn = std::get_if<LrnParams>(&desc_.arm[i].params);
+    const auto* pool = i + 1 < desc_.arm.size() ? std::get_if<MaxPool2dParams>(&desc_.arm[i + 1].params) : nullptr;
+    if (fuse_windows && lrn && pool &&
+        LrnMaxPoolLayer::fusable(*pool, context_.info(), precision_, arm_shapes_.back())) {
+      // One pass for the pair: the LRN's full-size output is never written.
+      arm_.push_back(std::make_unique<LrnMaxPoolLayer>(context_, desc_.arm[i].name + "+" + desc_.arm[i + 1].name, *lrn,
+                                                       *pool, arm_shapes_.back(), precision_));
+      next_policy += 2;
+      ++i;
+    } else {
+      arm_.push_back(make_layer(context_, weights_, std::move(desc_.arm[i]), policies[next_policy++]));
+    }
     arm_shapes_.push_back(arm_.back()->output_shape(arm_shapes_.back()));
   }
   feature_count_ = arm_shapes_.back().features();
   feature_bytes_ = feature_count_ * element_;
   head_shapes_ = {{1, static_cast<uint32_t>(2 * arm_shapes_.back().features()), 1, 1}};
   // The tail of small dense layers as one dispatch where it can be (a dispatch costs more than they compute).
-  const size_t chain = policy.fuse_dense_tail && policy.dense == DenseKernel::automatic
+  const size_t chain = policy.fuse_layers && policy.dense == DenseKernel::automatic
                            ? DenseChainLayer::dense_chain_start(desc_.head, 1, context_.info(), precision_)
                            : desc_.head.size();
   for (size_t j = 0; j < desc_.head.size(); ++j) {

@@ -2,7 +2,7 @@
 // A run of small dense layers (the head's tail: fc9 ... the pose) as one layer and one
 // dispatch (dense_chain.comp), where one dispatch costs more than the layers compute
 // (~100 us on lavapipe, bench roofline/dispatch). The program fuses the longest tail of
-// its head that dense_chain_start() accepts; KernelPolicy::fuse_dense_tail turns it off.
+// its head that dense_chain_start() accepts; KernelPolicy::fuse_layers turns it off.
 #include <vector>
 
 #include "vkservo/network/layer.hpp"

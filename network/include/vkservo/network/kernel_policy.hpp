@@ -66,9 +66,10 @@ struct KernelPolicy {
   WindowKernel window = WindowKernel::automatic;
   Tuning tuning = Tuning::records;
   Precision precision = Precision::fp32;
-  // The head's tail of small dense layers as one dispatch (dense_chain_layer.hpp), where
-  // the device can and the dense kernel is not forced.
-  bool fuse_dense_tail = true;
+  // Layers fused where the device can and their kernels are not forced: an LRN and the max
+  // pooling after it as one pass (lrn_maxpool_layer.hpp), the head's tail of small dense
+  // layers as one dispatch (dense_chain_layer.hpp).
+  bool fuse_layers = true;
   // The largest input the layer runs on, when known (0 elements: not known). A texel
   // variant binds it, and its weights, as texel views: where one would exceed the device's
   // maxTexelBufferElements the variant is not picked (and forcing it is an error).
