@@ -1,6 +1,6 @@
 // The head's tail of small dense layers as one dispatch (dense_chain.comp) against a
-// double-precision reference computed here, fp16 storage against the fp32 chain, and the
-// program fused against unfused.
+// double-precision reference computed here, and fp16 storage against the fp32 chain (the
+// program fused against unfused: siamese_program_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,6 @@
 #include "vkservo/core/error.hpp"
 #include "vkservo/network/dense_chain_layer.hpp"
 #include "vkservo/network/layer_chain.hpp"
-#include "vkservo/network/siamese_program.hpp"
 #include "vkservo/runtime/device_info.hpp"
 #include "vulkan_fixture.hpp"
 
@@ -167,31 +166,6 @@ TEST_F(DenseChainErrors, LayersThatDoNotJoinAreRefusedNamingThem) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("fc1"), std::string::npos) << error.what();
   }
-}
-
-// The program with its head's tail fused against the same program unfused.
-class DenseChainProgram : public VulkanTest {};
-TEST_F(DenseChainProgram, TheFusedHeadGivesTheUnfusedPose) {
-  const network::NetworkDesc desc = network::paper_network(0.25f);
-  network::KernelPolicy plain;
-  plain.tuning = network::Tuning::off;
-  plain.fuse_layers = false;
-  network::KernelPolicy fused = plain;
-  fused.fuse_layers = true;
-  network::SiameseProgram a(context(), desc, false, plain), b(context(), desc, false, fused);
-  const bool chained = b.report().head.back().kind == "DenseChain";
-  if (!chained)
-    GTEST_SKIP() << context().info().name << " runs no chain (no texel buffers or too little shared memory)";
-  EXPECT_LT(b.report().head.size(), a.report().head.size());
-  std::mt19937 rng(seed());
-  std::uniform_real_distribution<float> dist(-100, 100);
-  std::vector<float> x(desc.image_shape().elements()), y(x.size());
-  for (float& v : x) v = dist(rng);
-  for (float& v : y) v = dist(rng);
-  const network::PoseVector pa = a.run_pair(x, y), pb = b.run_pair(x, y);
-  double largest = 0;
-  for (float v : pa) largest = std::max(largest, double(std::abs(v)));
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_NEAR(pb[i], pa[i], 1e-5 * std::max(largest, 1.0)) << i;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // LRN then max pooling fused into one pass (lrn_maxpool_texel.comp) against the CPU
-// reference of the two ops in turn, at fp16 against the unfused pair, and the program's
-// arm fused against unfused.
+// reference of the two ops in turn, and at fp16 against the unfused pair (the program
+// fused against unfused: siamese_program_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +13,6 @@
 #include "vkservo/network/lrn_layer.hpp"
 #include "vkservo/network/lrn_maxpool_layer.hpp"
 #include "vkservo/network/maxpool2d_layer.hpp"
-#include "vkservo/network/siamese_program.hpp"
 #include "vkservo/runtime/device_info.hpp"
 #include "vulkan_fixture.hpp"
 
@@ -120,31 +119,6 @@ TEST_F(LrnMaxPoolErrors, BadParametersAndAWindowPastSevenAreRefused) {
                InputError);
   EXPECT_THROW(LrnMaxPoolLayer(context(), "p", LrnParams{}, network::square_pool(9, 2, true)), InputError);
   EXPECT_FALSE(LrnMaxPoolLayer::fusable(network::square_pool(9, 2, true), context().info(), Precision::fp32, {}));
-}
-
-// The program's arm with its LRN-pooling pairs fused against the same arm unfused.
-class LrnMaxPoolProgram : public VulkanTest {};
-TEST_F(LrnMaxPoolProgram, TheFusedArmGivesTheUnfusedPose) {
-  const network::NetworkDesc desc = network::paper_network(0.25f);
-  network::KernelPolicy plain;
-  plain.tuning = network::Tuning::off;
-  plain.fuse_layers = false;
-  network::KernelPolicy fused = plain;
-  fused.fuse_layers = true;
-  network::SiameseProgram a(context(), desc, false, plain), b(context(), desc, false, fused);
-  size_t pairs = 0;
-  for (const auto& row : b.report().arm) pairs += row.kind == "LRN+Pool";
-  if (pairs == 0) GTEST_SKIP() << context().info().name << " fuses no LRN and pooling (texel reads)";
-  EXPECT_EQ(b.report().arm.size() + pairs, a.report().arm.size());
-  std::mt19937 rng(seed());
-  std::uniform_real_distribution<float> dist(-100, 100);
-  std::vector<float> x(desc.image_shape().elements()), y(x.size());
-  for (float& v : x) v = dist(rng);
-  for (float& v : y) v = dist(rng);
-  const network::PoseVector pa = a.run_pair(x, y), pb = b.run_pair(x, y);
-  double largest = 0;
-  for (float v : pa) largest = std::max(largest, double(std::abs(v)));
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_NEAR(pb[i], pa[i], 1e-5 * std::max(largest, 1.0)) << i;
 }
 
 }  // namespace

@@ -170,6 +170,30 @@ TEST_F(SiameseProgramTest, ThePlannedReportIsTheBuiltProgramsWithoutAllocatingAn
   }
 }
 
+// The fused layers (an LRN with its pooling, the head's small tail as one dispatch) give
+// the pose of the same program unfused: the same sums in the same order, so 1e-5 of the
+// largest output.
+TEST_F(SiameseProgramTest, FusedLayersGiveTheUnfusedPose) {
+  const NetworkDesc desc = network::paper_network(0.25f);
+  network::KernelPolicy plain;
+  plain.tuning = network::Tuning::off;
+  plain.fuse_layers = false;
+  network::KernelPolicy fused = plain;
+  fused.fuse_layers = true;
+  SiameseProgram a(context(), desc, false, plain), b(context(), desc, false, fused);
+  const network::ProgramReport unfused_report = a.report(), fused_report = b.report();
+  size_t pairs = 0;
+  for (const auto& row : fused_report.arm) pairs += row.kind == "LRN+Pool";
+  const bool chained = fused_report.head.back().kind == "DenseChain";
+  if (pairs == 0 && !chained) GTEST_SKIP() << context().info().name << " fuses nothing (no texel buffers)";
+  EXPECT_EQ(fused_report.arm.size() + pairs, unfused_report.arm.size());
+  if (chained) EXPECT_LT(fused_report.head.size(), unfused_report.head.size());
+  const auto x = random_image(desc, seed(), -100, 100), y = random_image(desc, seed() + 1, -100, 100);
+  const network::PoseVector pa = a.run_pair(x, y);
+  std::vector<double> expected(pa.begin(), pa.end());
+  EXPECT_LE(reference::relative_error(b.run_pair(x, y), expected), 1e-5);
+}
+
 TEST(RepeatedEstimates, LeakNoHostOrDeviceMemory) {
   runtime::ContextOptions options = runtime::ContextOptions::from_environment();
   options.validation = false;
