@@ -1,5 +1,5 @@
 // End-to-end: one image pair, one servo iteration with the cached reference (at each
-// --precision: fp32, fp16-weights, fp16), and a cold start (context + program)
+// --precision: fp32, fp16-weights, fp16; at fp32 also with no layer fused), and a cold start (context + program)
 // with and without the pipeline cache, all on the same model; OpenCV DNN on the same ONNX
 // file in the same process as the peer.
 //
@@ -38,9 +38,18 @@ std::vector<float> random_image(const network::NetworkDesc& desc, uint32_t seed)
   return v;
 }
 
-network::KernelPolicy with_precision(network::Precision precision) {
+// A program's setting: its precision, and whether layers are fused (the unfused rows
+// measure what fusion saves, in the same run).
+struct Setting {
+  network::Precision precision = network::Precision::fp32;
+  bool fused = true;
+  auto operator<=>(const Setting&) const = default;
+};
+
+network::KernelPolicy policy_for(Setting setting) {
   network::KernelPolicy policy = network::KernelPolicy::from_environment();
-  policy.precision = precision;
+  policy.precision = setting.precision;
+  policy.fuse_layers = policy.fuse_layers && setting.fused;
   return policy;
 }
 
@@ -56,14 +65,13 @@ struct Shared {
   network::NetworkDesc desc = load();
   std::vector<float> a = random_image(desc, 1), b = random_image(desc, 2);
   // Made on first use; null where the device cannot hold that precision (the row says so).
-  std::map<network::Precision, Programs> programs;
-  Programs* at(network::Precision precision) {
-    auto [it, added] = programs.try_emplace(precision);
+  std::map<Setting, Programs> programs;
+  Programs* at(Setting setting) {
+    auto [it, added] = programs.try_emplace(setting);
     if (added) {
       try {
-        it->second.deployed =
-            std::make_unique<network::SiameseProgram>(context, desc, false, with_precision(precision));
-        it->second.timed = std::make_unique<network::SiameseProgram>(context, desc, true, with_precision(precision));
+        it->second.deployed = std::make_unique<network::SiameseProgram>(context, desc, false, policy_for(setting));
+        it->second.timed = std::make_unique<network::SiameseProgram>(context, desc, true, policy_for(setting));
       } catch (const ShaderError&) {
         it->second = {};
       }
@@ -76,8 +84,8 @@ Shared& shared() {
   return s;
 }
 
-void pair(benchmark::State& state, network::Precision precision) {
-  Programs* programs = shared().at(precision);
+void pair(benchmark::State& state, Setting setting) {
+  Programs* programs = shared().at(setting);
   if (!programs) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
   for (auto _ : state) benchmark::DoNotOptimize(programs->deployed->run_pair(shared().a, shared().b));
   programs->timed->run_pair(shared().a, shared().b);
@@ -85,8 +93,8 @@ void pair(benchmark::State& state, network::Precision precision) {
   state.counters["weight_MiB"] = static_cast<double>(programs->deployed->report().weight_bytes) / (1 << 20);
 }
 
-void cached_iteration(benchmark::State& state, network::Precision precision) {
-  Programs* programs = shared().at(precision);
+void cached_iteration(benchmark::State& state, Setting setting) {
+  Programs* programs = shared().at(setting);
   if (!programs) return state.SkipWithError("this device cannot run this precision (vkservo devices)");
   programs->deployed->encode_reference(shared().a);
   for (auto _ : state) benchmark::DoNotOptimize(programs->deployed->estimate(shared().b));
@@ -133,13 +141,17 @@ void opencv_pair(benchmark::State& state) {
 int main(int argc, char** argv) {
   using namespace vkservo::bench;
   using vkservo::network::Precision;
-  for (Precision precision : {Precision::fp32, Precision::fp16_weights, Precision::fp16}) {
-    const std::string suffix = precision == Precision::fp32 ? "" : "_" + std::string(vkservo::network::name(precision));
-    benchmark::RegisterBenchmark(("end_to_end/pair" + suffix).c_str(), pair, precision)
+  const Setting settings[] = {
+      {Precision::fp32, true}, {Precision::fp32, false}, {Precision::fp16_weights, true}, {Precision::fp16, true}};
+  for (const Setting setting : settings) {
+    const std::string suffix =
+        (setting.precision == Precision::fp32 ? "" : "_" + std::string(vkservo::network::name(setting.precision))) +
+        (setting.fused ? "" : "_unfused");
+    benchmark::RegisterBenchmark(("end_to_end/pair" + suffix).c_str(), pair, setting)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("end_to_end/servo_iteration_cached_reference" + suffix).c_str(), cached_iteration,
-                                 precision)
+                                 setting)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Turns a Google Benchmark JSON file (with repetitions) into the Markdown table of
-docs/benchmarks.md: the median device time of each benchmark and its rates.
+docs/benchmarks.md: the median device time of each benchmark and its rates; with
+--fastest and the two drivers' kernel files, the per-layer table of docs/benchmarks.md
+(each fp32 layer's fastest variant on each driver, and the portable kernel's time).
 
     tools/bench_table.py docs/bench/kernels-lavapipe.json
+    tools/bench_table.py --fastest build/bench-results/kernels-mesa22.json build/bench-results/kernels-mesa25.json
 """
 import json
 import sys
@@ -47,5 +50,37 @@ def main(path: str) -> None:
               f"{share(bytes_, read_native) if layer else ''} | {share(bytes_, read_texel) if layer else ''} |")
 
 
+def fastest(paths: list[str]) -> None:
+    """Per fp32 layer (paper/LAYER/VARIANT/INPUT): the fastest variant of each file, then the first file's portable time."""
+    tables = []
+    for path in paths:
+        layers = {}
+        with open(path) as f:
+            for b in json.load(f)["benchmarks"]:
+                if b.get("aggregate_name") != "median" or not b["run_name"].startswith("paper/"):
+                    continue
+                _, layer, variant, shape = b["run_name"].split("/")[:4]
+                layers.setdefault((layer, shape), {})[variant] = b
+        tables.append(layers)
+    heads = " | ".join(f"{name} fastest | ms | GFLOP/s | GB/s" for name in ("22.3", "25.0")[:len(paths)])
+    print(f"| layer | input | {heads} | 22.3 portable ms |")
+    print("|---|---|" + "---|---:|---:|---:|" * len(paths) + "---:|")
+    for key in tables[0]:
+        cells = []
+        for layers in tables:
+            variants = layers.get(key, {})
+            if not variants:
+                cells.append("- | | | ")
+                continue
+            name, b = min(variants.items(), key=lambda item: item[1]["real_time"])
+            cells.append(f"{name} | {b['real_time']:.2f} | {b.get('GFLOP/s', 0):.1f} | {b.get('GB/s', 0):.1f}")
+        portable = tables[0][key].get("portable")
+        print(f"| {key[0]} | {key[1]} | {' | '.join(cells)} | {portable['real_time']:.1f} |" if portable else
+              f"| {key[0]} | {key[1]} | {' | '.join(cells)} | |")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    if sys.argv[1] == "--fastest":
+        fastest(sys.argv[2:])
+    else:
+        main(sys.argv[1])
