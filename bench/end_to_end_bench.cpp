@@ -10,6 +10,8 @@
 // OpenCV rows are skipped.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -103,6 +105,33 @@ void cached_iteration(benchmark::State& state, Setting setting) {
   state.counters["device_ms"] = programs->timed->estimate_sequence().total_milliseconds();
 }
 
+// The fusions' saving, measured in turn: each iteration runs the unfused program's servo
+// iteration, then the fused one's, so both meet the same noise (a shared machine drifts by
+// more than the saving between two rows run a minute apart). Counters: each one's median.
+void fusion_in_turn(benchmark::State& state) {
+  Programs* fused = shared().at({network::Precision::fp32, true});
+  Programs* unfused = shared().at({network::Precision::fp32, false});
+  if (!fused || !unfused) return state.SkipWithError("this device cannot run fp32");
+  fused->deployed->encode_reference(shared().a);
+  unfused->deployed->encode_reference(shared().a);
+  std::vector<double> with, without;
+  using clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    const auto start = clock::now();
+    benchmark::DoNotOptimize(unfused->deployed->estimate(shared().b));
+    const auto middle = clock::now();
+    benchmark::DoNotOptimize(fused->deployed->estimate(shared().b));
+    without.push_back(std::chrono::duration<double, std::milli>(middle - start).count());
+    with.push_back(std::chrono::duration<double, std::milli>(clock::now() - middle).count());
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["unfused_ms"] = median(without);
+  state.counters["fused_ms"] = median(with);
+}
+
 void cold_start(benchmark::State& state, bool cache) {
   const network::NetworkDesc desc = load();
   const auto dir = std::filesystem::temp_directory_path() / "vkservo-bench-cache";
@@ -155,6 +184,10 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
+  benchmark::RegisterBenchmark("end_to_end/fusion_in_turn", fusion_in_turn)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(2.0);
   benchmark::RegisterBenchmark("end_to_end/opencv_dnn_pair", opencv_pair)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("cold_start/pipeline_cache", [](benchmark::State& s) { cold_start(s, true); })
       ->Unit(benchmark::kMillisecond)
