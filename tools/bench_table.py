@@ -42,7 +42,8 @@ def main(path: str) -> None:
         name = name_of(b)
         flops, bytes_ = b.get("GFLOP/s"), b.get("GB/s")
         native = name.startswith("native/")  # rates only: their time is not a device time
-        time = "" if native else f"{b['real_time']:.3f}"
+        to_ms = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ms")]
+        time = "" if native else f"{b['real_time'] * to_ms:.3f}"
         cells = ["" if r is None else f"{r:.2f}" for r in (flops, bytes_)]
         layer = name.startswith("paper")  # paper/, paper-fp16-weights/, paper-fp16/
         print(f"| {name} | {time} | {cells[0]} | {cells[1]} | "
