@@ -100,7 +100,7 @@ if(TARGET vkservo_cli)
     FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME cli.bad_kernel_variable COMMAND vkservo_cli info --model ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/paper_small.onnx)
   set_tests_properties(cli.bad_kernel_variable PROPERTIES ENVIRONMENT "VKSERVO_CONV_KERNEL=fast;VKSERVO_CACHE_DIR=none"
-    PASS_REGULAR_EXPRESSION "VKSERVO_CONV_KERNEL: unknown value 'fast' \\(one of auto, portable, subgroup, texel, texel16, winograd\\)")
+    PASS_REGULAR_EXPRESSION "VKSERVO_CONV_KERNEL: unknown value 'fast' \\(one of auto, portable, subgroup, texel, texel16, texel32, winograd\\)")
 endif()
 
 # The simulator commands end to end (no device: the oracle estimator).

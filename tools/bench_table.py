@@ -52,7 +52,7 @@ def main(path: str) -> None:
 
 
 def fastest(paths: list[str]) -> None:
-    """Per fp32 layer (paper/LAYER/VARIANT/INPUT): the fastest variant of each file, then the first file's portable time."""
+    """Per fp32 layer (paper/LAYER/VARIANT/INPUT): each file's fastest variant, then the first file's portable."""
     tables = []
     for path in paths:
         layers = {}

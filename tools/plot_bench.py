@@ -14,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+
 def medians(path: Path) -> dict:
     rows = {}
     for b in json.load(open(path))["benchmarks"]:
