@@ -187,7 +187,9 @@ TEST_F(SiameseProgramTest, FusedLayersGiveTheUnfusedPose) {
   const bool chained = fused_report.head.back().kind == "DenseChain";
   if (pairs == 0 && !chained) GTEST_SKIP() << context().info().name << " fuses nothing (no texel buffers)";
   EXPECT_EQ(fused_report.arm.size() + pairs, unfused_report.arm.size());
-  if (chained) EXPECT_LT(fused_report.head.size(), unfused_report.head.size());
+  if (chained) {
+    EXPECT_LT(fused_report.head.size(), unfused_report.head.size());
+  }
   const auto x = random_image(desc, seed(), -100, 100), y = random_image(desc, seed() + 1, -100, 100);
   const network::PoseVector pa = a.run_pair(x, y);
   std::vector<double> expected(pa.begin(), pa.end());
