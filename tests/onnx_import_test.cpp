@@ -250,6 +250,20 @@ TEST(OnnxErrors, UnsupportedOpsNameTheNodeAndWhatIsSupported) {
   EXPECT_NE(message.find("supported"), std::string::npos) << message;
 }
 
+// An op the head does not map between two dense layers ends the head there: the error
+// names that op, not the pose's 7 outputs the dense layer before it lacks.
+TEST(OnnxErrors, AnUnsupportedOpInTheHeadIsNamedBeforeTheOutputCount) {
+  onnx::ModelProto model = load_fixture("paper_small.onnx");
+  std::vector<int> relus;
+  for (int i = 0; i < model.graph().node_size(); ++i)
+    if (model.graph().node(i).op_type() == "Relu") relus.push_back(i);
+  ASSERT_FALSE(relus.empty());
+  model.mutable_graph()->mutable_node(relus.back())->set_op_type("Softmax");  // the head's last ReLU
+  const std::string message = expect_model_error(model.SerializeAsString(), "Softmax");
+  EXPECT_NE(message.find("is not supported"), std::string::npos) << message;
+  EXPECT_EQ(message.find("a pose needs 7"), std::string::npos) << message;
+}
+
 TEST(OnnxErrors, AModelWithOneImageInputIsRefused) {
   onnx::ModelProto model = load_fixture("vsnet_small.onnx");
   auto* graph = model.mutable_graph();

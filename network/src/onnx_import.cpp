@@ -556,11 +556,13 @@ NetworkDesc import_model(onnx::ModelProto& model, const std::string& source) {
   walk_head(g, concat.output(0), desc.head);
   if (desc.head.empty()) g.fail(concat, "is not followed by a dense layer (Gemm or MatMul)");
   for (const LayerDesc& layer : desc.head) check_finite(g, layer);
+  // An op the head does not map ends it early: named first, so a Softmax after a 512-wide
+  // layer is reported as the Softmax, not as 512 outputs.
+  check_tail(g);
   const auto* last = std::get_if<DenseParams>(&desc.head.back().params);
   if (!last || last->out_features != 7)
     g.fail("the last dense layer '" + desc.head.back().name + "' has " + std::to_string(last ? last->out_features : 0) +
            " outputs; a pose needs 7 (translation, quaternion)");
-  check_tail(g);
   read_metadata(g, model, desc);
   try {  // the network whole (shapes, sizes, strides against the input), before anyone tunes or runs it
     check_network(desc);
