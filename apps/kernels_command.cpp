@@ -20,7 +20,7 @@ void add_kernels_command(CLI::App& app) {
     }
     for (const network::KernelVariant& v : network::kernel_variants())
       std::cout << std::left << std::setw(10) << network::name(v.op) << std::setw(10) << v.name << std::setw(17)
-                << v.shader << std::setw(22) << v.tile << v.summary << "\n";
+                << v.shader << std::setw(22) << network::tile_text(v) << v.summary << "\n";
   });
 }
 

@@ -108,10 +108,6 @@ std::vector<float> pack_texel_weights(const std::vector<float>& weight, const Co
 
 }  // namespace
 
-std::string Conv2dLayer::tile(ConvKernel kernel) {
-  return kernel == ConvKernel::automatic ? "-" : std::string(variant_of(kernel).tile);
-}
-
 bool Conv2dLayer::takes(ConvKernel kernel, const Conv2dParams& params) {
   return kernel == ConvKernel::automatic || serves(variant_of(kernel), OpParams{params});
 }

@@ -48,15 +48,6 @@ Geometry geometry(runtime::Context& context, const Conv2dParams& p, uint32_t in_
 
 }  // namespace
 
-bool applies(const Conv2dParams& p) {
-  return p.kernel_h == 3 && p.kernel_w == 3 && p.stride_h == 1 && p.stride_w == 1 && p.dilation_h == 1 &&
-         p.dilation_w == 1;
-}
-
-std::string tile() {
-  return std::to_string(kBlockChannels) + "ch x " + std::to_string(kMaxTilesPerInvocation) + " tiles of 2x2";
-}
-
 std::vector<float> transform_weights(const std::vector<float>& weight, const Conv2dParams& p, uint32_t in_per_group) {
   // G = [1 0 0; 1/2 1/2 1/2; 1/2 -1/2 1/2; 0 0 1]
   constexpr float G[4][3] = {{1, 0, 0}, {0.5f, 0.5f, 0.5f}, {0.5f, -0.5f, 0.5f}, {0, 0, 1}};

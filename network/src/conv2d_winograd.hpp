@@ -17,11 +17,6 @@ class Sequence;
 
 namespace vkservo::network::winograd {
 
-// 3x3 kernels, stride 1, no dilation (any padding, groups and channel counts).
-bool applies(const Conv2dParams& params);
-// The product pass's register tile, for the tuner's table.
-std::string tile();
-
 // U = G g G^T of every [C_out][C_in/groups][3][3] kernel, packed as the product pass reads it
 // (RGBA32F texels, or RGBA16F with fp16 weights: the pass reads either as vec4).
 std::vector<float> transform_weights(const std::vector<float>& weight, const Conv2dParams& params,

@@ -67,10 +67,6 @@ DenseKernel choose_kernel(const runtime::DeviceInfo& device, DenseKernel wanted,
 
 }  // namespace
 
-std::string DenseLayer::tile(DenseKernel kernel) {
-  return kernel == DenseKernel::automatic ? "-" : std::string(variant_of(kernel).tile);
-}
-
 bool DenseLayer::runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
                          uint64_t input_elements, Precision precision) {
   if (kernel == DenseKernel::automatic) return true;

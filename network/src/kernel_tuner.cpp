@@ -176,7 +176,7 @@ std::string KernelTuner::key(const OpCase& op) {
 
 std::string KernelTuner::tile(const OpCase& op, const std::string& variant) {
   for (const KernelVariant* v : variants_of(variant_op(op.params)))
-    if (v->name == variant) return std::string(v->tile);
+    if (v->name == variant) return tile_text(*v);
   return "-";  // a name this build does not know
 }
 

@@ -27,7 +27,7 @@ constexpr std::array kVariants{
                   .serves = VariantServes::every_layer,
                   .tile_channels = 4,
                   .tile_pixels = 4,
-                  .tile = "4ch x 4px",
+                  .tile = "",
                   .summary = "storage buffers only: every device; 4 x 4 keeps 16 sums in registers for 8 loads"},
     KernelVariant{.op = VariantOp::conv2d,
                   .kernel = id(ConvKernel::subgroup),
@@ -39,7 +39,7 @@ constexpr std::array kVariants{
                   .serves = VariantServes::every_layer,
                   .tile_channels = 8,
                   .tile_pixels = 8,
-                  .tile = "8ch x 8px",
+                  .tile = "",
                   .summary = "weights broadcast across 8 subgroup lanes: GPUs whose shared loads are slow"},
     KernelVariant{.op = VariantOp::conv2d,
                   .kernel = id(ConvKernel::texel),
@@ -51,7 +51,7 @@ constexpr std::array kVariants{
                   .serves = VariantServes::every_layer,
                   .tile_channels = 8,
                   .tile_pixels = 8,
-                  .tile = "8ch x 8px",
+                  .tile = "",
                   .summary = "operands through texel buffers (vector gathers on lavapipe), weights re-packed"},
     KernelVariant{.op = VariantOp::conv2d,
                   .kernel = id(ConvKernel::texel16),
@@ -63,7 +63,7 @@ constexpr std::array kVariants{
                   .serves = VariantServes::every_layer,
                   .tile_channels = 16,
                   .tile_pixels = 8,
-                  .tile = "16ch x 8px",
+                  .tile = "",
                   .summary = "the texel kernel at 16 channels: fewer input fetches, more sums"},
     KernelVariant{.op = VariantOp::conv2d,
                   .kernel = id(ConvKernel::texel32),
@@ -75,7 +75,7 @@ constexpr std::array kVariants{
                   .serves = VariantServes::every_layer,
                   .tile_channels = 32,
                   .tile_pixels = 8,
-                  .tile = "32ch x 8px",
+                  .tile = "",
                   .summary = "the texel kernel at 32 channels: wide layers on devices with registers to spare"},
     KernelVariant{
         .op = VariantOp::conv2d,
@@ -231,6 +231,11 @@ shaders::ShaderId shader_at(const KernelVariant& variant, Precision precision, s
                    ", which this build lacks (shaders/CMakeLists.txt, PRECISIONS)");
 }
 
+std::string tile_text(const KernelVariant& variant) {
+  if (variant.tile_channels == 0) return std::string(variant.tile);
+  return std::to_string(variant.tile_channels) + "ch x " + std::to_string(variant.tile_pixels) + "px";
+}
+
 bool device_has(const KernelVariant& variant, const runtime::DeviceInfo& device) {
   if ((variant.needs & kNeedsTexelBuffers) && !device.texel_buffers) return false;
   if ((variant.needs & kNeedsSubgroupBroadcast8) && !(device.subgroup_broadcast && device.subgroup_size >= 8))
@@ -277,7 +282,7 @@ std::string variant_table_markdown() {
     }
     shaders += std::string(v.shader) + ".comp";
     out << "| " << name(v.op) << " | " << v.name << " | " << shaders << " | " << needs_text(v.needs) << " | "
-        << serves_text(v.serves) << " | " << v.tile << " | " << v.summary << " |\n";
+        << serves_text(v.serves) << " | " << tile_text(v) << " | " << v.summary << " |\n";
   }
   return out.str();
 }

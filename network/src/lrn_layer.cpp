@@ -18,8 +18,6 @@ constexpr uint32_t kChannelsPerInvocation = 4;
 
 }  // namespace
 
-std::string LrnLayer::tile() { return std::to_string(kChannelsPerInvocation) + "ch x 1px"; }
-
 LrnLayer::LrnLayer(runtime::Context& context, std::string name, const LrnParams& params, WindowKernel kernel,
                    const Shape4& largest_input, Precision precision)
     : Layer(context, std::move(name), precision), params_(params) {

@@ -28,8 +28,6 @@ class Conv2dLayer : public Layer {
   // Whether `kernel` computes layers of these parameters on any device (winograd takes 3x3
   // stride-1 undilated kernels only; the others take every layer).
   static bool takes(ConvKernel kernel, const Conv2dParams& params);
-  // What one invocation of `kernel` computes (its register tile), for the tuner's table.
-  static std::string tile(ConvKernel kernel);
   // Whether `kernel` can run this layer on the device (automatic and portable always can at
   // fp32; fp16 weights need 16-bit storage or RGBA16F texels, as the variant reads them).
   static bool runs_on(ConvKernel kernel, const runtime::DeviceInfo& device, const Conv2dParams& params,

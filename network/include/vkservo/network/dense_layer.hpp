@@ -38,8 +38,6 @@ class DenseLayer : public Layer {
   // 16-bit storage (both) and RGBA16F texels (texel).
   static bool runs_on(DenseKernel kernel, const runtime::DeviceInfo& device, uint64_t in_features,
                       uint64_t input_elements = 0, Precision precision = Precision::fp32);
-  // What one invocation (texel) or workgroup (portable) of `kernel` computes, for the tuner's table.
-  static std::string tile(DenseKernel kernel);
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;

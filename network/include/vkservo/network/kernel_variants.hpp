@@ -54,7 +54,7 @@ struct KernelVariant {
   VariantServes serves;
   // Direct convolutions: output channels and neighbouring pixels of one invocation (0: not a direct one).
   uint32_t tile_channels, tile_pixels;
-  std::string_view tile;     // what one invocation computes, in words
+  std::string_view tile;     // what one invocation computes, in words, where tile_channels does not say it
   std::string_view summary;  // one line: what it is for
 };
 
@@ -69,6 +69,9 @@ const KernelVariant& variant_of(VariantOp op, WindowKernel kernel);  // lrn or m
 // <shader>_w16 with fp16 weights from storage buffers, else <shader>. `shader` names
 // another of its shaders (Winograd's passes). InputError naming it when the build lacks it.
 shaders::ShaderId shader_at(const KernelVariant& variant, Precision precision, std::string_view shader = {});
+
+// What one invocation computes: "16ch x 8px" from a direct convolution's tile, else `tile`.
+std::string tile_text(const KernelVariant& variant);
 
 // Whether the device offers what the variant needs (limits and precision aside), and the
 // variant takes layers of these parameters.

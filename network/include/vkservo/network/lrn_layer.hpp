@@ -13,8 +13,6 @@ class LrnLayer : public Layer {
            Precision precision = Precision::fp32);
   std::string kind() const override { return op_kind(OpParams{params_}); }  // op_case.hpp: one name per op
   const LrnParams& params() const { return params_; }
-  // What one invocation computes (both variants), for the tuner's table.
-  static std::string tile();
   std::string variant() const override { return std::string(network::name(kernel_)); }
 
   Shape4 output_shape(const Shape4& input) const override;
